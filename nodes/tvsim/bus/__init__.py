@@ -1,0 +1,17 @@
+"""The FADEC bus: its topic table (config/bus.yaml), message definitions (msgs/) and ICD.
+
+Nothing here imports rclpy at module import; :mod:`tvsim.bus.ros` does, for the nodes.
+"""
+
+from tvsim.bus.msgdefs import FieldDef, MessageDef, load_message_defs
+from tvsim.bus.topics import BusConfig, QosSpec, TopicSpec, load_bus
+
+__all__ = [
+    "BusConfig",
+    "FieldDef",
+    "MessageDef",
+    "QosSpec",
+    "TopicSpec",
+    "load_bus",
+    "load_message_defs",
+]

@@ -1,0 +1,64 @@
+"""rclpy glue for the bus: message classes and QoS profiles from the topic table.
+
+This module imports rclpy; the rest of :mod:`tvsim.bus` does not.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from rclpy.duration import Duration
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
+
+from tvsim.bus.topics import QosSpec
+from tvsim.errors import BusError
+
+__all__ = ["message_class", "qos_profile"]
+
+_RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
+_DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
+_HISTORY = {"keep_last": HistoryPolicy.KEEP_LAST, "keep_all": HistoryPolicy.KEEP_ALL}
+_LIVELINESS = {"automatic": LivelinessPolicy.AUTOMATIC, "manual_by_topic": LivelinessPolicy.MANUAL_BY_TOPIC}
+
+
+def message_class(type_name: str) -> Any:
+    """The generated Python class of ``pkg/msg/Name`` (or ``pkg/Name``).
+
+    Raises
+    ------
+    BusError
+        When the package is not built or has no such message.
+    """
+    parts = type_name.split("/")
+    pkg, name = parts[0], parts[-1]
+    try:
+        return getattr(importlib.import_module(f"{pkg}.msg"), name)
+    except (ImportError, AttributeError) as exc:
+        raise BusError(f"message type {type_name!r} cannot be imported ({exc}); run ./tvsim doctor") from None
+
+
+def _duration(ms: float | None) -> Duration:
+    if ms is None:
+        return Duration()  # zero = infinite / unset for deadline, lifespan and lease
+    return Duration(nanoseconds=int(round(ms * 1e6)))
+
+
+def qos_profile(q: QosSpec) -> QoSProfile:
+    """The rclpy profile of a validated :class:`QosSpec`."""
+    return QoSProfile(
+        reliability=_RELIABILITY[q.reliability],
+        durability=_DURABILITY[q.durability],
+        history=_HISTORY[q.history],
+        depth=q.depth,
+        deadline=_duration(q.deadline_ms),
+        lifespan=_duration(q.lifespan_ms),
+        liveliness=_LIVELINESS[q.liveliness],
+        liveliness_lease_duration=_duration(q.liveliness_lease_ms),
+    )

@@ -1,0 +1,126 @@
+"""The topic table of the FADEC bus, ``config/bus.yaml``: the one place topics are defined.
+
+Nodes, the supervisor, the recorder and the ICD all read it through :func:`load_bus`.
+A topic names its message type, publishing node, subscribers, rate (Hz, or none for
+event topics) and QoS (a named profile of ``qos_profiles`` or an inline mapping).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, ValidationInfo, field_validator, model_validator
+
+from tvsim.bus.msgdefs import known_types
+from tvsim.configio import StrictModel, load_model
+from tvsim.paths import config_dir
+
+__all__ = ["QosSpec", "NodeSpec", "TopicSpec", "BusConfig", "load_bus", "ANY_NODE"]
+
+ANY_NODE = "all"  # publisher value for topics every node publishes (health, faults)
+
+
+class QosSpec(StrictModel):
+    """A DDS QoS profile. Durations in milliseconds; ``null`` means infinite."""
+
+    reliability: Literal["reliable", "best_effort"]
+    durability: Literal["volatile", "transient_local"]
+    history: Literal["keep_last", "keep_all"] = "keep_last"
+    depth: int = Field(ge=1, le=10000)
+    deadline_ms: float | None = Field(default=None, gt=0)
+    lifespan_ms: float | None = Field(default=None, gt=0)
+    liveliness: Literal["automatic", "manual_by_topic"] = "automatic"
+    liveliness_lease_ms: float | None = Field(default=None, gt=0)
+
+
+class NodeSpec(StrictModel):
+    """A process on the bus: what it is and how often it steps its model."""
+
+    description: str
+    step_rate_hz: float | None = Field(default=None, gt=0, le=10000)
+
+
+class TopicSpec(StrictModel):
+    """One topic of the bus."""
+
+    name: str = Field(pattern=r"^/[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
+    type: str
+    publisher: str
+    subscribers: tuple[str, ...] = ()
+    rate_hz: float | None = Field(default=None, gt=0, le=10000)
+    qos: str | QosSpec
+    description: str
+
+    @field_validator("type")
+    @classmethod
+    def _known_type(cls, value: str, info: ValidationInfo) -> str:
+        types = (info.context or {}).get("types") or known_types()
+        if value not in types:
+            raise ValueError(f"must be one of {', '.join(types)}")
+        return value
+
+
+class BusConfig(StrictModel):
+    """The whole topic table."""
+
+    version: Literal[1]
+    qos_profiles: dict[str, QosSpec]
+    nodes: dict[str, NodeSpec]
+    topics: tuple[TopicSpec, ...]
+
+    @model_validator(mode="after")
+    def _cross_check(self) -> "BusConfig":
+        seen: set[str] = set()
+        for i, t in enumerate(self.topics):
+            where = f"topics[{i}] ({t.name})"
+            if t.name in seen:
+                raise ValueError(f"{where}.name: must be unique (got {t.name!r} twice)")
+            seen.add(t.name)
+            if isinstance(t.qos, str) and t.qos not in self.qos_profiles:
+                raise ValueError(
+                    f"{where}.qos: must be one of the qos_profiles {sorted(self.qos_profiles)} "
+                    f"or an inline mapping (got {t.qos!r})"
+                )
+            allowed = sorted(self.nodes)
+            if t.publisher != ANY_NODE and t.publisher not in self.nodes:
+                raise ValueError(f"{where}.publisher: must be '{ANY_NODE}' or one of {allowed} (got {t.publisher!r})")
+            for s in t.subscribers:
+                if s not in self.nodes:
+                    raise ValueError(f"{where}.subscribers: must be among {allowed} (got {s!r})")
+        return self
+
+    def qos_of(self, topic: TopicSpec) -> QosSpec:
+        """The resolved QoS of a topic."""
+        return self.qos_profiles[topic.qos] if isinstance(topic.qos, str) else topic.qos
+
+    def topic(self, name: str) -> TopicSpec:
+        """The topic called ``name``; ``KeyError`` if the table has none."""
+        for t in self.topics:
+            if t.name == name:
+                return t
+        raise KeyError(name)
+
+    def published_by(self, node: str) -> tuple[TopicSpec, ...]:
+        """Topics a node publishes (including the every-node ones)."""
+        return tuple(t for t in self.topics if t.publisher in (node, ANY_NODE))
+
+    def subscribed_by(self, node: str) -> tuple[TopicSpec, ...]:
+        """Topics a node subscribes to."""
+        return tuple(t for t in self.topics if node in t.subscribers)
+
+
+def default_bus_path() -> Path:
+    """``config/bus.yaml``."""
+    return config_dir() / "bus.yaml"
+
+
+def load_bus(path: Path | None = None) -> BusConfig:
+    """Load and validate the topic table.
+
+    Raises
+    ------
+    ConfigError
+        One line naming the file, the key and what is allowed.
+    """
+    return load_model(path or default_bus_path(), BusConfig, context={"types": known_types()})

@@ -1,0 +1,174 @@
+"""The tvsim command line. Started by ``./tvsim``, which sets up the environment first.
+
+Each subcommand parses its arguments before any side effect and imports what it needs
+lazily, so ``./tvsim --help`` and ``./tvsim doctor`` stay fast.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from tvsim.errors import TvsimError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="tvsim",
+    help=(
+        "tvsim: real-time multi-process simulation of a 2DCD thrust-vectoring nozzle, its "
+        "hydraulic actuators and the turbofan behind it, on a ROS 2 FADEC bus.\n\n"
+        "Examples:\n\n"
+        "  ./tvsim doctor            # versions, RMW, domain, build status\n\n"
+        "  ./tvsim icd --out docs/ICD.md   # interface control document of the bus\n\n"
+        "  ./tvsim test -k bus       # run part of the test suite"
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="rich",
+)
+
+
+@app.command(
+    context_settings={"allow_extra_args": True, "ignore_unknown_options": True},
+    epilog="Examples: ./tvsim test  |  ./tvsim test -x -k icd  |  ./tvsim test tests/bus -q",
+)
+def test(ctx: typer.Context) -> None:
+    """Run the test suite with pytest; extra arguments go to pytest."""
+    from tvsim.paths import repo_root
+
+    root = repo_root()
+    args = list(ctx.args) or [str(root / "tests")]
+    code = subprocess.call([sys.executable, "-m", "pytest", "-c", str(root / "pytest.ini"), *args], cwd=root)
+    raise typer.Exit(code)
+
+
+@app.command(epilog="Examples: ./tvsim icd  |  ./tvsim icd --out docs/ICD.md  |  ./tvsim icd --bus my_bus.yaml")
+def icd(
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Write the Markdown here instead of stdout."),
+    bus: Optional[Path] = typer.Option(None, "--bus", help="Topic table to document (default config/bus.yaml)."),
+) -> None:
+    """Print the interface control document (ICD) of the FADEC bus as Markdown."""
+    from tvsim.bus.icd import render_icd
+    from tvsim.bus.topics import load_bus
+    from tvsim.configio import display_path
+
+    path = bus or None
+    table = load_bus(path)
+    text = render_icd(table, display_path(path) if path else "config/bus.yaml")
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text, encoding="utf-8")
+        typer.echo(f"wrote {out} ({len(table.topics)} topics)")
+
+
+@app.command(epilog="Examples: ./tvsim doctor  |  ./tvsim doctor --json  |  ./tvsim doctor --dds")
+def doctor(
+    as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+    dds: bool = typer.Option(False, "--dds", help="Also run the two-process DDS round trip of every message type."),
+) -> None:
+    """Print versions, RMW, ROS domain and whether the message build is current."""
+    from tvsim.bus.topics import load_bus
+    from tvsim.doctor import collect
+
+    report = collect()
+    facts = dict(report.facts)
+    problems = list(report.problems)
+    facts["config/bus.yaml"] = f"valid ({len(load_bus().topics)} topics)"
+    if dds:
+        ok, text = _dds_selftest()
+        facts["DDS round trip"] = text
+        if not ok:
+            problems.append(f"DDS round trip failed: {text}")
+    if as_json:
+        typer.echo(json.dumps({"facts": facts, "problems": problems}, indent=2))
+    else:
+        width = max(len(k) for k in facts)
+        for key, value in facts.items():
+            typer.echo(f"{key:<{width}}  {value}")
+        typer.echo("status".ljust(width) + ("  OK" if not problems else "  PROBLEMS: " + "; ".join(problems)))
+    raise typer.Exit(0 if not problems else 1)
+
+
+def _dds_selftest() -> tuple[bool, str]:
+    prefix = f"/tvsim_doctor_{os.getpid()}"
+    echo = subprocess.Popen([sys.executable, "-m", "tvsim", "bus-echo", "--prefix", prefix], stdout=subprocess.DEVNULL)
+    try:
+        probe = subprocess.run(
+            [sys.executable, "-m", "tvsim", "bus-probe", "--prefix", prefix, "--json"],
+            capture_output=True,
+            text=True,
+            timeout=90,
+        )
+    finally:
+        echo.terminate()
+        echo.wait(timeout=20)
+    if probe.returncode != 0:
+        return False, (probe.stdout + probe.stderr).strip()[-300:]
+    res = json.loads(probe.stdout)
+    return True, f"{len(res['dds_ok'])} types intact in {res['elapsed_s']:.1f} s"
+
+
+@app.command("bus-echo", epilog="Example: ./tvsim bus-echo --prefix /rig1  (then ./tvsim bus-probe --prefix /rig1)")
+def bus_echo(
+    prefix: str = typer.Option("/tvsim_selftest", help="Topic prefix: subscribes PREFIX/in/*, publishes PREFIX/out/*."),
+    duration: Optional[float] = typer.Option(None, min=0.0, help="Stop after this many seconds (default: until Ctrl-C)."),
+) -> None:
+    """Echo every tvsim_msgs type back unchanged (one side of the DDS self-test)."""
+    from tvsim.bus.selftest import run_echo
+
+    raise typer.Exit(run_echo(prefix, duration))
+
+
+@app.command("bus-probe", epilog="Example: ./tvsim bus-probe --prefix /rig1 --json")
+def bus_probe(
+    prefix: str = typer.Option("/tvsim_selftest", help="Topic prefix of the running bus-echo."),
+    seed: int = typer.Option(1, help="Seed of the sample values."),
+    timeout: float = typer.Option(30.0, min=1.0, help="Give up after this many seconds."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Send a sample of every tvsim_msgs type to bus-echo and check each echo (values and CDR bytes)."""
+    from dataclasses import asdict
+
+    from tvsim.bus.selftest import run_probe
+
+    res = run_probe(prefix, seed, timeout)
+    if as_json:
+        typer.echo(json.dumps(asdict(res) | {"ok": res.ok}, indent=2, sort_keys=True))
+    else:
+        for name in sorted(res.dds_ok):
+            mark = "ok" if res.cdr_ok.get(name) and res.dds_ok[name] else "FAILED " + res.mismatch.get(name, "CDR")
+            typer.echo(f"{name:<20} {mark}")
+    raise typer.Exit(0 if res.ok else 1)
+
+
+@app.command(epilog="Example: ./tvsim demo")
+def demo() -> None:
+    """Run the default scenario through the full node graph, record it and summarise it."""
+    typer.echo(
+        "tvsim demo: the node graph (engine, controller, nozzle kinematics, actuators, load "
+        "estimator, flight conditions) is not built yet; what exists now: ./tvsim doctor, "
+        "./tvsim icd, ./tvsim doctor --dds, ./tvsim test.",
+        err=True,
+    )
+    raise typer.Exit(4)
+
+
+def main() -> None:
+    """Entry point: runs the app and turns a :class:`TvsimError` into one line and its exit code."""
+    try:
+        app()
+    except TvsimError as exc:
+        print(f"tvsim: {exc}", file=sys.stderr)
+        sys.exit(exc.exit_code)
+    except KeyboardInterrupt:
+        sys.exit(130)

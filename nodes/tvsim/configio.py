@@ -1,0 +1,112 @@
+"""Loading YAML configuration and validating it once, at the boundary.
+
+Every config file of tvsim is read by :func:`load_model`: the YAML is parsed, validated by a
+pydantic model, and any problem becomes one :class:`~tvsim.errors.ConfigError` line
+``FILE: KEY: what is allowed (got VALUE)``. Nothing deeper in the code reads YAML.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from tvsim.errors import ConfigError
+from tvsim.paths import repo_root
+
+__all__ = ["StrictModel", "load_yaml", "load_model", "display_path"]
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class StrictModel(BaseModel):
+    """Base of every config schema: unknown keys are errors, values are frozen."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def display_path(path: Path) -> str:
+    """The path relative to the repository root when it lies inside it."""
+    try:
+        return str(Path(path).resolve().relative_to(repo_root().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def load_yaml(path: Path) -> Any:
+    """Parse a YAML file; a missing or malformed file raises :class:`ConfigError`."""
+    shown = display_path(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{shown}: cannot read file ({exc.strerror})") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
+        problem = getattr(exc, "problem", None) or "not valid YAML"
+        raise ConfigError(f"{shown}: {where}: {problem}") from None
+
+
+def _key_path(loc: tuple[Any, ...], data: Any) -> str:
+    """Render a pydantic location as ``topics[2] (/engine/state).rate_hz``."""
+    out = ""
+    node = data
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+            node = node[part] if isinstance(node, list) and part < len(node) else None
+            if isinstance(node, dict) and "name" in node:
+                out += f" ({node['name']})"
+        else:
+            if str(part).startswith("function-") or part in ("tagged-union",):
+                continue
+            out += ("." if out else "") + str(part)
+            node = node.get(part) if isinstance(node, dict) else None
+    return out or "(top level)"
+
+
+def _format_error(shown: str, exc: ValidationError, data: Any) -> str:
+    err = exc.errors(include_url=False)[0]
+    key = _key_path(tuple(err["loc"]), data)
+    msg = str(err["msg"])
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            msg = msg[len(prefix):]
+    got = err.get("input")
+    tail = "" if err["type"] == "missing" or isinstance(got, dict) else f" (got {got!r})"
+    more = len(exc.errors()) - 1
+    extra = f" [+{more} more error{'s' if more > 1 else ''}]" if more > 0 else ""
+    if not err["loc"]:  # a cross-field check: its message starts with the key itself
+        return f"{shown}: {msg}{extra}"
+    return f"{shown}: {key}: {msg}{tail}{extra}"
+
+
+def load_model(path: Path, model: type[M], context: dict[str, Any] | None = None) -> M:
+    """Read ``path`` and validate it into ``model``.
+
+    Parameters
+    ----------
+    path : Path
+        The YAML file.
+    model : type
+        A :class:`StrictModel` subclass describing the file.
+    context : dict, optional
+        Passed to pydantic validators (e.g. the list of known message types).
+
+    Raises
+    ------
+    ConfigError
+        One line naming the file, the key, what is allowed and the value given.
+    """
+    data = load_yaml(path)
+    shown = display_path(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{shown}: (top level): must be a mapping of keys (got {type(data).__name__})")
+    try:
+        return model.model_validate(data, context=context)
+    except ValidationError as exc:
+        raise ConfigError(_format_error(shown, exc, data)) from None

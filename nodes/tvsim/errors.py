@@ -1,0 +1,24 @@
+"""Exception types of tvsim. Each derives from :class:`TvsimError` and a builtin."""
+
+__all__ = ["TvsimError", "ConfigError", "BusError"]
+
+
+class TvsimError(Exception):
+    """Root of every error tvsim raises on purpose (never a bare traceback to the user)."""
+
+    exit_code = 1
+
+
+class ConfigError(TvsimError, ValueError):
+    """A configuration file is missing, unreadable or out of its allowed range.
+
+    The message is one line: ``FILE: KEY: what is allowed (got VALUE)``.
+    """
+
+    exit_code = 2
+
+
+class BusError(TvsimError, RuntimeError):
+    """A bus-level failure: a message type that cannot be imported, a DDS timeout."""
+
+    exit_code = 3

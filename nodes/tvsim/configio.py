@@ -51,6 +51,9 @@ def load_yaml(path: Path) -> Any:
         raise ConfigError(f"{shown}: {where}: {problem}") from None
 
 
+_UNION_TAGS = ("str", "int", "float", "bool", "none", "tagged-union")
+
+
 def _key_path(loc: tuple[Any, ...], data: Any) -> str:
     """Render a pydantic location as ``topics[2] (/engine/state).rate_hz``."""
     out = ""
@@ -62,15 +65,17 @@ def _key_path(loc: tuple[Any, ...], data: Any) -> str:
             if isinstance(node, dict) and "name" in node:
                 out += f" ({node['name']})"
         else:
-            if str(part).startswith("function-") or part in ("tagged-union",):
-                continue
+            if str(part)[:1].isupper() or part in _UNION_TAGS or str(part).startswith("function-"):
+                continue  # a union member tag, not a key of the file
             out += ("." if out else "") + str(part)
             node = node.get(part) if isinstance(node, dict) else None
     return out or "(top level)"
 
 
 def _format_error(shown: str, exc: ValidationError, data: Any) -> str:
-    err = exc.errors(include_url=False)[0]
+    errors = exc.errors(include_url=False)
+    # of a union's alternatives, the deepest error is the one about the user's actual value
+    err = max(errors, key=lambda e: len(e["loc"]))
     key = _key_path(tuple(err["loc"]), data)
     msg = str(err["msg"])
     for prefix in ("Value error, ", "Assertion failed, "):
@@ -78,7 +83,8 @@ def _format_error(shown: str, exc: ValidationError, data: Any) -> str:
             msg = msg[len(prefix):]
     got = err.get("input")
     tail = "" if err["type"] == "missing" or isinstance(got, dict) else f" (got {got!r})"
-    more = len(exc.errors()) - 1
+    others = {_key_path(tuple(e["loc"]), data) for e in errors if e is not err}
+    more = len({k for k in others if not key.startswith(k)})
     extra = f" [+{more} more error{'s' if more > 1 else ''}]" if more > 0 else ""
     if not err["loc"]:  # a cross-field check: its message starts with the key itself
         return f"{shown}: {msg}{extra}"

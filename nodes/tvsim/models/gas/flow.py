@@ -1,0 +1,122 @@
+"""One-dimensional gas dynamics at a local ratio of specific heats.
+
+Total/static ratios, the mass-flow function, the gas-dynamic function q(lambda) the
+paper's eq 35 uses, area-Mach relations and the impulse function. The ratio of specific
+heats ``g`` is passed in (evaluated by the caller from :mod:`thermo` at the local state),
+which is the usual gas-dynamic-function practice of component-level engine models.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = [
+    "tt_over_ts",
+    "pt_over_ps",
+    "flow_function",
+    "flow_function_max",
+    "mach_from_flow_function",
+    "area_ratio",
+    "mach_from_area_ratio",
+    "lambda_from_mach",
+    "mach_from_lambda",
+    "q_lambda",
+    "impulse_mach",
+]
+
+
+def tt_over_ts(mach: float, g: float) -> float:
+    """Tt/T [-]."""
+    return 1.0 + 0.5 * (g - 1.0) * mach * mach
+
+
+def pt_over_ps(mach: float, g: float) -> float:
+    """Pt/p [-]."""
+    return tt_over_ts(mach, g) ** (g / (g - 1.0))
+
+
+def flow_function(mach: float, g: float, r: float) -> float:
+    """W sqrt(Tt) / (Pt A) [kg K^0.5/(N s)] at Mach ``mach``."""
+    return math.sqrt(g / r) * mach * tt_over_ts(mach, g) ** (-(g + 1.0) / (2.0 * (g - 1.0)))
+
+
+def flow_function_max(g: float, r: float) -> float:
+    """The choked (Mach 1) flow function."""
+    return flow_function(1.0, g, r)
+
+
+def mach_from_flow_function(ff: float, g: float, r: float, supersonic: bool = False) -> tuple[float, bool]:
+    """Mach with flow function ``ff``; returns (mach, choked).
+
+    Above the choked value the result is Mach 1 with ``choked`` True (never NaN).
+    """
+    fmax = flow_function_max(g, r)
+    if ff >= fmax:
+        return 1.0, True
+    if ff <= 0.0:
+        return 0.0, False
+    m = 2.0 if supersonic else min(0.999, ff / fmax)
+    for _ in range(50):
+        f = flow_function(m, g, r)
+        # d(ff)/dM = ff * (1 - M^2) / (M (1 + (g-1)/2 M^2))
+        df = f * (1.0 - m * m) / (m * tt_over_ts(m, g))
+        step = (f - ff) / df
+        m_new = m - step
+        if supersonic:
+            m_new = max(m_new, 1.0 + 1e-9)
+        else:
+            m_new = min(max(m_new, 1e-9), 1.0 - 1e-12)
+        if abs(m_new - m) < 1e-12:
+            return m_new, False
+        m = m_new
+    return m, False
+
+
+def area_ratio(mach: float, g: float) -> float:
+    """A/A* [-] at Mach ``mach``."""
+    return flow_function(1.0, g, 1.0) / flow_function(mach, g, 1.0)
+
+
+def mach_from_area_ratio(ar: float, g: float, supersonic: bool) -> float:
+    """Mach with A/A* = ``ar`` (>= 1) on the chosen branch."""
+    if ar <= 1.0:
+        return 1.0
+    m, _ = mach_from_flow_function(flow_function(1.0, g, 1.0) / ar, g, 1.0, supersonic)
+    return m
+
+
+def lambda_from_mach(mach: float, g: float) -> float:
+    """Velocity coefficient lambda = V / a_cr [-]."""
+    return math.sqrt((g + 1.0) / 2.0 * mach * mach / tt_over_ts(mach, g))
+
+
+def mach_from_lambda(lam: float, g: float) -> float:
+    """Mach from the velocity coefficient."""
+    lam2 = lam * lam
+    return math.sqrt(2.0 / (g + 1.0) * lam2 / (1.0 - (g - 1.0) / (g + 1.0) * lam2))
+
+
+def q_lambda(lam: float, g: float) -> float:
+    """Gas-dynamic flow function q(lambda) = (rho V)/(rho V)_cr [-] (eq 35)."""
+    return lam * ((g + 1.0) / 2.0) ** (1.0 / (g - 1.0)) * (1.0 - (g - 1.0) / (g + 1.0) * lam * lam) ** (1.0 / (g - 1.0))
+
+
+def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
+    """Subsonic Mach with impulse per unit mass flow (p A + W V)/W = ``imp_per_w`` [m/s].
+
+    (pA + WV)/W = sqrt(r Tt / (g tt_over_ts)) (1 + g M^2) / M, which falls with M below 1;
+    values below its Mach 1 minimum return Mach 1.
+    """
+    def f(m: float) -> float:
+        return math.sqrt(r * tt / (g * tt_over_ts(m, g))) * (1.0 + g * m * m) / m
+
+    if imp_per_w <= f(1.0):
+        return 1.0
+    lo, hi = 1e-6, 1.0
+    for _ in range(60):  # bisection on a monotone function: robust, ~1e-18 width
+        mid = 0.5 * (lo + hi)
+        if f(mid) > imp_per_w:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)

@@ -1,0 +1,191 @@
+"""Air and kerosene combustion products as a function of temperature and fuel-air ratio.
+
+Formulation: NASA 7-coefficient polynomials (McBride, Gordon & Reno, *Coefficients for
+Calculating Thermodynamic and Transport Properties of Individual Species*, NASA TM-4513,
+1993), with the coefficients of N2, O2, Ar, CO2 and H2O as distributed in GRI-Mech 3.0
+``thermo30.dat`` (Smith et al., 1999; valid 200/300-3500/5000 K, split at 1000 K).
+
+Assumptions:
+- Dry air: mole fractions N2 0.780840, O2 0.209476, Ar 0.009365, CO2 0.000319.
+- Fuel: kerosene as CH_1.9167 (C12H23), lower heating value 43.124 MJ/kg at 298.15 K
+  (Walsh & Fletcher, *Gas Turbine Performance*, 2nd ed., ch. 3), burnt completely to CO2
+  and H2O (lean only, no dissociation: fine below about 2200 K).
+- A stream is air plus the products of ``far`` kg of fuel per kg of air; its mass-specific
+  properties are linear in far/(1+far), so each is two polynomials (air, and the change per
+  kg of fuel burnt). Enthalpies are absolute (formation included), so burner and mixer
+  energy balances are plain enthalpy sums.
+- The entropy function phi(T) = s0(T) is the standard-state entropy at fixed composition;
+  isentropic steps use phi(T2) - phi(T1) = R ln(p2/p1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF"]
+
+R_UNIVERSAL = 8.314462618  # J/(mol K)
+T_REF = 298.15  # K
+
+# (low 200/300-1000 K, high 1000-3500/5000 K): a1..a7 of cp/R, H/R, S/R  (GRI-Mech 3.0)
+_SPECIES = {
+    "N2": (28.0134, (3.298677, 1.4082404e-3, -3.963222e-6, 5.641515e-9, -2.444854e-12, -1020.8999, 3.950372),
+           (2.92664, 1.4879768e-3, -5.68476e-7, 1.0097038e-10, -6.753351e-15, -922.7977, 5.980528)),
+    "O2": (31.9988, (3.78245636, -2.99673416e-3, 9.84730201e-6, -9.68129509e-9, 3.24372837e-12, -1063.94356, 3.65767573),
+           (3.28253784, 1.48308754e-3, -7.57966669e-7, 2.09470555e-10, -2.16717794e-14, -1088.45772, 5.45323129)),
+    "AR": (39.948, (2.5, 0.0, 0.0, 0.0, 0.0, -745.375, 4.366),
+           (2.5, 0.0, 0.0, 0.0, 0.0, -745.375, 4.366)),
+    "CO2": (44.0095, (2.35677352, 8.98459677e-3, -7.12356269e-6, 2.45919022e-9, -1.43699548e-13, -48371.9697, 9.90105222),
+            (3.85746029, 4.41437026e-3, -2.21481404e-6, 5.23490188e-10, -4.72084164e-14, -48759.166, 2.27163806)),
+    "H2O": (18.01528, (4.19864056, -2.0364341e-3, 6.52040211e-6, -5.48797062e-9, 1.77197817e-12, -30293.7267, -0.849032208),
+            (3.03399249, 2.17691804e-3, -1.64072518e-7, -9.70419870e-11, 1.68200992e-14, -30004.2971, 4.9667701)),
+}
+_AIR_X = {"N2": 0.780840, "O2": 0.209476, "AR": 0.009365, "CO2": 0.000319}
+_H_PER_C = 1.9167  # kerosene CH_y
+_M_C, _M_H = 12.011, 1.008
+_LHV = 43.124e6  # J/kg
+
+
+def _combine(moles: dict[str, float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Coefficients (J/kg/K scale) of a mixture given mol of each species per kg."""
+    low = [0.0] * 7
+    high = [0.0] * 7
+    for name, n in moles.items():
+        _, lo, hi = _SPECIES[name]
+        for k in range(7):
+            low[k] += n * R_UNIVERSAL * lo[k]
+            high[k] += n * R_UNIVERSAL * hi[k]
+    return tuple(low), tuple(high)
+
+
+def _air_moles() -> dict[str, float]:
+    m_air = sum(x * _SPECIES[s][0] for s, x in _AIR_X.items())
+    return {s: x * 1000.0 / m_air for s, x in _AIR_X.items()}
+
+
+def _fuel_delta_moles() -> dict[str, float]:
+    n_c = 1000.0 / (_M_C + _M_H * _H_PER_C)  # mol of C per kg fuel
+    return {"CO2": n_c, "H2O": n_c * _H_PER_C / 2.0, "O2": -n_c * (1.0 + _H_PER_C / 4.0)}
+
+
+def _h(a: tuple[float, ...], t: float) -> float:
+    return t * (a[0] + t * (a[1] / 2 + t * (a[2] / 3 + t * (a[3] / 4 + t * a[4] / 5)))) + a[5]
+
+
+def _cp(a: tuple[float, ...], t: float) -> float:
+    return a[0] + t * (a[1] + t * (a[2] + t * (a[3] + t * a[4])))
+
+
+def _s(a: tuple[float, ...], t: float) -> float:
+    return a[0] * math.log(t) + t * (a[1] + t * (a[2] / 2 + t * (a[3] / 3 + t * a[4] / 4))) + a[6]
+
+
+@dataclass(frozen=True)
+class Gas:
+    """Properties of air + kerosene products; every method takes T [K] and far [-].
+
+    Units: h [J/kg], cp and phi and R [J/(kg K)].
+    """
+
+    lhv_j_kg: float = _LHV
+    _air: tuple = field(default_factory=lambda: _combine(_air_moles()), repr=False)
+    _dlt: tuple = field(default_factory=lambda: _combine(_fuel_delta_moles()), repr=False)
+    _r_air: float = field(default_factory=lambda: R_UNIVERSAL * sum(_air_moles().values()), repr=False)
+    _r_dlt: float = field(default_factory=lambda: R_UNIVERSAL * sum(_fuel_delta_moles().values()), repr=False)
+
+    # -- properties ---------------------------------------------------------------------
+    def _sets(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        k = 0 if t < 1000.0 else 1
+        return self._air[k], self._dlt[k]
+
+    def h(self, t: float, far: float = 0.0) -> float:
+        """Specific enthalpy, absolute (formation included) [J/kg]."""
+        a, d = self._sets(t)
+        return (_h(a, t) + far * _h(d, t)) / (1.0 + far)
+
+    def cp(self, t: float, far: float = 0.0) -> float:
+        """Specific heat at constant pressure [J/(kg K)]."""
+        a, d = self._sets(t)
+        return (_cp(a, t) + far * _cp(d, t)) / (1.0 + far)
+
+    def phi(self, t: float, far: float = 0.0) -> float:
+        """Entropy function s0(T) at fixed composition [J/(kg K)]."""
+        a, d = self._sets(t)
+        return (_s(a, t) + far * _s(d, t)) / (1.0 + far)
+
+    def r(self, far: float = 0.0) -> float:
+        """Gas constant [J/(kg K)]."""
+        return (self._r_air + far * self._r_dlt) / (1.0 + far)
+
+    def gamma(self, t: float, far: float = 0.0) -> float:
+        """Ratio of specific heats [-]."""
+        cp = self.cp(t, far)
+        return cp / (cp - self.r(far))
+
+    @property
+    def far_stoich(self) -> float:
+        """Stoichiometric fuel-air ratio of the kerosene [-]."""
+        n_o2_air = _air_moles()["O2"]
+        return -n_o2_air / _fuel_delta_moles()["O2"]
+
+    @property
+    def h_fuel_j_kg(self) -> float:
+        """Absolute enthalpy of the fuel at 298.15 K consistent with the LHV [J/kg]."""
+        a, d = self._air[0], self._dlt[0]
+        return self.lhv_j_kg + _h(d, T_REF)
+
+    # -- inversions ---------------------------------------------------------------------
+    def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
+        """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
+        t = t_guess
+        for _ in range(30):
+            dt = (self.h(t, far) - h) / self.cp(t, far)
+            t -= dt
+            if abs(dt) < 1e-9 * t:
+                return t
+        return t
+
+    def t_from_phi(self, phi: float, far: float = 0.0, t_guess: float = 800.0) -> float:
+        """Temperature with entropy function ``phi`` (Newton on cp/T) [K]."""
+        t = t_guess
+        for _ in range(30):
+            dt = (self.phi(t, far) - phi) * t / self.cp(t, far)
+            t -= dt
+            if abs(dt) < 1e-9 * t:
+                return t
+        return t
+
+    def isentropic_t(self, t1: float, p_ratio: float, far: float = 0.0) -> float:
+        """Temperature after an isentropic step from t1 by p2/p1 = ``p_ratio`` [K]."""
+        phi2 = self.phi(t1, far) + self.r(far) * math.log(p_ratio)
+        g = self.gamma(t1, far)
+        return self.t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
+
+    def compress(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
+        """Adiabatic compression by ``pr`` with isentropic efficiency ``eff``.
+
+        Returns (t2 [K], specific work h2 - h1 [J/kg]).
+        """
+        h1 = self.h(t1, far)
+        dh = (self.h(self.isentropic_t(t1, pr, far), far) - h1) / eff
+        return self.t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
+
+    def expand(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
+        """Adiabatic expansion by ``pr`` = p1/p2 > 1 with isentropic efficiency ``eff``.
+
+        Returns (t2 [K], specific work h1 - h2 > 0 [J/kg]).
+        """
+        h1 = self.h(t1, far)
+        dh = (h1 - self.h(self.isentropic_t(t1, 1.0 / pr, far), far)) * eff
+        return self.t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
+
+    def work_to_pr(self, t1: float, dh: float, eff: float, far: float = 0.0) -> float:
+        """Expansion ratio p1/p2 of a turbine that delivers ``dh`` [J/kg] at ``eff``."""
+        h1 = self.h(t1, far)
+        t2s = self.t_from_h(h1 - dh / eff, far, t1 * 0.8)
+        return math.exp((self.phi(t1, far) - self.phi(t2s, far)) / self.r(far))
+
+
+GAS = Gas()
+"""The one gas model instance (immutable)."""

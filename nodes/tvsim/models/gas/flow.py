@@ -104,19 +104,18 @@ def q_lambda(lam: float, g: float) -> float:
 def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
     """Subsonic Mach with impulse per unit mass flow (p A + W V)/W = ``imp_per_w`` [m/s].
 
-    (pA + WV)/W = sqrt(r Tt / (g tt_over_ts)) (1 + g M^2) / M, which falls with M below 1;
-    values below its Mach 1 minimum return Mach 1.
+    (pA + WV)/W = sqrt(r Tt/g) (1 + g M^2) / (M sqrt(1 + (g-1)/2 M^2)); squaring gives a
+    quadratic in u = M^2: (g^2 - K (g-1)/2) u^2 + (2 g - K) u + 1 = 0 with
+    K = (imp_per_w)^2 g / (r Tt). The smaller positive root is the subsonic one; values
+    below the Mach-1 minimum of the impulse return Mach 1.
     """
-    def f(m: float) -> float:
-        return math.sqrt(r * tt / (g * tt_over_ts(m, g))) * (1.0 + g * m * m) / m
-
-    if imp_per_w <= f(1.0):
+    k = imp_per_w * imp_per_w * g / (r * tt)
+    a = g * g - 0.5 * k * (g - 1.0)
+    b = 2.0 * g - k
+    disc = b * b - 4.0 * a
+    if disc <= 0.0:
         return 1.0
-    lo, hi = 1e-6, 1.0
-    for _ in range(60):  # bisection on a monotone function: robust, ~1e-18 width
-        mid = 0.5 * (lo + hi)
-        if f(mid) > imp_per_w:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    root = math.sqrt(disc)
+    # roots u = (-b -/+ root)/(2a); the subsonic one is 2/(-b + root) (stable form)
+    u = 2.0 / (-b + root) if (-b + root) > 0.0 else 1.0
+    return min(math.sqrt(u), 1.0)

@@ -45,6 +45,7 @@ _AIR_X = {"N2": 0.780840, "O2": 0.209476, "AR": 0.009365, "CO2": 0.000319}
 _H_PER_C = 1.9167  # kerosene CH_y
 _M_C, _M_H = 12.011, 1.008
 _LHV = 43.124e6  # J/kg
+_T_MIN, _T_MAX = 150.0, 3500.0  # K: inversions stay inside the polynomials' range
 
 
 def _combine(moles: dict[str, float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -138,20 +139,20 @@ class Gas:
     # -- inversions ---------------------------------------------------------------------
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
-        t = t_guess
+        t = min(max(t_guess, _T_MIN), _T_MAX)
         for _ in range(30):
             dt = (self.h(t, far) - h) / self.cp(t, far)
-            t -= dt
+            t = min(max(t - dt, _T_MIN), _T_MAX)
             if abs(dt) < 1e-9 * t:
                 return t
         return t
 
     def t_from_phi(self, phi: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with entropy function ``phi`` (Newton on cp/T) [K]."""
-        t = t_guess
+        t = min(max(t_guess, _T_MIN), _T_MAX)
         for _ in range(30):
             dt = (self.phi(t, far) - phi) * t / self.cp(t, far)
-            t -= dt
+            t = min(max(t - dt, _T_MIN), _T_MAX)
             if abs(dt) < 1e-9 * t:
                 return t
         return t

@@ -1,0 +1,58 @@
+"""Config-file loaders for the models: read once, validate, hand typed objects down.
+
+Every function here does I/O; the models never do.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tvsim.configio import display_path, load_model
+from tvsim.errors import ConfigError
+from tvsim.models.engine.maps import MapTable, map_from_json
+from tvsim.models.engine.spec import EngineSpec
+from tvsim.paths import config_dir
+
+__all__ = ["load_engine", "engine_path", "maps_dir"]
+
+
+def maps_dir() -> Path:
+    """``config/maps``."""
+    return config_dir() / "maps"
+
+
+def engine_path(name_or_path: str | Path | None) -> Path:
+    """A path given as is, or a bare name under ``config/engine/`` (default: default.yaml)."""
+    if name_or_path is None:
+        return config_dir() / "engine" / "default.yaml"
+    p = Path(name_or_path)
+    if p.exists() or p.suffix:
+        return p
+    return config_dir() / "engine" / f"{p}.yaml"
+
+
+def load_engine(name_or_path: str | Path | None = None) -> tuple[EngineSpec, dict[str, MapTable]]:
+    """The engine spec and the map tables it names.
+
+    Raises
+    ------
+    ConfigError
+        A bad key or value (``FILE: KEY: allowed (got V)``) or a map file that is missing.
+    """
+    path = engine_path(name_or_path)
+    spec = load_model(path, EngineSpec)
+    tables: dict[str, MapTable] = {}
+    for key in ("fan", "booster", "hpc", "hpt", "lpt"):
+        comp = getattr(spec, key)
+        if comp is None:
+            continue
+        mp = maps_dir() / f"{comp.map}.json"
+        if not mp.is_file():
+            names = sorted(p.stem for p in maps_dir().glob("*.json"))
+            raise ConfigError(f"{display_path(path)}: {key}.map: must be one of {names} (got {comp.map!r})")
+        table = map_from_json(mp)
+        want = "turbine" if key in ("hpt", "lpt") else "compressor"
+        if table.kind != want:
+            raise ConfigError(f"{display_path(path)}: {key}.map: must be a {want} map (got {comp.map!r}, a {table.kind} map)")
+        tables[comp.map] = table
+    return spec, tables

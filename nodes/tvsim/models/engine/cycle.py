@@ -1,0 +1,419 @@
+"""The engine cycle: design point (sizing) and off-design evaluation (eq 24-31).
+
+Stations (paper numbering): 0 free stream, 2 fan face, 21 fan exit core side, 13 fan exit
+bypass side, 22 booster exit (when there is a booster), 25 HPC inlet, 3 HPC exit, 4 burner
+exit, 41 HPT rotor inlet (after the HPT cooling re-enters), 44 HPT exit, 45 LPT inlet (after
+the HPT duct and the LPT cooling), 5 LPT exit, 6 core at the mixer, 16 bypass at the mixer,
+64 mixed out (after the mixer duct), 7 afterburner exit = nozzle inlet, 8 throat, 9 exit.
+
+Off-design unknowns: N_L and N_H (relative), Z_f, [Z_b], Z_cH, Z_tL, Z_tH, plus the main
+fuel flow when the power setting is not the fuel flow. Residuals (eq 26-31):
+e1 LP power balance, e2 HP power balance, e3 HPT flow, e4 LPT flow, e5 mixer static
+pressure, e6 nozzle throat flow, and with a booster e_b booster/HPC flow compatibility.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from tvsim.models.atmosphere import Ambient, isa
+from tvsim.models.engine.afterburner import afterburner
+from tvsim.models.engine.burner import burn_fuel, fuel_for_exit_temperature
+from tvsim.models.engine.compressor import compress, compress_with_bleed
+from tvsim.models.engine.duct import duct
+from tvsim.models.engine.flowstation import P_STD, T_STD, FlowStation, corrected_flow, mix
+from tvsim.models.engine.inlet import inlet
+from tvsim.models.engine.maps import CompressorMap, MapTable, TurbineMap
+from tvsim.models.engine.mixer import area_for_mach, mix_out, static_state
+from tvsim.models.engine.nozzle import NozzleResult, nozzle_thrust, throat_capacity
+from tvsim.models.engine.spec import EngineSpec
+from tvsim.models.engine.turbine import expand
+from tvsim.models.gas import GAS, mach_from_area_ratio, pt_over_ps, area_ratio
+from tvsim.errors import TvsimError
+
+__all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "DesignError"]
+
+
+class DesignError(TvsimError, ValueError):
+    """The design specification cannot be met (e.g. no bypass ratio gives the mixer ratio)."""
+
+    exit_code = 2
+
+
+@dataclass(frozen=True)
+class Sizing:
+    """Design results that off-design needs: scaled maps, areas, design speeds and states."""
+
+    fan: CompressorMap
+    booster: CompressorMap | None
+    hpc: CompressorMap
+    hpt: TurbineMap
+    lpt: TurbineMap
+    a6_m2: float
+    a16_m2: float
+    a8_m2: float
+    a9_m2: float
+    nl_des_rpm: float
+    nh_des_rpm: float
+    tt2_des_k: float
+    tt21_des_k: float
+    tt25_des_k: float
+    tt41_des_k: float
+    tt45_des_k: float
+    wf_des_kg_s: float
+    w2_des_kg_s: float
+
+
+@dataclass(frozen=True)
+class OperatingInputs:
+    """Off-design inputs besides the unknowns. ``a9_m2`` None keeps the design A9/A8."""
+
+    altitude_m: float
+    mach: float
+    a8_m2: float
+    a9_m2: float | None = None
+    dt_isa_k: float = 0.0
+    c_a8e: float = 1.0
+    c_thr: float = 1.0
+    vector_eff_rad: float = 0.0
+    t7_k: float | None = None
+    wf_ab_kg_s: float | None = None
+    w_ext_w: float = 0.0
+
+
+@dataclass(frozen=True)
+class CyclePoint:
+    """One evaluated operating point."""
+
+    stations: dict[str, FlowStation]
+    residuals: tuple[float, ...]
+    nl_rpm: float
+    nh_rpm: float
+    wf_kg_s: float
+    wf_ab_kg_s: float
+    p_fan_w: float
+    p_booster_w: float
+    p_hpc_w: float
+    p_hpt_w: float
+    p_lpt_w: float
+    hpt_pr: float
+    lpt_pr: float
+    fan_pr: float
+    hpc_pr: float
+    sm_fan_pct: float
+    sm_hpc_pct: float
+    nozzle: NozzleResult | None
+    thrust_gross_n: float
+    thrust_net_n: float
+    thrust_axial_n: float
+    thrust_normal_n: float
+    ram_drag_n: float
+    a8_eff_m2: float
+    a9_m2: float
+    p_amb_pa: float
+    off_map: bool
+
+    @property
+    def airflow_kg_s(self) -> float:
+        """Engine inlet airflow W2 [kg/s]."""
+        return self.stations["2"].w
+
+    @property
+    def bypass_ratio(self) -> float:
+        """W13 / W21 [-]."""
+        return self.stations["13"].w / self.stations["21"].w
+
+    @property
+    def t41_k(self) -> float:
+        """HPT rotor inlet total temperature [K]."""
+        return self.stations["41"].tt
+
+    @property
+    def tsfc_kg_n_s(self) -> float:
+        """(Wf + Wf_ab) / F_net [kg/(N s)]."""
+        return (self.wf_kg_s + self.wf_ab_kg_s) / self.thrust_net_n if self.thrust_net_n > 0 else float("inf")
+
+
+def _theta_rel(tt: float, tt_des: float) -> float:
+    return math.sqrt(tt / tt_des)
+
+
+class CycleModel:
+    """Design point and off-design evaluation of one engine specification.
+
+    Parameters
+    ----------
+    spec : EngineSpec
+        The validated engine file.
+    tables : dict
+        Map tables by name (``config/maps/NAME.json``), from :func:`tvsim.loaders.load_engine`.
+    """
+
+    def __init__(self, spec: EngineSpec, tables: dict[str, MapTable]) -> None:
+        self.spec = spec
+        self.tables = tables
+        self.design_point, self.sizing = self._design()
+
+    # -- shared pieces ------------------------------------------------------------------
+    def _hpc_and_burner_air(self, fs25: FlowStation, pr: float, eff: float):
+        b = self.spec.bleeds
+        fs3, bleed_lpt, p_hpc = compress_with_bleed(fs25, pr, eff, b.lpt_frac_w25, b.frac_p, b.frac_w)
+        cool_hpt = fs3._replace(w=fs3.w * b.hpt_frac_w3)
+        burner_in = fs3._replace(w=fs3.w - cool_hpt.w)
+        return fs3, bleed_lpt, cool_hpt, burner_in, p_hpc
+
+    def _burner(self, burner_in: FlowStation, cool_hpt: FlowStation, wf: float):
+        fs4 = burn_fuel(burner_in, wf, self.spec.burner_eff, self.spec.losses.burner)
+        return fs4, mix(fs4, cool_hpt)
+
+    def _lpt_inlet(self, fs44: FlowStation, bleed_lpt: FlowStation) -> FlowStation:
+        return mix(duct(fs44, self.spec.losses.hpt_duct), bleed_lpt)
+
+    def _exhaust(
+        self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None, wf_ab: float | None
+    ) -> tuple[FlowStation, FlowStation, float]:
+        L = self.spec.losses
+        fs64 = duct(mix_out(fs6, fs16, a6, a16), L.mixer_duct)
+        fs7, wfab = afterburner(fs64, self.spec.afterburner_eff, L.afterburner_unlit, L.afterburner_lit, t7, wf_ab)
+        return fs64, fs7, wfab
+
+    # -- design point -------------------------------------------------------------------
+    def _design_cycle(self, w2: float, bpr: float):
+        s, L, d = self.spec, self.spec.losses, self.spec.design
+        amb = isa(d.altitude_m, d.dt_isa_k)
+        fs2, v0 = inlet(w2, amb, d.mach, s.inlet_ram_recovery, L.inlet_duct)
+        fs21f, p_fan = compress(fs2, s.fan.pr, s.fan.eff)
+        w_core = w2 / (1.0 + bpr)
+        fs21 = fs21f._replace(w=w_core)
+        fs13 = fs21f._replace(w=w2 - w_core)
+        p_boost = 0.0
+        fs22 = None
+        fs_c = duct(fs21, L.core_duct)
+        if s.booster is not None:
+            fs22, p_boost = compress(fs_c, s.booster.pr, s.booster.eff)
+            fs_c = duct(fs22, L.booster_duct)
+        fs25 = fs_c
+        fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, s.hpc.pr, s.hpc.eff)
+        wf = fuel_for_exit_temperature(burner_in, d.t4_k, s.burner_eff)
+        fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
+        p_hpt = (p_hpc + s.w_ext_w) / s.hpt.mech_eff
+        hpt_pr = GAS.work_to_pr(fs41.tt, p_hpt / fs41.w, s.hpt.eff, fs41.far)
+        fs44, _ = expand(fs41, hpt_pr, s.hpt.eff)
+        fs45 = self._lpt_inlet(fs44, bleed_lpt)
+        p_lpt = (p_fan + p_boost) / s.lpt.mech_eff
+        lpt_pr = GAS.work_to_pr(fs45.tt, p_lpt / fs45.w, s.lpt.eff, fs45.far)
+        fs5, _ = expand(fs45, lpt_pr, s.lpt.eff)
+        fs6 = duct(fs5, L.lpt_duct)
+        fs16 = duct(fs13, L.bypass_duct)
+        st = {"2": fs2, "21": fs21, "13": fs13, "25": fs25, "3": fs3, "4": fs4, "41": fs41, "44": fs44,
+              "45": fs45, "5": fs5, "6": fs6, "16": fs16}
+        if fs22 is not None:
+            st["22"] = fs22
+        powers = dict(p_fan=p_fan, p_booster=p_boost, p_hpc=p_hpc, p_hpt=p_hpt * s.hpt.mech_eff, p_lpt=p_lpt * s.lpt.mech_eff)
+        return amb, v0, st, wf, hpt_pr, lpt_pr, bleed_lpt, powers
+
+    def _design_exhaust(self, amb: Ambient, st: dict[str, FlowStation]):
+        d, s = self.spec.design, self.spec
+        fs6, fs16 = st["6"], st["16"]
+        a6 = area_for_mach(fs6, d.mixer_core_mach)
+        ps6, _, _ = static_state(fs6, a6)
+        g16 = GAS.gamma(fs16.tt)
+        if fs16.pt <= ps6 * 1.0001:
+            raise DesignError(
+                f"design: the bypass total pressure {fs16.pt:.0f} Pa is below the core static pressure "
+                f"{ps6:.0f} Pa at the mixer (raise fan PR or the mixer_core_mach)"
+            )
+        m16 = math.sqrt(2.0 / (g16 - 1.0) * ((fs16.pt / ps6) ** ((g16 - 1.0) / g16) - 1.0))
+        if m16 >= 1.0:
+            raise DesignError(f"design: bypass Mach at the mixer would be {m16:.2f} >= 1 (lower mixer_core_mach)")
+        a16 = area_for_mach(fs16, m16)
+        fs64, fs7, wfab = self._exhaust(fs6, fs16, a6, a16, d.t7_k, None)
+        # throat and exit: choked throat at design; A9 for full expansion (or a fixed ratio)
+        g7 = GAS.gamma(fs7.tt, fs7.far)
+        a8_eff = fs7.w / throat_capacity(fs7, 1.0, amb.p_pa)[0]
+        a8 = a8_eff / s.nozzle.cd8
+        npr = fs7.pt / amb.p_pa
+        if s.nozzle.design_expansion == "full" and npr > pt_over_ps(1.0, g7):
+            m9 = math.sqrt(2.0 / (g7 - 1.0) * (npr ** ((g7 - 1.0) / g7) - 1.0))
+            a9 = a8_eff * area_ratio(m9, g7)
+        else:
+            a9 = a8 * (s.nozzle.a9_over_a8 or 1.0)
+        return a6, a16, fs64, fs7, wfab, a8, a9
+
+    def _design(self) -> tuple[CyclePoint, Sizing]:
+        d, s = self.spec.design, self.spec
+
+        def specific(bpr: float):
+            amb, v0, st, wf, hpt_pr, lpt_pr, bleed, pw = self._design_cycle(1.0, bpr)
+            return st, amb, v0
+
+        if d.bypass_ratio is not None:
+            bpr = d.bypass_ratio
+        else:
+            bpr = self._solve_bpr(lambda b: specific(b)[0]["6"].pt / specific(b)[0]["16"].pt - d.mixer_pt_ratio)
+        w2 = d.airflow_kg_s or 1.0
+        for _ in range(3 if d.thrust_net_n else 1):
+            amb, v0, st, wf, hpt_pr, lpt_pr, bleed, pw = self._design_cycle(w2, bpr)
+            a6, a16, fs64, fs7, wfab, a8, a9 = self._design_exhaust(amb, st)
+            noz = nozzle_thrust(fs7, a8 * s.nozzle.cd8, a9, amb.p_pa, s.nozzle.cfg, 1.0)
+            fn = noz.thrust_gross_n - w2 * v0
+            if d.thrust_net_n:
+                w2 *= d.thrust_net_n / fn
+        st = dict(st, **{"64": fs64, "7": fs7})
+        t = self.tables
+        fs2, fs25, fs41, fs45 = st["2"], st["25"], st["41"], st["45"]
+        wp = lambda fs: fs.w * math.sqrt(fs.tt) / fs.pt  # noqa: E731
+        fan = CompressorMap.scaled(t[s.fan.map], corrected_flow(fs2), s.fan.pr, s.fan.eff)
+        booster = None
+        if s.booster is not None:
+            fsb = duct(st["21"], s.losses.core_duct)
+            booster = CompressorMap.scaled(t[s.booster.map], corrected_flow(fsb), s.booster.pr, s.booster.eff)
+        hpc = CompressorMap.scaled(t[s.hpc.map], corrected_flow(fs25), s.hpc.pr, s.hpc.eff)
+        hpt = TurbineMap.scaled(t[s.hpt.map], wp(fs41), hpt_pr, s.hpt.eff)
+        lpt = TurbineMap.scaled(t[s.lpt.map], wp(fs45), lpt_pr, s.lpt.eff)
+        sizing = Sizing(fan, booster, hpc, hpt, lpt, a6, a16, a8, a9, d.nl_rpm, d.nh_rpm, fs2.tt, st["21"].tt,
+                        fs25.tt, fs41.tt, fs45.tt, wf, w2)
+        point = CyclePoint(
+            stations=st, residuals=(), nl_rpm=d.nl_rpm, nh_rpm=d.nh_rpm, wf_kg_s=wf, wf_ab_kg_s=wfab,
+            p_fan_w=pw["p_fan"], p_booster_w=pw["p_booster"], p_hpc_w=pw["p_hpc"], p_hpt_w=pw["p_hpt"],
+            p_lpt_w=pw["p_lpt"], hpt_pr=hpt_pr, lpt_pr=lpt_pr, fan_pr=s.fan.pr, hpc_pr=s.hpc.pr,
+            sm_fan_pct=fan.surge_margin_pct(1.0, corrected_flow(fs2), s.fan.pr),
+            sm_hpc_pct=hpc.surge_margin_pct(1.0, corrected_flow(fs25), s.hpc.pr),
+            nozzle=noz, thrust_gross_n=noz.thrust_gross_n, thrust_net_n=noz.thrust_gross_n - w2 * v0,
+            thrust_axial_n=noz.thrust_gross_n - w2 * v0, thrust_normal_n=0.0, ram_drag_n=w2 * v0,
+            a8_eff_m2=a8 * s.nozzle.cd8, a9_m2=a9, p_amb_pa=amb.p_pa, off_map=False,
+        )
+        return point, sizing
+
+    @staticmethod
+    def _solve_bpr(f) -> float:
+        from scipy.optimize import brentq
+
+        lo, hi = 0.05, 4.0
+        try:
+            return brentq(f, lo, hi, xtol=1e-12)
+        except ValueError:
+            raise DesignError(
+                f"design: no bypass ratio in [{lo}, {hi}] gives the requested mixer_pt_ratio "
+                f"(ratio at the ends: {f(lo) :+.3f}, {f(hi):+.3f} from the target)"
+            ) from None
+
+    # -- off-design ---------------------------------------------------------------------
+    @property
+    def n_z(self) -> int:
+        """Number of map coefficients among the unknowns (4, or 5 with a booster)."""
+        return 5 if self.sizing.booster is not None else 4
+
+    def z_design(self) -> tuple[float, ...]:
+        """Map coefficients of the design point: (Zf, [Zb], ZcH, ZtL, ZtH)."""
+        z = self.sizing
+        zs = [z.fan.z_design] + ([z.booster.z_design] if z.booster else []) + [z.hpc.z_design, z.lpt.z_design, z.hpt.z_design]
+        return tuple(zs)
+
+    def evaluate(
+        self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs, full: bool = True
+    ) -> CyclePoint:
+        """Evaluate the cycle at given speeds, map coefficients and fuel flow.
+
+        Returns the point with ``residuals`` = (e1, e2, e3, e4, e5, e6[, e_b]); e1 and e2
+        are the LP and HP power imbalances (eq 26-27), the others the flow and pressure
+        matches (eq 28-31). With ``full`` False, thrust and margins are not computed.
+        """
+        s, L, sz = self.spec, self.spec.losses, self.sizing
+        amb = isa(op.altitude_m, op.dt_isa_k)
+        if sz.booster is not None:
+            zf, zb, zc, ztl, zth = z
+        else:
+            zf, zc, ztl, zth = z
+            zb = 0.0
+        off = False
+        # fan (eq: map flow at NL corrected, Zf)
+        fs2_t, v0 = inlet(1.0, amb, op.mach, s.inlet_ram_recovery, L.inlet_duct)
+        n_f = nl_rel / _theta_rel(fs2_t.tt, sz.tt2_des_k)
+        mf = sz.fan.lookup(n_f, zf)
+        w2 = mf.flow * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)
+        fs2 = fs2_t._replace(w=w2)
+        fs21f, _ = compress(fs2, mf.pr, mf.eff)
+        off |= mf.off_map
+        # core and booster
+        fs_c = duct(fs21f, L.core_duct)
+        p_boost = 0.0
+        e_b = None
+        if sz.booster is not None:
+            n_b = nl_rel / _theta_rel(fs_c.tt, sz.tt21_des_k)
+            mb = sz.booster.lookup(n_b, zb)
+            off |= mb.off_map
+            w_core = mb.flow * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
+            fs_cb = fs_c._replace(w=w_core)
+            fs22, p_boost = compress(fs_cb, mb.pr, mb.eff)
+            fs25_t = duct(fs22, L.booster_duct)
+        else:
+            fs25_t = fs_c
+        n_c = nh_rel / _theta_rel(fs25_t.tt, sz.tt25_des_k)
+        mc = sz.hpc.lookup(n_c, zc)
+        off |= mc.off_map
+        w25 = mc.flow * (fs25_t.pt / P_STD) / math.sqrt(fs25_t.tt / T_STD)
+        if sz.booster is not None:
+            e_b = (fs25_t.w - w25) / fs25_t.w
+            w_core = fs25_t.w
+        else:
+            w_core = w25
+        fs25 = fs25_t._replace(w=w_core)
+        fs21 = fs21f._replace(w=w_core)
+        fs13 = fs21f._replace(w=w2 - w_core)
+        p_fan = w2 * (fs21f.h - fs2.h)
+        fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, mc.pr, mc.eff)
+        fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
+        # HPT (eq 28)
+        n_ht = nh_rel / _theta_rel(fs41.tt, sz.tt41_des_k)
+        mh = sz.hpt.lookup(n_ht, zth)
+        off |= mh.off_map
+        w41_map = mh.flow * fs41.pt / math.sqrt(fs41.tt)
+        e3 = (fs41.w - w41_map) / fs41.w
+        fs44, p_hpt = expand(fs41, mh.pr, mh.eff)
+        fs45 = self._lpt_inlet(fs44, bleed_lpt)
+        # LPT (eq 29)
+        n_lt = nl_rel / _theta_rel(fs45.tt, sz.tt45_des_k)
+        ml = sz.lpt.lookup(n_lt, ztl)
+        off |= ml.off_map
+        w45_map = ml.flow * fs45.pt / math.sqrt(fs45.tt)
+        e4 = (fs45.w - w45_map) / fs45.w
+        fs5, p_lpt = expand(fs45, ml.pr, ml.eff)
+        # power balances (eq 26, 27)
+        e1 = (p_lpt * s.lpt.mech_eff - p_fan - p_boost) / (p_lpt * s.lpt.mech_eff)
+        e2 = (p_hpt * s.hpt.mech_eff - p_hpc - op.w_ext_w) / (p_hpt * s.hpt.mech_eff)
+        # mixer (eq 30)
+        fs6 = duct(fs5, L.lpt_duct)
+        fs16 = duct(fs13, L.bypass_duct)
+        if fs16.w <= 0.0:  # reversed bypass: keep the residual defined and push back
+            fs16 = fs16._replace(w=1e-6 * w2)
+        ps6, _, _ = static_state(fs6, sz.a6_m2)
+        ps16, _, _ = static_state(fs16, sz.a16_m2)
+        e5 = (ps6 - ps16) / ps6
+        fs64, fs7, wfab = self._exhaust(fs6, fs16, sz.a6_m2, sz.a16_m2, op.t7_k, op.wf_ab_kg_s)
+        # nozzle throat (eq 31, 35)
+        a8_eff = op.a8_m2 * s.nozzle.cd8 * op.c_a8e
+        cap, _ = throat_capacity(fs7, a8_eff, amb.p_pa)
+        e6 = (fs7.w - cap) / fs7.w
+        res = (e1, e2, e3, e4, e5, e6) + ((e_b,) if e_b is not None else ())
+        st = {"2": fs2, "21": fs21, "13": fs13, "25": fs25, "3": fs3, "4": fs4, "41": fs41, "44": fs44,
+              "45": fs45, "5": fs5, "6": fs6, "16": fs16, "64": fs64, "7": fs7}
+        a9 = op.a9_m2 if op.a9_m2 is not None else op.a8_m2 * sz.a9_m2 / sz.a8_m2
+        noz = None
+        fg = fn = fax = fnorm = sm_f = sm_c = 0.0
+        if full:
+            noz = nozzle_thrust(fs7, a8_eff, a9, amb.p_pa, s.nozzle.cfg, op.c_thr)
+            fg = noz.thrust_gross_n  # eq 37
+            fn = fg - w2 * v0
+            fax = fg * math.cos(op.vector_eff_rad) - w2 * v0
+            fnorm = fg * math.sin(op.vector_eff_rad)
+            sm_f = sz.fan.surge_margin_pct(n_f, mf.flow, mf.pr)
+            sm_c = sz.hpc.surge_margin_pct(n_c, mc.flow, mc.pr)
+        return CyclePoint(
+            stations=st, residuals=res, nl_rpm=nl_rel * sz.nl_des_rpm, nh_rpm=nh_rel * sz.nh_des_rpm,
+            wf_kg_s=wf, wf_ab_kg_s=wfab, p_fan_w=p_fan, p_booster_w=p_boost, p_hpc_w=p_hpc, p_hpt_w=p_hpt,
+            p_lpt_w=p_lpt, hpt_pr=mh.pr, lpt_pr=ml.pr, fan_pr=mf.pr, hpc_pr=mc.pr, sm_fan_pct=sm_f,
+            sm_hpc_pct=sm_c, nozzle=noz, thrust_gross_n=fg, thrust_net_n=fn, thrust_axial_n=fax,
+            thrust_normal_n=fnorm, ram_drag_n=w2 * v0, a8_eff_m2=a8_eff, a9_m2=a9, p_amb_pa=amb.p_pa, off_map=off,
+        )

@@ -1,0 +1,190 @@
+"""Compressor and turbine maps: published tables, scaled at the design point.
+
+The tables are pyCycle's NPSS-style maps (``config/maps/*.json``, Apache-2.0, provenance in
+``config/maps/README.md``), read by :func:`map_from_json` into :class:`MapTable`. One alpha
+slice is used (compressors alpha = 0, turbines alpha = 1, the maps' design slices).
+
+Coordinates: a compressor is addressed by (corrected speed on the map's axis, Z); Z in [0, 1]
+spans the R-line axis (Z = 0 the lowest R-line = the stall line side, 1 the choke side),
+so Z is the paper's "pressure-ratio coefficient". A turbine is addressed by (corrected speed
+in map percent, Z) with Z spanning the map's pressure-ratio axis.
+
+Interpolation is bilinear (linear in both axes, continuous, as pyCycle's default
+``slinear``). Off the map: the coordinates are clamped to the grid edge, the lookup is
+flagged (``off_map`` True) and a counter on the map instance is raised; never NaN.
+
+Scaling (design point): PR = s_pr (PR_map - 1) + 1, W = s_w W_map, eff = s_eff eff_map,
+speed_map = s_n * N_rel / sqrt(Tt/Tt_des), so the design point sits on the map's design
+coordinates.
+"""
+
+from __future__ import annotations
+
+import json
+from bisect import bisect_right
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["MapTable", "CompressorMap", "TurbineMap", "map_from_json", "MapLookup"]
+
+
+@dataclass(frozen=True)
+class MapTable:
+    """One map slice: tables indexed [speed][third axis]."""
+
+    name: str
+    kind: str  # "compressor" | "turbine"
+    speed: tuple[float, ...]
+    third: tuple[float, ...]  # R-line (compressor) or PR (turbine)
+    flow: tuple[tuple[float, ...], ...]  # Wc (compressor) or Wp (turbine), map units
+    eff: tuple[tuple[float, ...], ...]
+    pr: tuple[tuple[float, ...], ...] | None  # compressors only
+    design_speed: float
+    design_third: float
+    source: str
+
+
+def map_from_json(path: Path) -> MapTable:
+    """Read one ``config/maps/*.json`` file (format in config/maps/README.md)."""
+    d = json.loads(Path(path).read_text())
+    axes = d["axes"]
+    k = 0  # design alpha slice: compressors alpha=0 (index 0), turbines alpha=1 (index 0)
+    speed, third = tuple(axes[1]["values"]), tuple(axes[2]["values"])
+    t = d["tables"]
+    flow_key = "Wc" if d["kind"] == "compressor" else "Wp"
+    defaults = d["defaults"]
+    speed_key, third_key = axes[1]["name"], axes[2]["name"]
+    src = d["source"]
+    return MapTable(
+        name=d["name"],
+        kind=d["kind"],
+        speed=speed,
+        third=third,
+        flow=tuple(tuple(r) for r in t[flow_key][k]),
+        eff=tuple(tuple(r) for r in t["eff"][k]),
+        pr=tuple(tuple(r) for r in t["PR"][k]) if "PR" in t else None,
+        design_speed=float(defaults[speed_key]),
+        design_third=float(defaults[third_key]),
+        source=f"{src['repository']} {src['path']} @ {src['commit'][:10]} ({src['license']})",
+    )
+
+
+def _locate(axis: tuple[float, ...], x: float) -> tuple[int, float, bool]:
+    """Cell index and fraction of x on an axis, clamped; third item True if clamped."""
+    lo, hi = axis[0], axis[-1]
+    clamped = x < lo or x > hi
+    x = min(max(x, lo), hi)
+    i = min(max(bisect_right(axis, x) - 1, 0), len(axis) - 2)
+    return i, (x - axis[i]) / (axis[i + 1] - axis[i]), clamped
+
+
+def _bilinear(tab: tuple[tuple[float, ...], ...], i: int, fi: float, j: int, fj: float) -> float:
+    a = tab[i][j] + fj * (tab[i][j + 1] - tab[i][j])
+    b = tab[i + 1][j] + fj * (tab[i + 1][j + 1] - tab[i + 1][j])
+    return a + fi * (b - a)
+
+
+@dataclass(frozen=True)
+class MapLookup:
+    """Scaled map values at one point."""
+
+    flow: float  # compressor: corrected flow [kg/s]; turbine: W sqrt(Tt)/Pt [kg K^0.5/(s Pa)]
+    pr: float  # pressure ratio (compressor out/in, turbine in/out) [-]
+    eff: float  # isentropic efficiency [-]
+    off_map: bool
+
+
+@dataclass
+class _OffMapCounter:
+    count: int = 0
+
+
+@dataclass(frozen=True)
+class CompressorMap:
+    """A compressor map scaled to an engine: lookup by (N_rel corrected, Z)."""
+
+    table: MapTable
+    s_flow: float
+    s_pr: float
+    s_eff: float
+    s_n: float
+    off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
+
+    @classmethod
+    def scaled(cls, table: MapTable, wc_des: float, pr_des: float, eff_des: float) -> "CompressorMap":
+        """Scale so (N_rel=1, Z_des) gives the design corrected flow, PR and efficiency."""
+        i, fi, _ = _locate(table.speed, table.design_speed)
+        j, fj, _ = _locate(table.third, table.design_third)
+        wc = _bilinear(table.flow, i, fi, j, fj)
+        pr = _bilinear(table.pr, i, fi, j, fj)
+        eff = _bilinear(table.eff, i, fi, j, fj)
+        return cls(table, wc_des / wc, (pr_des - 1.0) / (pr - 1.0), eff_des / eff, table.design_speed)
+
+    @property
+    def z_design(self) -> float:
+        """Z of the map's design R-line."""
+        t = self.table.third
+        return (self.table.design_third - t[0]) / (t[-1] - t[0])
+
+    def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
+        """Scaled values at relative corrected speed and Z."""
+        t = self.table
+        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
+        j, fj, c2 = _locate(t.third, t.third[0] + z * (t.third[-1] - t.third[0]))
+        off = c1 or c2
+        if off:
+            self.off_map.count += 1
+        return MapLookup(
+            flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
+            pr=1.0 + self.s_pr * (_bilinear(t.pr, i, fi, j, fj) - 1.0),
+            eff=self.s_eff * _bilinear(t.eff, i, fi, j, fj),
+            off_map=off,
+        )
+
+    def surge_margin_pct(self, n_corr_rel: float, wc: float, pr: float) -> float:
+        """((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0)."""
+        s = self.lookup(n_corr_rel, 0.0)
+        return ((s.pr / s.flow) / (pr / wc) - 1.0) * 100.0
+
+
+@dataclass(frozen=True)
+class TurbineMap:
+    """A turbine map scaled to an engine: lookup by (N_rel corrected, Z)."""
+
+    table: MapTable
+    s_flow: float
+    s_pr: float
+    s_eff: float
+    s_n: float
+    off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
+
+    @classmethod
+    def scaled(cls, table: MapTable, wp_des: float, pr_des: float, eff_des: float) -> "TurbineMap":
+        """Scale so (N_rel=1, Z_des) gives the design flow parameter, PR and efficiency."""
+        i, fi, _ = _locate(table.speed, table.design_speed)
+        j, fj, _ = _locate(table.third, table.design_third)
+        wp = _bilinear(table.flow, i, fi, j, fj)
+        eff = _bilinear(table.eff, i, fi, j, fj)
+        return cls(table, wp_des / wp, (pr_des - 1.0) / (table.design_third - 1.0), eff_des / eff, table.design_speed)
+
+    @property
+    def z_design(self) -> float:
+        """Z of the map's design pressure ratio."""
+        t = self.table.third
+        return (self.table.design_third - t[0]) / (t[-1] - t[0])
+
+    def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
+        """Scaled values at relative corrected speed and Z."""
+        t = self.table
+        pr_map = t.third[0] + z * (t.third[-1] - t.third[0])
+        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
+        j, fj, c2 = _locate(t.third, pr_map)
+        off = c1 or c2
+        if off:
+            self.off_map.count += 1
+        return MapLookup(
+            flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
+            pr=1.0 + self.s_pr * (min(max(pr_map, t.third[0]), t.third[-1]) - 1.0),
+            eff=self.s_eff * _bilinear(t.eff, i, fi, j, fj),
+            off_map=off,
+        )

@@ -1,0 +1,125 @@
+"""Newton-Raphson with a finite-difference Jacobian and Broyden updates.
+
+Returns a :class:`SolveResult` (success, message, iterations, residual norm) instead of
+raising; callers decide whether a failure is an error (python-control ``nlsys`` style).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["SolveResult", "newton", "fd_jacobian"]
+
+
+@dataclass(frozen=True)
+class SolveResult:
+    """Outcome of :func:`newton`. ``x`` is the last iterate (the best one on failure)."""
+
+    x: np.ndarray
+    residual: np.ndarray
+    success: bool
+    message: str
+    iterations: int
+    evaluations: int
+    residual_norm: float
+    jacobian: np.ndarray | None
+
+
+def fd_jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, r0: np.ndarray, step: float = 1e-6) -> np.ndarray:
+    """Forward-difference Jacobian d fun / d x at ``x`` (``r0`` = fun(x))."""
+    n = x.size
+    jac = np.empty((r0.size, n))
+    for k in range(n):
+        xk = x.copy()
+        h = step * max(1.0, abs(x[k]))
+        xk[k] += h
+        jac[:, k] = (fun(xk) - r0) / h
+    return jac
+
+
+def newton(
+    fun: Callable[[np.ndarray], np.ndarray],
+    x0: np.ndarray,
+    tol: float = 1e-8,
+    max_iter: int = 50,
+    jacobian: np.ndarray | None = None,
+    max_step: float = 0.1,
+    broyden: bool = True,
+) -> SolveResult:
+    """Solve fun(x) = 0 (square system) from ``x0``.
+
+    Parameters
+    ----------
+    fun : callable
+        Residual function, R^n -> R^n; it must return finite values.
+    x0 : ndarray
+        Start point.
+    tol : float
+        Convergence when max |residual| < tol.
+    max_iter : int
+        Newton iterations allowed.
+    jacobian : ndarray, optional
+        A Jacobian to start from (e.g. the previous time step's); computed by forward
+        differences when missing or when Broyden updates stop reducing the residual.
+    max_step : float
+        Largest change of any unknown in one iteration (damping).
+    broyden : bool
+        Update the Jacobian by Broyden's rank-one formula between full recomputations.
+
+    Returns
+    -------
+    SolveResult
+    """
+    x = np.array(x0, dtype=float)
+    r = fun(x)
+    evals = 1
+    norm = float(np.max(np.abs(r)))
+    jac = None if jacobian is None else np.array(jacobian, dtype=float)
+    fresh = False
+    best = (norm, x.copy(), r.copy())
+    for it in range(1, max_iter + 1):
+        if norm < tol:
+            return SolveResult(x, r, True, "converged", it - 1, evals, norm, jac)
+        if jac is None:
+            jac = fd_jacobian(fun, x, r)
+            evals += x.size
+            fresh = True
+        try:
+            dx = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            if fresh:
+                break
+            jac = None
+            continue
+        biggest = float(np.max(np.abs(dx)))
+        if biggest > max_step:
+            dx *= max_step / biggest
+        lam = 1.0
+        for _ in range(6):
+            x_new = x + lam * dx
+            r_new = fun(x_new)
+            evals += 1
+            if np.all(np.isfinite(r_new)) and float(np.max(np.abs(r_new))) < norm * (1.0 - 1e-4 * lam) + 1e-300:
+                break
+            lam *= 0.5
+        else:
+            if fresh:
+                break  # a fresh Jacobian and no descent: give up
+            jac = None
+            continue
+        step = x_new - x
+        if broyden:
+            jac = jac + np.outer((r_new - r) - jac @ step, step) / float(step @ step)
+        new_norm = float(np.max(np.abs(r_new)))
+        if new_norm > 0.5 * norm and not fresh:
+            jac = None  # Broyden is not converging fast: recompute next time
+        fresh = False
+        x, r, norm = x_new, r_new, new_norm
+        if norm < best[0]:
+            best = (norm, x.copy(), r.copy())
+    if norm < tol:
+        return SolveResult(x, r, True, "converged", max_iter, evals, norm, jac)
+    return SolveResult(best[1], best[2], False, f"no convergence (max |residual| {best[0]:.2e})", max_iter, evals, best[0], jac)

@@ -163,6 +163,32 @@ def demo() -> None:
     raise typer.Exit(4)
 
 
+@app.command(epilog="Examples: ./tvsim bench  |  ./tvsim bench --json  |  ./tvsim bench --out /tmp/bench")
+def bench(
+    as_json: bool = typer.Option(False, "--json", help="Print the figures as JSON too."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Folder for the results (default benchmarks/results)."),
+) -> None:
+    """Time the models (engine design, cold steady solve, transient step vs dt)."""
+    from rich.console import Console
+
+    from tvsim.bench import run_benchmarks, write_results
+    from tvsim.paths import repo_root
+
+    con = Console(stderr=True)
+    with con.status("benchmarking") as status:
+        res = run_benchmarks(lambda s: status.update(f"benchmarking: {s}"))
+    js, md = write_results(res, out or repo_root() / "benchmarks" / "results")
+    typer.echo(json.dumps(res, indent=2) if as_json else md.read_text())
+    con.print(f"wrote {js} and {md}")
+
+
+from tvsim import engine_cli  # noqa: E402  (commands are registered below)
+
+app.command("engine-design")(engine_cli.engine_design)
+app.command("steady")(engine_cli.steady)
+app.command("engine-transient")(engine_cli.engine_transient)
+
+
 def main() -> None:
     """Entry point: runs the app and turns a :class:`TvsimError` into one line and its exit code."""
     try:

@@ -29,7 +29,7 @@ from tvsim.models.engine.mixer import area_for_mach, mix_out, static_state
 from tvsim.models.engine.nozzle import NozzleResult, nozzle_thrust, throat_capacity
 from tvsim.models.engine.spec import EngineSpec
 from tvsim.models.engine.turbine import expand
-from tvsim.models.gas import GAS, mach_from_area_ratio, pt_over_ps, area_ratio
+from tvsim.models.gas import GAS, area_ratio, pt_over_ps
 from tvsim.errors import TvsimError
 
 __all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "DesignError"]
@@ -244,14 +244,11 @@ class CycleModel:
     def _design(self) -> tuple[CyclePoint, Sizing]:
         d, s = self.spec.design, self.spec
 
-        def specific(bpr: float):
-            amb, v0, st, wf, hpt_pr, lpt_pr, bleed, pw = self._design_cycle(1.0, bpr)
-            return st, amb, v0
+        def mixer_ratio_error(bpr: float) -> float:
+            st = self._design_cycle(1.0, bpr)[2]
+            return st["6"].pt / st["16"].pt - d.mixer_pt_ratio
 
-        if d.bypass_ratio is not None:
-            bpr = d.bypass_ratio
-        else:
-            bpr = self._solve_bpr(lambda b: specific(b)[0]["6"].pt / specific(b)[0]["16"].pt - d.mixer_pt_ratio)
+        bpr = d.bypass_ratio if d.bypass_ratio is not None else self._solve_bpr(mixer_ratio_error)
         w2 = d.airflow_kg_s or 1.0
         for _ in range(3 if d.thrust_net_n else 1):
             amb, v0, st, wf, hpt_pr, lpt_pr, bleed, pw = self._design_cycle(w2, bpr)
@@ -381,8 +378,8 @@ class CycleModel:
         e4 = (fs45.w - w45_map) / fs45.w
         fs5, p_lpt = expand(fs45, ml.pr, ml.eff)
         # power balances (eq 26, 27)
-        e1 = (p_lpt * s.lpt.mech_eff - p_fan - p_boost) / (p_lpt * s.lpt.mech_eff)
-        e2 = (p_hpt * s.hpt.mech_eff - p_hpc - op.w_ext_w) / (p_hpt * s.hpt.mech_eff)
+        e1 = (p_lpt * s.lpt.mech_eff - p_fan - p_boost) / max(p_lpt * s.lpt.mech_eff, 1.0)
+        e2 = (p_hpt * s.hpt.mech_eff - p_hpc - op.w_ext_w) / max(p_hpt * s.hpt.mech_eff, 1.0)
         # mixer (eq 30)
         fs6 = duct(fs5, L.lpt_duct)
         fs16 = duct(fs13, L.bypass_duct)
@@ -415,5 +412,5 @@ class CycleModel:
             wf_kg_s=wf, wf_ab_kg_s=wfab, p_fan_w=p_fan, p_booster_w=p_boost, p_hpc_w=p_hpc, p_hpt_w=p_hpt,
             p_lpt_w=p_lpt, hpt_pr=mh.pr, lpt_pr=ml.pr, fan_pr=mf.pr, hpc_pr=mc.pr, sm_fan_pct=sm_f,
             sm_hpc_pct=sm_c, nozzle=noz, thrust_gross_n=fg, thrust_net_n=fn, thrust_axial_n=fax,
-            thrust_normal_n=fnorm, ram_drag_n=w2 * v0, a8_eff_m2=a8_eff, a9_m2=a9, p_amb_pa=amb.p_pa, off_map=off,
+            thrust_normal_n=fnorm, ram_drag_n=w2 * v0, a8_eff_m2=a8_eff, a9_m2=a9, p_amb_pa=amb.p_pa, off_map=bool(off),
         )

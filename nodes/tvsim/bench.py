@@ -1,0 +1,94 @@
+"""``./tvsim bench``: timing figures, written as JSON + Markdown to benchmarks/results/.
+
+The machine is shared and noisy: each figure is reported beside a reference measured in
+the same run (a fixed pure-Python loop), and as a ratio (e.g. transient step / dt).
+"""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["run_benchmarks", "write_results"]
+
+
+def _median_time(fn: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _reference_loop() -> None:
+    acc = 0.0
+    for i in range(100000):
+        acc += i * 0.5
+    return None
+
+
+def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
+    """All figures as one dict (times in seconds unless the key says otherwise)."""
+    from tvsim.loaders import load_engine
+    from tvsim.models.engine.cycle import CycleModel, OperatingInputs
+    from tvsim.models.engine.steady import solve_pla
+    from tvsim.models.engine.transient import Engine, EngineInputs
+
+    out: dict = {"when_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                 "python": platform.python_version(), "machine": platform.machine()}
+    out["reference_loop_s"] = _median_time(_reference_loop, 20)
+    progress("engine design point")
+    spec, tables = load_engine("default")
+    out["engine_design_s"] = _median_time(lambda: CycleModel(spec, tables), 5)
+    m = CycleModel(spec, tables)
+    progress("cold steady solve")
+    out["steady_cold_solve_s"] = _median_time(lambda: solve_pla(m, 50.0, 10000.0, 0.8), 5)
+    progress("transient steps")
+    eng = Engine(m)
+    op = OperatingInputs(altitude_m=0.0, mach=0.0, a8_m2=m.sizing.a8_m2)
+    st = eng.initial_state(EngineInputs(1.0, op))
+    times = []
+    for k in range(1500):
+        wf = 1.0 + 0.3 * (k // 300 % 2)  # fuel steps every 3 s: converged steps near and far from steady
+        t0 = time.perf_counter()
+        st = eng.step(st, EngineInputs(wf, op))
+        times.append(time.perf_counter() - t0)
+    arr = np.array(times)
+    out["transient_step_p50_s"] = float(np.percentile(arr, 50))
+    out["transient_step_p99_s"] = float(np.percentile(arr, 99))
+    out["transient_dt_s"] = eng.dt_s
+    out["transient_step_p50_over_dt"] = out["transient_step_p50_s"] / eng.dt_s
+    out["transient_step_p50_over_reference"] = out["transient_step_p50_s"] / out["reference_loop_s"]
+    out["transient_failed_steps"] = st.failed_steps
+    return out
+
+
+def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
+    """Write ``bench-latest.json`` and ``bench-latest.md`` (and dated copies)."""
+    import json
+
+    folder.mkdir(parents=True, exist_ok=True)
+    stamp = res["when_utc"].replace(":", "").replace("-", "")[:15]
+    js = json.dumps(res, indent=2)
+    lines = ["# tvsim benchmarks", "", f"Run {res['when_utc']} (Python {res['python']}, {res['machine']}).",
+             "Reference: a fixed 100k-iteration pure-Python loop timed in the same run.", "",
+             "| figure | value |", "|---|---|"]
+    for k, v in res.items():
+        if isinstance(v, float):
+            lines.append(f"| {k} | {v * 1e3:.3f} ms |" if k.endswith("_s") else f"| {k} | {v:.4g} |")
+        elif k not in ("when_utc", "python", "machine"):
+            lines.append(f"| {k} | {v} |")
+    md = "\n".join(lines) + "\n"
+    paths = []
+    for name in (f"bench-{stamp}", "bench-latest"):
+        (folder / f"{name}.json").write_text(js)
+        (folder / f"{name}.md").write_text(md)
+        paths = [folder / f"{name}.json", folder / f"{name}.md"]
+    return paths[0], paths[1]

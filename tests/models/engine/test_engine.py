@@ -1,0 +1,129 @@
+"""The turbofan: design reproduced off-design, closure, trends of the paper, transients."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tvsim.errors import ConfigError
+from tvsim.loaders import load_engine
+from tvsim.models.engine.cycle import CycleModel, OperatingInputs
+from tvsim.models.engine.steady import PowerSetting, solve_pla, solve_steady
+from tvsim.models.engine.transient import Engine, EngineInputs
+
+
+@pytest.fixture(scope="module")
+def model() -> CycleModel:
+    return CycleModel(*load_engine("default"))
+
+
+@pytest.fixture(scope="module")
+def reference() -> CycleModel:
+    return CycleModel(*load_engine("reference_mixedflow"))
+
+
+def _op(m, alt=0.0, mach=0.0, **kw):
+    return OperatingInputs(altitude_m=alt, mach=mach, a8_m2=kw.pop("a8_m2", m.sizing.a8_m2), **kw)
+
+
+@pytest.mark.parametrize("name", ["model", "reference"])
+def test_off_design_at_design_reproduces_design(name, request):
+    m = request.getfixturevalue(name)
+    d = m.design_point
+    spec = m.spec.design
+    op = OperatingInputs(altitude_m=spec.altitude_m, mach=spec.mach, a8_m2=m.sizing.a8_m2, t7_k=spec.t7_k)
+    r = solve_steady(m, PowerSetting("wf", d.wf_kg_s), op)
+    assert r.success and r.residual_norm < 1e-9
+    assert r.point.thrust_net_n == pytest.approx(d.thrust_net_n, rel=1e-6)
+    assert r.point.airflow_kg_s == pytest.approx(d.airflow_kg_s, rel=1e-6)
+    assert r.point.nl_rpm == pytest.approx(d.nl_rpm, rel=1e-6)
+
+
+def test_reference_design_meets_its_targets(reference):
+    d = reference.design_point
+    assert d.thrust_net_n == pytest.approx(24465.38, rel=1e-6)
+    assert d.stations["6"].pt / d.stations["16"].pt == pytest.approx(1.05, rel=1e-9)
+    assert d.stations["4"].tt == pytest.approx(1777.78, abs=1e-3)
+    assert d.stations["7"].tt == pytest.approx(1888.89, abs=1e-3)
+    assert d.nozzle.regime == "supersonic" and d.nozzle.p9_pa == pytest.approx(d.p_amb_pa, rel=1e-6)
+
+
+def test_mass_and_energy_close(model):
+    r = solve_pla(model, 90.0, 0.0, 0.0)
+    p = r.point
+    st = p.stations
+    assert st["7"].w == pytest.approx(st["2"].w + p.wf_kg_s + p.wf_ab_kg_s, rel=1e-9)
+    s = model.spec
+    assert abs(p.p_lpt_w * s.lpt.mech_eff - p.p_fan_w) / p.p_fan_w < 1e-8
+    assert abs(p.p_hpt_w * s.hpt.mech_eff - p.p_hpc_w) / p.p_hpc_w < 1e-8
+
+
+@pytest.mark.parametrize("alt, mach", [(0.0, 0.0), (10000.0, 0.8)])
+def test_thrust_and_airflow_rise_with_pla(model, alt, mach):
+    pts = [solve_pla(model, pla, alt, mach) for pla in (10, 30, 50, 70, 80, 95, 110)]
+    assert all(r.success for r in pts)
+    thrust = [r.point.thrust_net_n for r in pts]
+    air = [r.point.airflow_kg_s for r in pts]
+    assert all(b > a for a, b in zip(thrust, thrust[1:])), thrust
+    assert all(b >= a * (1 - 1e-6) for a, b in zip(air, air[1:])), air
+    assert air[3] > air[0] * 1.3
+
+
+def test_closing_a8_raises_lpt_back_pressure_and_lowers_nl(model):
+    wf = 1.2
+    open_ = solve_steady(model, PowerSetting("wf", wf), _op(model))
+    closed = solve_steady(model, PowerSetting("wf", wf), _op(model, a8_m2=0.92 * model.sizing.a8_m2))
+    assert open_.success and closed.success
+    assert closed.point.stations["5"].pt > open_.point.stations["5"].pt
+    assert closed.point.lpt_pr < open_.point.lpt_pr
+    assert closed.point.nl_rpm < open_.point.nl_rpm
+
+
+def test_vector_coefficients_at_fixed_fuel(model):
+    wf = 0.53
+    base = solve_steady(model, PowerSetting("wf", wf), _op(model, 10000.0, 0.8))
+    defl = solve_steady(model, PowerSetting("wf", wf), _op(model, 10000.0, 0.8, c_a8e=0.935))
+    thr = solve_steady(model, PowerSetting("wf", wf), _op(model, 10000.0, 0.8, c_thr=0.995))
+    assert defl.point.nl_rpm < base.point.nl_rpm
+    assert defl.point.airflow_kg_s < base.point.airflow_kg_s
+    # the mixed-flow model: the squeezed bypass pushes a little more air into the core, so
+    # T41 moves by well under 1 % (the paper: "little effect on turbine front temperature")
+    assert abs(defl.point.t41_k / base.point.t41_k - 1.0) < 0.01
+    assert thr.point.thrust_gross_n == pytest.approx(0.995 * base.point.thrust_gross_n, rel=1e-6)
+    assert thr.point.nl_rpm == pytest.approx(base.point.nl_rpm, rel=1e-9)
+
+
+@pytest.mark.parametrize("integrator", ["euler", "heun"])
+def test_transient_settles_on_the_steady_solution(model, integrator):
+    eng = Engine(model, integrator=integrator)
+    op = _op(model)
+    state = eng.initial_state(EngineInputs(0.9, op))
+    inputs = EngineInputs(1.3, op)
+    for _ in range(300):
+        state = eng.step(state, inputs)
+        assert np.isfinite(state.nl_rpm) and state.converged
+    ss = solve_steady(model, PowerSetting("wf", 1.3), op).point
+    assert state.point.nl_rpm == pytest.approx(ss.nl_rpm, rel=1e-3)
+    assert state.point.nh_rpm == pytest.approx(ss.nh_rpm, rel=1e-3)
+    assert state.point.thrust_net_n == pytest.approx(ss.thrust_net_n, rel=1e-3)
+
+
+def test_failed_step_keeps_last_good_state(model):
+    eng = Engine(model)
+    op = _op(model)
+    state = eng.initial_state(EngineInputs(1.0, op))
+    bad = eng.step(state, EngineInputs(-5.0, op))  # negative fuel: no solution
+    assert not bad.converged and bad.failed_steps == 1
+    assert bad.nl_rpm == state.nl_rpm and bad.point is state.point
+    assert np.isfinite(bad.residual_norm)
+
+
+def test_bad_engine_file(tmp_path):
+    text = (load_engine.__globals__["engine_path"](None)).read_text().replace("pr: 4.2", "pr: 0.5")
+    p = tmp_path / "e.yaml"
+    p.write_text(text)
+    with pytest.raises(ConfigError, match=r"e\.yaml: fan\.pr: Input should be greater than 1"):
+        load_engine(p)
+    p.write_text(text.replace("pr: 0.5", "pr: 4.2").replace("map: AXI5", "map: AXI6"))
+    with pytest.raises(ConfigError, match=r"fan\.map: must be one of \["):
+        load_engine(p)

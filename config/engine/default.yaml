@@ -12,9 +12,9 @@ sources:
   losses and bleeds: Walsh & Fletcher ch. 5 typical duct and burner losses; cooling flows of a 1700 K class HPT
   maps: pyCycle AXI5 (fan), HPCMap, HPTMap, LPTMap (config/maps/README.md, Apache-2.0)
   inertias: >
-    estimates for a 100 kg/s class engine (GasTurb-style polar moments, the paper's method):
-    LP spool J_L 4.0 kg m^2, HP spool J_H 1.6 kg m^2; they give spool time constants of
-    about 0.5-1 s near max dry
+    estimates from rotor masses and radii of gyration of a 100 kg/s class engine (the paper
+    takes them from GasTurb): LP spool (3-stage titanium fan + 2-stage LPT, about 200 kg at
+    0.28 m) J_L 16 kg m^2; HP spool (HPC + 1-stage HPT, about 170 kg at 0.18 m) J_H 5.5 kg m^2
 design:
   altitude_m: 0.0
   mach: 0.0
@@ -46,8 +46,8 @@ burner_eff: 0.995
 afterburner_eff: 0.92
 nozzle: {cfg: 0.985, cd8: 1.0, design_expansion: full}
 w_ext_w: 0.0
-j_l_kg_m2: 4.0
-j_h_kg_m2: 1.6
+j_l_kg_m2: 16.0
+j_h_kg_m2: 5.5
 dt_s: 0.01
 integrator: euler
 pla:

@@ -13,7 +13,7 @@ from tvsim.models.engine.maps import MapTable, map_from_json
 from tvsim.models.engine.spec import EngineSpec
 from tvsim.paths import config_dir
 
-__all__ = ["load_engine", "engine_path", "maps_dir"]
+__all__ = ["load_engine", "engine_path", "maps_dir", "load_nozzle"]
 
 
 def maps_dir() -> Path:
@@ -29,6 +29,39 @@ def engine_path(name_or_path: str | Path | None) -> Path:
     if p.exists() or p.suffix:
         return p
     return config_dir() / "engine" / f"{p}.yaml"
+
+
+def _named(folder: str, name_or_path: str | Path | None) -> Path:
+    if name_or_path is None:
+        return config_dir() / folder / "default.yaml"
+    p = Path(name_or_path)
+    return p if (p.exists() or p.suffix) else config_dir() / folder / f"{p}.yaml"
+
+
+def load_nozzle(name_or_path: str | Path | None = None):
+    """The nozzle (kinematics, aerodynamics, mechanics) of ``config/nozzle/NAME.yaml``.
+
+    The linkage is validated over the whole envelope at load.
+
+    Raises
+    ------
+    ConfigError
+        A bad key or value, or a pose of the envelope the linkage cannot reach or that
+        needs a stroke beyond its limits.
+    """
+    from tvsim.models.nozzle.aero import NozzleAero
+    from tvsim.models.nozzle.estimator import Nozzle
+    from tvsim.models.nozzle.geometry import NozzleGeometry
+    from tvsim.models.nozzle.kinematics import Kinematics, KinematicsError
+
+    path = _named("nozzle", name_or_path)
+    geom = load_model(path, NozzleGeometry)
+    try:
+        kin = Kinematics(geom)
+        kin.validate_envelope()
+    except (KinematicsError, ValueError, ZeroDivisionError) as exc:
+        raise ConfigError(f"{display_path(path)}: linkage: {exc}") from None
+    return Nozzle(kin, NozzleAero(geom))
 
 
 def load_engine(name_or_path: str | Path | None = None) -> tuple[EngineSpec, dict[str, MapTable]]:

@@ -1,0 +1,61 @@
+"""One load estimate: demands (or a pose) and the nozzle inlet state -> loads and forces.
+
+The function the load-estimator node calls at its rate: pose from the kinematics, flap
+loads from the aerodynamic model (with the undeflected pose as the C_thR reference), and
+the four actuator forces from the mechanics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tvsim.models.nozzle.aero import FlapLoads, NozzleAero, NozzleInlet
+from tvsim.models.nozzle.kinematics import Kinematics, NozzlePose
+from tvsim.models.nozzle.mechanics import SideForces, actuator_forces
+
+__all__ = ["LoadEstimate", "Nozzle", "a9_for_npr"]
+
+
+@dataclass(frozen=True)
+class LoadEstimate:
+    """Pose, flap loads and actuator forces at one operating point."""
+
+    pose: NozzlePose
+    loads: FlapLoads
+    upper: SideForces
+    lower: SideForces
+
+    @property
+    def actuator_forces_n(self) -> dict[str, float]:
+        """A8/A9 upper/lower actuator forces [N] (tension positive)."""
+        return {"a8_upper": self.upper.f_a8_n, "a8_lower": self.lower.f_a8_n,
+                "a9_upper": self.upper.f_a9_n, "a9_lower": self.lower.f_a9_n}
+
+
+class Nozzle:
+    """Kinematics + aerodynamics + mechanics of one geometry."""
+
+    def __init__(self, kinematics: Kinematics, aero: NozzleAero) -> None:
+        self.kin = kinematics
+        self.aero = aero
+
+    def at_demand(self, a8_m2: float, a9_m2: float, vector_deg: float, inlet: NozzleInlet) -> LoadEstimate:
+        """Loads at the pose the inverse kinematics gives for the demands."""
+        return self.at_pose(self.kin.inverse(a8_m2, a9_m2, vector_deg), inlet)
+
+    def at_pose(self, pose: NozzlePose, inlet: NozzleInlet) -> LoadEstimate:
+        """Loads at a pose (e.g. from the sensed strokes through the forward kinematics)."""
+        ref = self.kin.inverse(pose.a8_m2, pose.a9_m2, 0.0) if abs(pose.vector_geom_rad) > 1e-9 else None
+        loads = self.aero.loads(pose, inlet, reference_pose=ref)
+        up, lo = actuator_forces(self.kin, pose, loads)
+        return LoadEstimate(pose, loads, up, lo)
+
+
+def a9_for_npr(a8_m2: float, npr: float, gamma: float, ratio_range: tuple[float, float]) -> float:
+    """A9 of the A9/A8 schedule: the ideal expansion ratio for the NPR, within the range."""
+    from tvsim.models.gas import area_ratio
+
+    if npr <= (0.5 * (gamma + 1)) ** (gamma / (gamma - 1)):
+        return a8_m2 * ratio_range[0]
+    m9 = (2.0 / (gamma - 1.0) * (npr ** ((gamma - 1.0) / gamma) - 1.0)) ** 0.5
+    return a8_m2 * min(max(area_ratio(m9, gamma), ratio_range[0]), ratio_range[1])

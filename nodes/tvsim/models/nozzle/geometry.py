@@ -1,0 +1,109 @@
+"""Nozzle geometry (``config/nozzle/*.yaml``): lengths, pivots, strokes and envelope.
+
+Side-local coordinates: x downstream from the convergent-flap hinge E, y outward from the
+nozzle axis (up for the upper side; the lower side is the mirror image). Angles in radians
+inside; the file gives degrees.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from tvsim.configio import StrictModel
+
+__all__ = ["NozzleGeometry", "AeroSettings"]
+
+Len = Field(gt=0.0, le=5.0)
+
+
+class Reference(StrictModel):
+    """The configuration where all strokes are zero."""
+
+    a8_m2: float = Field(gt=0.0)
+    a9_over_a8: float = Field(ge=1.0, le=3.0)
+
+
+class Limits2(StrictModel):
+    """Per actuator type (A8, A9) pair of values."""
+
+    a8: tuple[float, float]
+    a9: tuple[float, float]
+
+
+class Rates(StrictModel):
+    """Stroke rate limits [m/s]."""
+
+    a8: float = Field(gt=0.0, le=5.0)
+    a9: float = Field(gt=0.0, le=5.0)
+
+
+class Envelope(StrictModel):
+    """The demands the nozzle must reach."""
+
+    a8_m2: tuple[float, float]
+    a9_over_a8: tuple[float, float]
+    vector_deg: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Envelope":
+        for name in ("a8_m2", "a9_over_a8", "vector_deg"):
+            lo, hi = getattr(self, name)
+            if not lo < hi:
+                raise ValueError(f"envelope.{name}: must be [low, high] with low < high (got {[lo, hi]})")
+        return self
+
+
+class AeroSettings(StrictModel):
+    """Settings of the reduced-order load model."""
+
+    separation_pressure_ratio: float = Field(gt=0.1, lt=1.0)
+    turning_discharge_k: float = Field(ge=0.0, le=2.0)
+    turning_relaxation_throat_heights: float = Field(gt=0.05, le=20.0)
+    points_convergent: int = Field(ge=5, le=400)
+    points_divergent: int = Field(ge=5, le=400)
+    points_exit: int = Field(ge=5, le=400)
+
+
+class NozzleGeometry(StrictModel):
+    """Every length and angle of eq 1-16, per side (upper; lower mirrored)."""
+
+    name: str
+    width_m: float = Len
+    h7_m: float = Len
+    transition_length_m: float = Len
+    throat_arc_radius_m: float = Len
+    l_ed_m: float = Len
+    l_dp_m: float = Len
+    n_x_m: float
+    n_y_m: float
+    l_eg_m: float = Len
+    l_nh_m: float = Len
+    l_gh_m: float = Len
+    l_kn_m: float = Len
+    rocker_bend_deg: float = Field(gt=30.0, le=180.0)
+    m_x_m: float
+    m_y_m: float
+    r_a_m: float = Len
+    l_ab_m: float = Len
+    l_dc_m: float = Len
+    l_h_m: float = Field(ge=0.0, le=1.0)
+    reference: Reference
+    stroke_limits_m: Limits2
+    rate_limits_m_s: Rates
+    envelope: Envelope
+    throat_tilt_per_deg: float = Field(ge=0.0, le=1.0)
+    aero: AeroSettings
+
+    @model_validator(mode="after")
+    def _basic(self) -> "NozzleGeometry":
+        if self.l_eg_m >= self.l_ed_m:
+            raise ValueError(f"l_eg_m: must be below l_ed_m = {self.l_ed_m} (got {self.l_eg_m})")
+        if self.l_dc_m >= self.l_dp_m:
+            raise ValueError(f"l_dc_m: must be below l_dp_m = {self.l_dp_m} (got {self.l_dc_m})")
+        if self.r_a_m <= self.h7_m / 2:
+            raise ValueError(f"r_a_m: must be above h7_m/2 = {self.h7_m / 2} (got {self.r_a_m})")
+        for name in ("a8", "a9"):
+            lo, hi = getattr(self.stroke_limits_m, name)
+            if not lo < 0.0 < hi:
+                raise ValueError(f"stroke_limits_m.{name}: must be [low < 0 < high] (got {[lo, hi]})")
+        return self

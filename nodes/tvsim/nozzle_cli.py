@@ -1,0 +1,218 @@
+"""Nozzle commands of the CLI: loads (one point or the paper's spectrum) and kinematics."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from tvsim.jsonio import dumps
+
+__all__ = ["loads", "kinematics", "SPECTRUM", "load_point"]
+
+# The paper's load-spectrum matrix (section V-B): name, altitude [m], Mach, PLA [deg]
+SPECTRUM = (
+    ("ground_pla70", 0.0, 0.0, 70.0),
+    ("ground_pla90", 0.0, 0.0, 90.0),
+    ("ground_pla110", 0.0, 0.0, 110.0),
+    ("subsonic_cruise", 10000.0, 0.8, 70.0),
+    ("supersonic_cruise", 10000.0, 1.2, 110.0),
+)
+ANGLES = (0.0, 5.0, 10.0, 15.0, 20.0)
+
+
+def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float):
+    """Loads at a flight condition, PLA and vector angle, as the paper's CFD set them up.
+
+    The engine at the undeflected PLA schedule gives the nozzle inlet total state (the
+    CFD's pressure inlet) and A8; A9 follows the A9/A8 schedule for the NPR. The deflected
+    nozzle then sees the same Pt7, Tt7 and ambient pressure and passes the flow of its
+    effective throat (W7 scaled by C_A8e), i.e. the loads of the deflection itself, before
+    any control action. Returns (LoadEstimate, engine SteadyResult, nozzle inlet).
+    """
+    from tvsim.models.engine.steady import solve_pla
+    from tvsim.models.gas import GAS
+    from tvsim.models.nozzle.aero import NozzleInlet
+    from tvsim.models.nozzle.estimator import a9_for_npr
+
+    res = solve_pla(engine_model, pla, alt, mach)
+    a8 = res.point.a8_eff_m2 / engine_model.spec.nozzle.cd8
+    fs7 = res.point.stations["7"]
+    g7 = GAS.gamma(fs7.tt, fs7.far)
+    a9 = a9_for_npr(a8, fs7.pt / res.point.p_amb_pa, g7, nozzle.kin.g.envelope.a9_over_a8)
+    pose = nozzle.kin.inverse(a8, a9, vector_deg)
+    inlet = NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w * nozzle.aero.c_a8e(pose), res.point.p_amb_pa)
+    return nozzle.at_pose(pose, inlet), res, inlet
+
+
+def _point_dict(est, condition: str, alt: float, mach: float, pla: float, vector_deg: float) -> dict:
+    L = est.loads
+    s = est.pose.strokes_m
+    return {
+        "condition": condition, "alt_m": alt, "mach": mach, "pla_deg": pla, "vector_deg": vector_deg,
+        "c_a8e": L.c_a8e, "c_thr": L.c_thr, "c_th": L.c_th, "vector_eff_deg": math.degrees(L.vector_eff_rad),
+        "npr": L.npr, "choked": L.choked, "separated": {"upper": L.separated[0], "lower": L.separated[1]},
+        "a8_m2": est.pose.a8_m2, "a9_m2": est.pose.a9_m2,
+        "flap_force_n": {"conv_upper": L.conv_force_n[0], "conv_lower": L.conv_force_n[1],
+                         "div_upper": L.div_force_n[0], "div_lower": L.div_force_n[1]},
+        "flap_centre_m": {"conv_upper": L.conv_centre_m[0], "conv_lower": L.conv_centre_m[1],
+                          "div_upper": L.div_centre_m[0], "div_lower": L.div_centre_m[1]},
+        "actuator_force_n": est.actuator_forces_n,
+        "strokes_m": {"a8_upper": s[0], "a8_lower": s[1], "a9_upper": s[2], "a9_lower": s[3]},
+    }
+
+
+def loads(
+    alt: Optional[float] = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
+    mach: Optional[float] = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach number."),
+    pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg]."),
+    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg]."),
+    spectrum: bool = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg."),
+    out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for spectrum.csv and the PNG plots."),
+    engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
+    nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON (SI units)."),
+) -> None:
+    """Flap loads and actuator forces (eq 1-23), C_A8e and C_thR, from the engine state.
+
+    Examples: ./tvsim loads --alt 10000 --mach 0.8 --pla 70 --vector-deg 20  |  ./tvsim loads --spectrum --out docs/nozzle-spectrum
+    """
+    from tvsim.loaders import load_engine, load_nozzle
+    from tvsim.models.engine.cycle import CycleModel
+
+    if not spectrum and (alt is None or mach is None or pla is None):
+        raise typer.BadParameter("give --alt, --mach and --pla (or --spectrum)", param_hint="flight condition")
+    em = CycleModel(*load_engine(engine))
+    noz = load_nozzle(nozzle_file)
+    if not spectrum:
+        est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg)
+        d = _point_dict(est, "point", alt, mach, pla, vector_deg)
+        d["engine_converged"] = res.success
+        if as_json:
+            typer.echo(dumps(d))
+        else:
+            for k, v in d.items():
+                typer.echo(f"{k:<18} {v}")
+        raise typer.Exit(0 if res.success else 1)
+    from rich.progress import track
+
+    points, profiles = [], {}
+    cases = [(c, a) for c in SPECTRUM for a in ANGLES]
+    for (name, h, m, p), ang in track(cases, description="load spectrum", transient=True, disable=as_json):
+        est, res, _ = load_point(em, noz, h, m, p, ang)
+        points.append(_point_dict(est, name, h, m, p, ang))
+        profiles[(name, ang)] = est.loads
+    if out is not None:
+        _write_spectrum(points, profiles, out)
+    if as_json:
+        typer.echo(dumps({"points": points}))
+    else:
+        typer.echo(f"{'condition':<18} {'deg':>4} {'C_A8e':>7} {'C_thR':>7} {'veff':>6} {'A8 up kN':>9} {'A8 lo kN':>9} {'A9 up kN':>9} {'A9 lo kN':>9}")
+        for q in points:
+            f = q["actuator_force_n"]
+            typer.echo(f"{q['condition']:<18} {q['vector_deg']:>4.0f} {q['c_a8e']:>7.4f} {q['c_thr']:>7.4f} {q['vector_eff_deg']:>6.2f} "
+                       f"{f['a8_upper'] / 1e3:>9.2f} {f['a8_lower'] / 1e3:>9.2f} {f['a9_upper'] / 1e3:>9.2f} {f['a9_lower'] / 1e3:>9.2f}")
+        if out is not None:
+            typer.echo(f"wrote {out}/spectrum.csv and the plots")
+
+
+def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    flat = []
+    for q in points:
+        row = {k: v for k, v in q.items() if not isinstance(v, dict)}
+        for group in ("flap_force_n", "flap_centre_m", "actuator_force_n", "strokes_m"):
+            row.update({f"{group[:-2] if group.endswith('_n') or group.endswith('_m') else group}_{k}{group[-2:]}": v
+                        for k, v in q[group].items()})
+        flat.append(row)
+    with (out / "spectrum.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(flat[0]))
+        w.writeheader()
+        w.writerows(flat)
+    conds = [c[0] for c in SPECTRUM]
+
+    def panel(key: str, fields: list[tuple[str, str]], title: str, fname: str) -> None:
+        fig, axes = plt.subplots(1, len(fields), figsize=(4.2 * len(fields), 3.6))
+        for ax, (field, label) in zip(axes, fields):
+            for c in conds:
+                qs = [q for q in points if q["condition"] == c]
+                ax.plot([q["vector_deg"] for q in qs], [q[key][field] / 1e3 for q in qs], marker="o", label=c)
+            ax.set_title(label)
+            ax.set_xlabel("vector angle [deg]")
+            ax.set_ylabel("force [kN]")
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=7)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out / fname, dpi=100)
+        plt.close(fig)
+
+    panel("flap_force_n", [("conv_upper", "convergent upper"), ("conv_lower", "convergent lower"),
+                           ("div_upper", "divergent upper"), ("div_lower", "divergent lower")],
+          "flap resultant forces (paper Fig 13)", "flap_loads.png")
+    panel("actuator_force_n", [("a8_upper", "A8 upper"), ("a8_lower", "A8 lower"), ("a9_upper", "A9 upper"), ("a9_lower", "A9 lower")],
+          "actuator loads, tension + (paper Fig 14)", "actuator_loads.png")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ang in ANGLES:
+        L = profiles[("supersonic_cruise", ang)]
+        axes[0].plot(L.s_conv_m, L.p_conv_pa[0] / 1e3, label=f"{ang:g} deg")
+        axes[1].plot(L.s_div_m, L.p_div_pa[0] / 1e3, label=f"upper {ang:g} deg")
+        axes[1].plot(L.s_div_m, L.p_div_pa[1] / 1e3, linestyle="--", label=f"lower {ang:g} deg")
+    axes[0].set_title("convergent flap (paper Fig 11)")
+    axes[1].set_title("divergent flaps (paper Fig 12)")
+    for ax in axes:
+        ax.set_xlabel("distance from hinge [m]")
+        ax.set_ylabel("wall static pressure [kPa]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[1].legend(fontsize=6, ncol=2)
+    fig.suptitle("wall pressure, supersonic cruise (10 km, Mach 1.2, PLA 110)")
+    fig.tight_layout()
+    fig.savefig(out / "wall_pressure.png", dpi=100)
+    plt.close(fig)
+
+
+def kinematics(
+    a8: float = typer.Option(..., "--a8", min=0.01, help="Throat area [m^2]."),
+    a9: Optional[float] = typer.Option(None, "--a9", min=0.01, help="Exit area [m^2] (or --a9-ratio)."),
+    a9_ratio: Optional[float] = typer.Option(None, "--a9-ratio", min=1.0, max=3.0, help="A9/A8."),
+    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-30.0, max=30.0, help="Geometric vector angle [deg]."),
+    nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON (SI units)."),
+) -> None:
+    """Inverse kinematics: A8, A9 and vector angle -> four strokes and the flap angles.
+
+    Examples: ./tvsim kinematics --a8 0.25 --a9-ratio 1.4 --vector-deg 15  |  ./tvsim kinematics --a8 0.2 --a9 0.3 --json
+    """
+    from tvsim.loaders import load_nozzle
+    from tvsim.models.nozzle.kinematics import KinematicsError
+
+    if (a9 is None) == (a9_ratio is None):
+        raise typer.BadParameter("give exactly one of --a9, --a9-ratio", param_hint="exit area")
+    noz = load_nozzle(nozzle_file)
+    try:
+        pose = noz.kin.inverse(a8, a9 if a9 is not None else a8 * a9_ratio, vector_deg)
+        back = noz.kin.forward(pose.strokes_m)
+    except KinematicsError as exc:
+        typer.echo(f"tvsim: kinematics: {exc}", err=True)
+        raise typer.Exit(2)
+    d = {
+        "strokes_m": dict(zip(("a8_upper", "a8_lower", "a9_upper", "a9_lower"), pose.strokes_m)),
+        "stroke_limits_hit": noz.kin.stroke_flags(pose.strokes_m),
+        "conv_angle_deg": {"upper": math.degrees(pose.upper.eps), "lower": math.degrees(pose.lower.eps)},
+        "div_angle_deg": {"upper": math.degrees(pose.upper.ups), "lower": math.degrees(pose.lower.ups)},
+        "a8_m2": pose.a8_m2, "a9_m2": pose.a9_m2, "h8_m": pose.h8_m, "h9_m": pose.h9_m,
+        "throat_tilt_deg": math.degrees(pose.throat_tilt_rad), "vector_geom_deg": math.degrees(pose.vector_geom_rad),
+        "c_a8e": noz.aero.c_a8e(pose),
+        "round_trip_error_m2": max(abs(back.a8_m2 - pose.a8_m2), abs(back.a9_m2 - pose.a9_m2)),
+    }
+    typer.echo(dumps(d) if as_json else "\n".join(f"{k:<20} {v}" for k, v in d.items()))
+    raise typer.Exit(0 if not d["stroke_limits_hit"] else 1)

@@ -67,6 +67,25 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
     out["transient_step_p50_over_dt"] = out["transient_step_p50_s"] / eng.dt_s
     out["transient_step_p50_over_reference"] = out["transient_step_p50_s"] / out["reference_loop_s"]
     out["transient_failed_steps"] = st.failed_steps
+    progress("nozzle loads and kinematics")
+    from tvsim.loaders import load_nozzle
+    from tvsim.nozzle_cli import load_point
+
+    noz = load_nozzle()
+    est, _, inlet = load_point(m, noz, 10000.0, 1.2, 110.0, 15.0)
+    pose = est.pose
+    ref = noz.kin.inverse(pose.a8_m2, pose.a9_m2, 0.0)
+
+    def one_load() -> None:
+        from tvsim.models.nozzle.mechanics import actuator_forces
+
+        actuator_forces(noz.kin, pose, noz.aero.loads(pose, inlet, with_reference=False))
+
+    out["nozzle_load_eval_s"] = _median_time(one_load, 200)
+    out["nozzle_load_eval_with_cthr_reference_s"] = _median_time(lambda: noz.aero.loads(pose, inlet, reference_pose=ref), 200)
+    out["kinematics_inverse_s"] = _median_time(lambda: noz.kin.inverse(0.3, 0.42, 15.0), 500)
+    out["kinematics_forward_s"] = _median_time(lambda: noz.kin.forward(pose.strokes_m), 500)
+    out["nozzle_load_eval_over_50hz_period"] = out["nozzle_load_eval_s"] / 0.02
     return out
 
 

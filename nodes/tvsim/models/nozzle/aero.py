@@ -98,25 +98,37 @@ def mach_from_prandtl_meyer(nu: np.ndarray, g: float) -> np.ndarray:
     """Inverse of :func:`prandtl_meyer` (Newton, vectorised)."""
     nu = np.clip(nu, 0.0, 0.95 * (math.pi / 2) * (math.sqrt((g + 1) / (g - 1)) - 1))
     m = 1.0 + 1.3 * nu ** 0.7 + 1e-9
-    for _ in range(30):
+    for _ in range(40):
         f = prandtl_meyer(m, g) - nu
         df = np.sqrt(m * m - 1.0) / (m * (1 + 0.5 * (g - 1) * m * m))
-        m = np.maximum(m - f / np.maximum(df, 1e-9), 1.0 + 1e-12)
+        step = f / np.maximum(df, 1e-9)
+        m = np.maximum(m - step, 1.0 + 1e-12)
+        if float(np.max(np.abs(step))) < 1e-12:
+            break
     return np.where(nu <= 0.0, 1.0, m)
 
 
 def _mach_from_area(ar: np.ndarray, g: float, supersonic: bool) -> np.ndarray:
     """Vectorised A/A* -> Mach on one branch (Newton on the flow function)."""
     ar = np.maximum(ar, 1.0)
-    m = np.full_like(ar, 2.2 if supersonic else 0.3)
+    # starting points from the asymptotes: subsonic M ~ 1/ar-like, supersonic from the
+    # near-sonic expansion M - 1 ~ sqrt(2 (ar - 1) / (g + 1)) blended with the large-ar form
+    if supersonic:
+        m = 1.0 + np.sqrt(2.0 * (ar - 1.0) / (g + 1.0)) * (1.0 + 0.3 * (ar - 1.0)) + 1e-6
+    else:
+        m = np.clip(0.58 / ar, 1e-3, 0.99)
     k = (g + 1) / (2 * (g - 1))
-    for _ in range(40):
+    for _ in range(60):
         t = 1 + 0.5 * (g - 1) * m * m
-        f = (1 / m) * ((2 / (g + 1)) * t) ** k - ar
-        df = ((2 / (g + 1)) * t) ** k * ((m * m - 1) / (m * m * t))
-        step = f / np.where(np.abs(df) < 1e-12, 1e-12, df)
-        m = m - step
-        m = np.maximum(m, 1.0 + 1e-9) if supersonic else np.clip(m, 1e-6, 1.0 - 1e-9)
+        base = ((2 / (g + 1)) * t) ** k
+        f = base / m - ar
+        df = base * ((m * m - 1) / (m * m * t))
+        step = f / np.where(np.abs(df) < 1e-12, -1e-12, df)
+        m_new = np.maximum(m - step, 1.0 + 1e-9) if supersonic else np.clip(m - step, 1e-6, 1.0 - 1e-9)
+        done = float(np.max(np.abs(m_new - m))) < 1e-13
+        m = m_new
+        if done:
+            break
     return np.where(ar <= 1.0 + 1e-12, 1.0, m)
 
 

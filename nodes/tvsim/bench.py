@@ -6,6 +6,7 @@ the same run (a fixed pure-Python loop), and as a ratio (e.g. transient step / d
 
 from __future__ import annotations
 
+import math
 import platform
 import statistics
 import time
@@ -86,6 +87,22 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
     out["kinematics_inverse_s"] = _median_time(lambda: noz.kin.inverse(0.3, 0.42, 15.0), 500)
     out["kinematics_forward_s"] = _median_time(lambda: noz.kin.forward(pose.strokes_m), 500)
     out["nozzle_load_eval_over_50hz_period"] = out["nozzle_load_eval_s"] / 0.02
+    progress("actuators")
+    from tvsim.loaders import load_actuators
+    from tvsim.models.hydraulics.bank import ActuatorBank
+
+    bank = ActuatorBank(load_actuators())
+    st = bank.initial_state(np.zeros(4), np.full(4, -5e4))
+    st = bank.step(st, 0.005, np.zeros(4), np.full(4, -5e4))  # compile outside the timing
+    cmds = [np.full(4, 0.02 * math.sin(0.05 * k)) for k in range(400)]
+    t0 = time.perf_counter()
+    for c in cmds:
+        st = bank.step(st, 0.005, c, np.full(4, -5e4))
+    wall = time.perf_counter() - t0
+    out["actuator_bank_step_s"] = wall / len(cmds)
+    out["actuator_bus_period_s"] = 0.005
+    out["actuator_substep_s"] = bank.h
+    out["actuator_real_time_factor"] = 0.005 * len(cmds) / wall
     return out
 
 

@@ -182,13 +182,14 @@ def bench(
     con.print(f"wrote {js} and {md}")
 
 
-from tvsim import engine_cli, nozzle_cli  # noqa: E402  (commands are registered below)
+from tvsim import actuator_cli, engine_cli, nozzle_cli  # noqa: E402  (commands are registered below)
 
 app.command("engine-design")(engine_cli.engine_design)
 app.command("steady")(engine_cli.steady)
 app.command("engine-transient")(engine_cli.engine_transient)
 app.command("loads")(nozzle_cli.loads)
 app.command("kinematics")(nozzle_cli.kinematics)
+app.add_typer(actuator_cli.app, name="actuator")
 
 
 def main() -> None:

@@ -13,7 +13,7 @@ from tvsim.models.engine.maps import MapTable, map_from_json
 from tvsim.models.engine.spec import EngineSpec
 from tvsim.paths import config_dir
 
-__all__ = ["load_engine", "engine_path", "maps_dir", "load_nozzle"]
+__all__ = ["load_engine", "engine_path", "maps_dir", "load_nozzle", "load_actuators"]
 
 
 def maps_dir() -> Path:
@@ -89,3 +89,10 @@ def load_engine(name_or_path: str | Path | None = None) -> tuple[EngineSpec, dic
             raise ConfigError(f"{display_path(path)}: {key}.map: must be a {want} map (got {comp.map!r}, a {table.kind} map)")
         tables[comp.map] = table
     return spec, tables
+
+
+def load_actuators(name_or_path: str | Path | None = None):
+    """The validated actuator file ``config/actuator/NAME.yaml`` (an ActuatorConfig)."""
+    from tvsim.models.hydraulics.params import ActuatorConfig
+
+    return load_model(_named("actuator", name_or_path), ActuatorConfig)

@@ -1,0 +1,7 @@
+"""Electro-hydraulic servo actuators of the nozzle (the paper's AMESim A8/A9 model).
+
+One element per module: :mod:`valve` (servo-valve dynamics and four-way spool flows),
+:mod:`cylinder` (chamber pressures, piston, friction, end stops), :mod:`sensor` (LVDT),
+:mod:`controller` (PID position loop); :mod:`bank` steps all four channels together in a
+compiled (numba) fixed-step kernel; :mod:`params` is the config schema.
+"""

@@ -1,0 +1,245 @@
+"""All four actuators stepped together: a compiled fixed-step RK4 kernel with substeps.
+
+``ActuatorBank.step(state, dt, commands, loads, faults)`` advances ``dt`` (the bus period,
+e.g. 5 ms) in substeps of the configured size (50 us by default; see
+:func:`stiffness` for why). Per substep: sensor reading -> PID (zero-order hold over the
+substep) -> RK4 of [x, v, Pa, Pb, spool, spool rate, sensor filter] -> end stops and spool
+limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
+seeded by the config and advanced once per step.
+
+Faults (per channel, inputs): supply loss (supply falls to return pressure), stuck spool
+(spool frozen where it is), sensor bias [m], sensor freeze (reading held), open feedback wire
+(reading at the electrical zero). Each gives its physical behaviour and the FAULT status.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numba import njit
+
+from tvsim.models.hydraulics.controller import pid
+from tvsim.models.hydraulics.cylinder import chamber_rates, end_stop, piston_accel
+from tvsim.models.hydraulics.params import (
+    AA, AB, BETA, CHANNELS, COUL, IBAND, IR, KD, KI, KOR, KP, LEAK, MASS, PR, PS, PTR, PVAP, UNDER, V0, VISC, WD, WS, WV,
+    XMAX, XMIN, ZV, ActuatorConfig, pack,
+)
+from tvsim.models.hydraulics.sensor import reading, sensor_rate
+from tvsim.models.hydraulics.valve import spool_accel, spool_flows
+
+__all__ = ["Faults", "BankState", "ActuatorBank", "STATUS", "stiffness"]
+
+STATUS = {"ok": 0, "end_stop": 1, "saturated": 2, "stale_input": 3, "fault": 4}  # = ActuatorChannel.STATUS_*
+NX = 7  # x, v, pa, pb, s, sdot, sensor filter
+
+
+@dataclass(frozen=True)
+class Faults:
+    """Fault inputs per channel (arrays of 4)."""
+
+    supply_loss: tuple[bool, bool, bool, bool] = (False, False, False, False)
+    stuck_spool: tuple[bool, bool, bool, bool] = (False, False, False, False)
+    sensor_bias_m: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    sensor_freeze: tuple[bool, bool, bool, bool] = (False, False, False, False)
+    open_wire: tuple[bool, bool, bool, bool] = (False, False, False, False)
+
+    def any(self) -> np.ndarray:
+        """Per channel: any fault active."""
+        return np.array([a or b or (c != 0.0) or d or e for a, b, c, d, e in zip(
+            self.supply_loss, self.stuck_spool, self.sensor_bias_m, self.sensor_freeze, self.open_wire)])
+
+
+NO_FAULTS = Faults()
+
+
+@dataclass(frozen=True)
+class BankState:
+    """State of the four channels (arrays of shape (4,) or (4, NX))."""
+
+    t_s: float
+    y: np.ndarray  # (4, NX): x, v, pa, pb, spool, spool rate, sensor filter
+    integ: np.ndarray
+    dfilt: np.ndarray
+    held: np.ndarray  # frozen sensor values
+    current_a: np.ndarray
+    sensor_m: np.ndarray
+    status: np.ndarray  # int per channel
+    max_pressure_pa: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    stop_substeps: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))  # substeps spent on a stop
+    steps: int = 0
+
+    @property
+    def position_m(self) -> np.ndarray:
+        return self.y[:, 0]
+
+    @property
+    def velocity_m_s(self) -> np.ndarray:
+        return self.y[:, 1]
+
+
+@njit(cache=True)
+def _rates(y, i, f_load, prm, ps, stuck, out):
+    x, v, pa, pb, s, sdot, sf = y[0], y[1], y[2], y[3], y[4], y[5], y[6]
+    qa, qb = spool_flows(s, pa, pb, ps, prm[PR], prm[KOR], prm[UNDER], prm[PTR])
+    dpa, dpb = chamber_rates(x, v, pa, pb, qa, qb, prm[AA], prm[AB], prm[XMIN], prm[XMAX],
+                             prm[V0], prm[LEAK], prm[BETA])
+    out[0] = v
+    out[1] = piston_accel(v, pa, pb, f_load, prm[AA], prm[AB], prm[MASS], prm[VISC], prm[COUL])
+    out[2] = dpa
+    out[3] = dpb
+    if stuck:
+        out[4] = 0.0
+        out[5] = 0.0
+    else:
+        out[4] = sdot
+        out[5] = spool_accel(s, sdot, i, prm[IR], prm[WV], prm[ZV])
+    out[6] = sensor_rate(sf, x, prm[WS])
+
+
+@njit(cache=True)
+def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, load, n_sub, h,
+            supply_loss, stuck, bias, freeze, open_wire, noise):
+    k1 = np.empty(NX)
+    k2 = np.empty(NX)
+    k3 = np.empty(NX)
+    k4 = np.empty(NX)
+    tmp = np.empty(NX)
+    for ch in range(y.shape[0]):
+        prm = params[ch]
+        ps = prm[PR] if supply_loss[ch] else prm[PS]
+        yc = y[ch]
+        sat_any = False
+        stop_any = False
+        for k in range(n_sub):
+            meas = reading(yc[6], noise[k, ch], bias[ch], freeze[ch], held[ch], open_wire[ch])
+            i, integ[ch], dfilt[ch], sat = pid(cmd[ch], meas, integ[ch], dfilt[ch], h, prm[KP], prm[KI],
+                                               prm[KD], prm[WD], prm[IBAND], prm[IR])
+            sat_any = sat_any or sat
+            _rates(yc, i, load[ch], prm, ps, stuck[ch], k1)
+            for j in range(NX):
+                tmp[j] = yc[j] + 0.5 * h * k1[j]
+            _rates(tmp, i, load[ch], prm, ps, stuck[ch], k2)
+            for j in range(NX):
+                tmp[j] = yc[j] + 0.5 * h * k2[j]
+            _rates(tmp, i, load[ch], prm, ps, stuck[ch], k3)
+            for j in range(NX):
+                tmp[j] = yc[j] + h * k3[j]
+            _rates(tmp, i, load[ch], prm, ps, stuck[ch], k4)
+            for j in range(NX):
+                yc[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            yc[0], yc[1], at_stop = end_stop(yc[0], yc[1], prm[XMIN], prm[XMAX])
+            stop_any = stop_any or at_stop
+            if at_stop:
+                stops[ch] += 1
+            yc[2] = max(yc[2], prm[PVAP])  # cavitation floor
+            yc[3] = max(yc[3], prm[PVAP])
+            if yc[4] > 1.0:  # spool at its stop
+                yc[4], yc[5] = 1.0, min(yc[5], 0.0)
+            elif yc[4] < -1.0:
+                yc[4], yc[5] = -1.0, max(yc[5], 0.0)
+            pmax[ch] = max(pmax[ch], yc[2], yc[3])
+            cur[ch] = i
+            sens[ch] = meas
+        if not freeze[ch]:
+            held[ch] = sens[ch]
+        if supply_loss[ch] or stuck[ch] or bias[ch] != 0.0 or freeze[ch] or open_wire[ch]:
+            status[ch] = 4
+        elif stop_any:
+            status[ch] = 1
+        elif sat_any:
+            status[ch] = 2
+        else:
+            status[ch] = 0
+
+
+def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
+    """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK4 margin.
+
+    Hydraulic resonance at the stiffest position (smallest chamber at the stop):
+    w_h = sqrt(beta (Aa^2/Va + Ab^2/Vb) / m); valve poles |w_v|; the orifice pressure-flow
+    pole beta K_c / V at full opening near the laminar transition (its largest slope).
+    RK4 is stable for |lambda h| < 2.78 on the imaginary axis.
+    """
+    h = cfg.integration.substep_s
+    out: dict[str, float] = {"substep_s": h}
+    worst = 0.0
+    for ch, name in ((0, "a8"), (2, "a9")):
+        t = cfg.of(ch)
+        aa, ab = cfg.areas_m2(ch)
+        beta = cfg.fluid.bulk_modulus_pa
+        stroke = t.end_stops_m[1] - t.end_stops_m[0]
+        wh = max(math.sqrt(beta * (aa ** 2 / (t.dead_volume_m3 + aa * s) + ab ** 2 / (t.dead_volume_m3 + ab * (stroke - s))) / t.moving_mass_kg)
+                 for s in np.linspace(0.0, stroke, 41))
+        k_or = t.valve.rated_flow_m3_s / math.sqrt(0.5 * t.valve.rated_drop_pa)
+        kc = k_or * (1.0 + t.valve.underlap) / math.sqrt(cfg.fluid.laminar_transition_pa)
+        wp = beta * kc / t.dead_volume_m3
+        wv = 2 * math.pi * t.valve.natural_frequency_hz
+        out[f"{name}_hydraulic_rad_s"] = wh
+        out[f"{name}_orifice_pole_rad_s"] = wp
+        out[f"{name}_valve_rad_s"] = wv
+        worst = max(worst, wh, wp, wv)
+    out["max_abs_eigenvalue_rad_s"] = worst
+    out["lambda_h"] = worst * h
+    out["rk4_limit"] = 2.78
+    return out
+
+
+class ActuatorBank:
+    """The four nozzle actuators.
+
+    Parameters
+    ----------
+    cfg : ActuatorConfig
+        The validated actuator file.
+    channels : sequence of int, optional
+        Channels to run (0-3: A8 upper, A8 lower, A9 upper, A9 lower); default all four.
+    """
+
+    def __init__(self, cfg: ActuatorConfig, channels: tuple[int, ...] = (0, 1, 2, 3)) -> None:
+        self.cfg = cfg
+        self.channels = tuple(channels)
+        self.names = tuple(CHANNELS[c] for c in self.channels)
+        self.params = pack(cfg)[list(self.channels)]
+        self.h = cfg.integration.substep_s
+        self._rng = np.random.default_rng(cfg.sensor.seed)
+        self._noise_std = cfg.sensor.noise_std_m
+
+    def initial_state(self, positions_m=None, loads_n=None) -> BankState:
+        """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
+        n = len(self.channels)
+        x = np.zeros(n) if positions_m is None else np.asarray(positions_m, dtype=float)
+        f = np.zeros(n) if loads_n is None else np.asarray(loads_n, dtype=float)
+        prm = self.params
+        y = np.zeros((n, NX))
+        y[:, 0] = x
+        # pressures: mid pressure split to balance the load, Pa Aa - Pb Ab = -F
+        pm = 0.5 * (prm[:, PS] + prm[:, PR])
+        pb = (pm * prm[:, AA] + f) / (prm[:, AA] + prm[:, AB])
+        pa = (pb * prm[:, AB] - f) / prm[:, AA]
+        y[:, 2] = np.clip(pa, prm[:, PVAP], prm[:, PS])
+        y[:, 3] = np.clip(pb, prm[:, PVAP], prm[:, PS])
+        y[:, 6] = x
+        z = np.zeros(n)
+        return BankState(0.0, y, z.copy(), x.copy(), x.copy(), z.copy(), x.copy(), np.zeros(n, dtype=np.int64), np.zeros(n),
+                         np.zeros(n, dtype=np.int64), 0)
+
+    def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS) -> BankState:
+        """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state."""
+        n_sub = max(1, int(round(dt_s / self.h)))
+        n = len(self.channels)
+        sel = list(self.channels)
+        y = state.y.copy()
+        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
+        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
+        stops = state.stop_substeps.copy()
+        noise = self._rng.normal(0.0, self._noise_std, (n_sub, n)) if self._noise_std > 0 else np.zeros((n_sub, n))
+        _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
+                np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float), n_sub, self.h,
+                np.array(faults.supply_loss)[sel], np.array(faults.stuck_spool)[sel],
+                np.array(faults.sensor_bias_m, dtype=float)[sel], np.array(faults.sensor_freeze)[sel],
+                np.array(faults.open_wire)[sel], noise)
+        return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,
+                       current_a=cur, sensor_m=sens, status=status, max_pressure_pa=pmax, stop_substeps=stops,
+                       steps=state.steps + 1)

@@ -1,0 +1,30 @@
+"""Position controller: PID with a filtered derivative and conditional-integration anti-windup.
+
+i = Kp e + Ki I + Kd D, saturated at +-rated current; I integrates e only while |e| is inside
+the integration band and the output is not pushing further into saturation; D is the first-
+order filtered derivative of the measured position (no derivative kick on command steps).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+__all__ = ["pid"]
+
+
+@njit(cache=True)
+def pid(cmd, meas, integ, dfilt, dt, kp, ki, kd, wd, band, i_max):
+    """(current [A], new integrator, new derivative-filter state, saturated)."""
+    e = cmd - meas
+    # filtered derivative of -meas: dfilt tracks meas through a first-order lag
+    d = -wd * (meas - dfilt)
+    dfilt_new = dfilt + dt * wd * (meas - dfilt)
+    u = kp * e + ki * integ + kd * d
+    sat = False
+    if u > i_max:
+        u, sat = i_max, True
+    elif u < -i_max:
+        u, sat = -i_max, True
+    if abs(e) < band and not (sat and u * e > 0.0):
+        integ = integ + e * dt
+    return u, integ, dfilt_new, sat

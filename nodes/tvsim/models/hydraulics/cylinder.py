@@ -1,0 +1,44 @@
+"""Cylinder: chamber pressure dynamics and the piston (single-rod, cap side A, rod side B).
+
+dPa/dt = beta / Va(x) (Qa - Aa v - Q_li),  dPb/dt = beta / Vb(x) (Qb + Ab v + Q_li),
+Va = V0 + Aa (x - x_min), Vb = V0 + Ab (x_max - x), Q_li = C_li (Pa - Pb) (internal leakage);
+m dv/dt = Pa Aa - Pb Ab + F_load - b v - F_c tanh(v / v_s). The load is positive in tension
+(it pulls the rod out). Pressures never fall below the vapour pressure (cavitation floor).
+End stops: the piston is put back on the stop with its velocity into the stop removed
+(a perfectly plastic impact: kinetic energy is lost, never gained).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["chamber_rates", "piston_accel", "end_stop", "V_STICTION"]
+
+V_STICTION = 1e-3  # m/s, smoothing velocity of the Coulomb friction
+
+
+@njit(cache=True)
+def chamber_rates(x, v, pa, pb, qa, qb, aa, ab, xmin, xmax, v0, leak, beta):
+    """(dPa/dt, dPb/dt) [Pa/s]."""
+    va = v0 + aa * (x - xmin)
+    vb = v0 + ab * (xmax - x)
+    q_li = leak * (pa - pb)
+    return beta / va * (qa - aa * v - q_li), beta / vb * (qb + ab * v + q_li)
+
+
+@njit(cache=True)
+def piston_accel(v, pa, pb, f_load, aa, ab, mass, visc, coul) -> float:
+    """dv/dt [m/s^2]."""
+    return (pa * aa - pb * ab + f_load - visc * v - coul * math.tanh(v / V_STICTION)) / mass
+
+
+@njit(cache=True)
+def end_stop(x, v, xmin, xmax):
+    """(x, v, at_stop) after the plastic end-stop contact."""
+    if x <= xmin:
+        return xmin, max(v, 0.0), True
+    if x >= xmax:
+        return xmax, min(v, 0.0), True
+    return x, v, False

@@ -1,0 +1,23 @@
+"""LVDT position sensor: first-order bandwidth, optional seeded noise, bias/freeze/open-wire faults."""
+
+from __future__ import annotations
+
+from numba import njit
+
+__all__ = ["sensor_rate", "reading"]
+
+
+@njit(cache=True)
+def sensor_rate(filtered: float, x: float, ws: float) -> float:
+    """d(filtered)/dt of the first-order sensor [m/s]."""
+    return ws * (x - filtered)
+
+
+@njit(cache=True)
+def reading(filtered: float, noise: float, bias: float, frozen: bool, held: float, open_wire: bool) -> float:
+    """The value the controller sees [m]: open wire reads the electrical zero (mid-stroke)."""
+    if open_wire:
+        return 0.0
+    if frozen:
+        return held
+    return filtered + noise + bias

@@ -1,0 +1,46 @@
+"""Servo valve: torque-motor current -> spool (second order), four-way spool flows.
+
+Spool position s is the fraction of full opening (-1..1), s'' = w^2 (i/i_r - s) - 2 z w s',
+held at +-1 (saturation). Each of the four metering edges passes the orifice flow
+Q = K_or * opening * q(dp), opening P-A and B-T = max(0, u + s), P-B and A-T = max(0, u - s)
+(u = underlap: both edges slightly open at null, the null leakage), with K_or the land
+coefficient from the rated flow (rated flow through one land at half the rated drop,
+i.e. Cd w x_max sqrt(2/rho) lumped). q(dp) = sign(dp) sqrt(|dp|) above the laminar
+transition and linear below it (continuous), so reversed flow has the right sign.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["orifice", "spool_flows", "spool_accel"]
+
+
+@njit(cache=True)
+def orifice(dp: float, p_tr: float) -> float:
+    """sign(dp) sqrt(|dp|), linear below ``p_tr`` [Pa^0.5]."""
+    if dp > p_tr:
+        return math.sqrt(dp)
+    if dp < -p_tr:
+        return -math.sqrt(-dp)
+    return dp / math.sqrt(p_tr)
+
+
+@njit(cache=True)
+def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: float, under: float, p_tr: float):
+    """(Q into chamber A, Q into chamber B) [m^3/s] at spool s and the four pressures."""
+    open_pa = max(0.0, under + s)
+    open_at = max(0.0, under - s)
+    open_pb = max(0.0, under - s)
+    open_bt = max(0.0, under + s)
+    qa = k_or * (open_pa * orifice(ps - pa, p_tr) - open_at * orifice(pa - pr, p_tr))
+    qb = k_or * (open_pb * orifice(ps - pb, p_tr) - open_bt * orifice(pb - pr, p_tr))
+    return qa, qb
+
+
+@njit(cache=True)
+def spool_accel(s: float, sdot: float, i: float, i_rated: float, wv: float, zv: float) -> float:
+    """Spool acceleration [1/s^2] of the second-order valve."""
+    return wv * wv * (i / i_rated - s) - 2.0 * zv * wv * sdot

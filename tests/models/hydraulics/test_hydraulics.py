@@ -1,0 +1,154 @@
+"""Hydraulic actuators: the paper's step test, conservation, stops, stall, faults, determinism."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tvsim.loaders import load_actuators
+from tvsim.models.hydraulics.bank import STATUS, ActuatorBank, Faults, stiffness
+from tvsim.models.hydraulics.response import run_profile, step_metrics
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_actuators()
+
+
+def _cfg_with(cfg, **types):
+    t = cfg.types
+    a8 = t.a8.model_copy(update=types.get("a8", {}))
+    return cfg.model_copy(update={"types": t.model_copy(update={"a8": a8})})
+
+
+def test_paper_step_fast_no_overshoot(cfg):
+    bank = ActuatorBank(cfg)
+    levels = (-0.05, 0.0, 0.05, -0.05)
+    cmd = lambda t: np.full(4, levels[min(int(t / 0.6), 3)])  # noqa: E731
+    rec = run_profile(bank, 2.4, 0.005, cmd, lambda t: np.full(4, 50e3))
+    for k in range(3):
+        m = step_metrics(rec, 0, 0.6 * (k + 1), 0.6 * (k + 2), levels[k], levels[k + 1])
+        assert m.overshoot_pct < 1.0
+        assert m.steady_error_m < 1e-4
+        assert m.rise_time_s < 0.3
+
+
+def test_stiffness_and_step_choice(cfg):
+    s = stiffness(cfg)
+    assert s["lambda_h"] < s["rk4_limit"] / 2  # the substep keeps RK4 well inside stability
+
+
+def test_closed_valve_conserves_fluid_and_holds_the_load(cfg):
+    c = _cfg_with(cfg, a8={"internal_leakage_m3_s_pa": 0.0, "valve": cfg.types.a8.valve.model_copy(update={"underlap": 0.0})})
+    bank = ActuatorBank(c, channels=(0,))
+    st = bank.initial_state([0.0], [0.0])
+    beta = c.fluid.bulk_modulus_pa
+    aa, ab = c.areas_m2(0)
+    v0 = c.types.a8.dead_volume_m3
+    lo, hi = c.types.a8.end_stops_m
+
+    def fluid(y):  # mass of fluid in each chamber, for a linear bulk modulus: V exp(p/beta)
+        va, vb = v0 + aa * (y[0] - lo), v0 + ab * (hi - y[0])
+        return va * np.exp(y[2] / beta), vb * np.exp(y[3] / beta)
+
+    before = fluid(st.y[0])
+    faults = Faults(stuck_spool=(True, False, False, False))
+    for _ in range(200):  # 1 s under 50 kN with the spool stuck at null
+        st = bank.step(st, 0.005, [0.0], [50e3], faults)
+    after = fluid(st.y[0])
+    assert after[0] == pytest.approx(before[0], rel=1e-6) and after[1] == pytest.approx(before[1], rel=1e-6)
+    assert abs(st.y[0, 0]) < 1e-3 and abs(st.y[0, 1]) < 1e-6  # holds: sub-mm compliance, at rest
+    assert st.y[0, 2] * aa - st.y[0, 3] * ab == pytest.approx(-50e3, rel=1e-3)  # pressures carry the load
+
+
+def test_end_stop_never_gains_energy(cfg):
+    c = _cfg_with(cfg, a8={"internal_leakage_m3_s_pa": 0.0, "viscous_n_s_m": 0.0, "coulomb_n": 0.0,
+                           "valve": cfg.types.a8.valve.model_copy(update={"underlap": 0.0})})
+    bank = ActuatorBank(c, channels=(0,))
+    lo_, hi_ = c.types.a8.end_stops_m
+    st = bank.initial_state([hi_ - 1e-5], [0.0])  # 0.01 mm from the stop: within the fluid spring's travel
+    y = st.y.copy()
+    y[0, 1] = 0.5  # moving toward the upper stop at 0.075 m
+    st = replace(st, y=y)
+    beta = c.fluid.bulk_modulus_pa
+    aa, ab = c.areas_m2(0)
+    v0 = c.types.a8.dead_volume_m3
+    lo, hi = c.types.a8.end_stops_m
+
+    def energy(y):
+        va, vb = v0 + aa * (y[0] - lo), v0 + ab * (hi - y[0])
+        return 0.5 * c.types.a8.moving_mass_kg * y[1] ** 2 + va * y[2] ** 2 / (2 * beta) + vb * y[3] ** 2 / (2 * beta)
+
+    e0 = energy(st.y[0])
+    for _ in range(100):
+        st = bank.step(st, 0.001, [0.07], [0.0], Faults(stuck_spool=(True, False, False, False)))
+        assert energy(st.y[0]) <= e0 * (1 + 1e-3)
+    assert st.stop_substeps[0] > 0  # it did hit the stop
+
+
+def test_stall_force_is_pressure_difference_times_area(cfg):
+    bank = ActuatorBank(cfg, channels=(0,))
+    ext, _ = cfg.stall_force_n(0)
+    # an extend command against a compressive load just below and above stall
+    below = bank.initial_state([0.0], [-0.97 * ext])
+    above = bank.initial_state([0.0], [-1.03 * ext])
+    for _ in range(300):
+        below = bank.step(below, 0.005, [0.03], [-0.97 * ext])
+        above = bank.step(above, 0.005, [0.03], [-1.03 * ext])
+    assert below.y[0, 0] > 0.0  # moves out against 97 % of stall
+    assert above.y[0, 0] < -0.01  # pushed back by 103 % of stall
+    assert ext == pytest.approx(cfg.supply.pressure_pa * cfg.areas_m2(0)[0] - cfg.supply.return_pa * cfg.areas_m2(0)[1])
+
+
+def test_reversing_the_load_reverses_the_sag(cfg):
+    c = _cfg_with(cfg, a8={"controller": cfg.types.a8.controller.model_copy(update={"ki_a_m_s": 0.0})})
+    bank = ActuatorBank(c, channels=(0,))
+    sags = []
+    for f in (80e3, -80e3):
+        st = bank.initial_state([0.0], [0.0])
+        for _ in range(300):
+            st = bank.step(st, 0.005, [0.0], [f])
+        sags.append(st.y[0, 0])
+    assert sags[0] > 0 > sags[1]  # tension pulls the rod out, compression pushes it in
+    assert 0.2 < abs(sags[0]) / abs(sags[1]) < 5.0  # same order (single-rod: unequal areas)
+
+
+@pytest.mark.parametrize("fault, check", [
+    (Faults(supply_loss=(True, False, False, False)), lambda s0, s: s.y[0, 0] < s0.y[0, 0] - 0.01),  # load back-drives it
+    (Faults(stuck_spool=(True, False, False, False)), lambda s0, s: abs(s.y[0, 0] - s0.y[0, 0]) < 1e-3),  # ignores the command
+    (Faults(sensor_bias_m=(0.005, 0.0, 0.0, 0.0)), lambda s0, s: s.y[0, 0] == pytest.approx(0.02 - 0.005, abs=2e-4)),
+    (Faults(sensor_freeze=(True, False, False, False)), lambda s0, s: s.y[0, 0] > 0.07),  # runs away to the stop
+    (Faults(open_wire=(True, False, False, False)), lambda s0, s: s.y[0, 0] > 0.07),
+])
+def test_faults_physical_and_flagged(cfg, fault, check):
+    bank = ActuatorBank(cfg)
+    st0 = bank.initial_state(np.zeros(4), np.full(4, -40e3))
+    st = st0
+    for _ in range(400):
+        st = bank.step(st, 0.005, np.full(4, 0.02), np.full(4, -40e3), fault)
+        assert np.all(np.isfinite(st.y))
+    assert check(st0, st)
+    assert st.status[0] == STATUS["fault"] and st.status[1] != STATUS["fault"]
+
+
+def test_deterministic_with_seeded_noise(cfg):
+    noisy = cfg.model_copy(update={"sensor": cfg.sensor.model_copy(update={"noise_std_m": 1e-5})})
+    runs = []
+    for _ in range(2):
+        bank = ActuatorBank(noisy)
+        st = bank.initial_state(np.zeros(4), np.zeros(4))
+        for _ in range(50):
+            st = bank.step(st, 0.005, np.full(4, 0.01), np.zeros(4))
+        runs.append(st.y.copy())
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_single_channel_matches_the_bank(cfg):
+    full, single = ActuatorBank(cfg), ActuatorBank(cfg, channels=(2,))
+    a, b = full.initial_state(np.zeros(4), np.full(4, 1e4)), single.initial_state([0.0], [1e4])
+    for _ in range(40):
+        a = full.step(a, 0.005, np.full(4, 0.03), np.full(4, 1e4))
+        b = single.step(b, 0.005, [0.03], [1e4])
+    assert np.array_equal(a.y[2], b.y[0])

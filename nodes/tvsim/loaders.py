@@ -13,7 +13,7 @@ from tvsim.models.engine.maps import MapTable, map_from_json
 from tvsim.models.engine.spec import EngineSpec
 from tvsim.paths import config_dir
 
-__all__ = ["load_engine", "engine_path", "maps_dir", "load_nozzle", "load_actuators"]
+__all__ = ["load_engine", "engine_path", "maps_dir", "load_nozzle", "load_actuators", "load_controller", "load_scenario"]
 
 
 def maps_dir() -> Path:
@@ -96,3 +96,17 @@ def load_actuators(name_or_path: str | Path | None = None):
     from tvsim.models.hydraulics.params import ActuatorConfig
 
     return load_model(_named("actuator", name_or_path), ActuatorConfig)
+
+
+def load_controller(name_or_path: str | Path | None = None):
+    """The validated controller file ``config/controller/NAME.yaml``."""
+    from tvsim.models.fadec.params import ControllerConfig
+
+    return load_model(_named("controller", name_or_path), ControllerConfig)
+
+
+def load_scenario(name_or_path: str | Path):
+    """The validated scenario ``config/scenarios/NAME.yaml`` (or a path)."""
+    from tvsim.sim.scenario import Scenario
+
+    return load_model(_named("scenarios", name_or_path), Scenario)

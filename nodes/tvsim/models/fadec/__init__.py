@@ -1,0 +1,1 @@
+"""FADEC control law: schedules, velocity-form PI loops, min/max selection, limits."""

@@ -1,0 +1,174 @@
+"""The FADEC control law (the paper's plan: NH by main fuel, NL by A8), with protection.
+
+Fuel: velocity-form PI loops d(Wf)/dt = kp de/dt + ki e, e = target - measured, for the NH
+demand and for each limit (T41 max, NH max, NL max, HPC surge-margin minimum). The smallest
+fuel-rate demand wins (min selection), then the fuel-rate limits, then the floors (minimum
+fuel, the Wf/P3 deceleration schedule) and the ceiling; one integrator for all loops, so the
+transfer between loops is bumpless and nothing winds up. ``in_control`` names the winner.
+
+A8: a velocity-form PI on NL (opening A8 raises NL), rate- and range-limited. In the
+*compensated* mode the loop acts on the effective throat area and the geometric command is
+A8_eff / C_A8e(pose): the throat-area loss of the vector deflection (eq 34) is fed forward
+from the nozzle model instead of waiting for the NL error (beyond the paper).
+
+Afterburner: above the light-off PLA, fuel from the Wf_ab/P3 schedule, rate-limited; the NL
+loop opens A8 to hold NL. Vector angle: the flight-side demand, range- and rate-limited.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import numpy as np
+
+from tvsim.models.fadec.params import ControllerConfig
+
+__all__ = ["Sensed", "FadecState", "FadecOutput", "Fadec", "LIMIT_BITS"]
+
+LIMIT_BITS = {"t41_max": 1, "nh_max": 2, "nl_max": 4, "sm_min": 8, "wf_rate": 64, "a8_range": 128,
+              "a8_rate": 256, "vector_rate": 512, "wf_min": 16, "decel": 32}  # = FadecCommand.LIMIT_*
+
+
+@dataclass(frozen=True)
+class Sensed:
+    """What the FADEC reads each step (engine sensors, flight side, nozzle feedback)."""
+
+    nl_rpm: float
+    nh_rpm: float
+    t41_k: float
+    p3_pa: float
+    sm_hpc_pct: float
+    tt2_k: float
+    pla_deg: float
+    vector_demand_deg: float
+    npr: float
+
+
+@dataclass(frozen=True)
+class FadecState:
+    """Integrators and held values."""
+
+    wf_kg_s: float
+    wf_ab_kg_s: float
+    a8_state_m2: float  # geometric (baseline) or effective (compensated) throat command
+    vector_deg: float
+    prev_errors: tuple[float, ...]  # nh, nh_max, nl_max, t41_max, sm_min, nl
+    in_control: str = "nh"
+    flags: int = 0
+
+
+@dataclass(frozen=True)
+class FadecOutput:
+    """Commands of one step."""
+
+    wf_kg_s: float
+    wf_ab_kg_s: float
+    a8_cmd_m2: float  # geometric
+    vector_cmd_deg: float
+    nh_demand_rpm: float
+    nl_demand_rpm: float
+    in_control: str
+    flags: int
+    ab_lit: bool
+
+
+class Fadec:
+    """The control law; ``c_a8e_of`` gives C_A8e for (A8, vector angle) in compensated mode.
+
+    Parameters
+    ----------
+    cfg : ControllerConfig
+    mode : {"baseline", "compensated"}
+    c_a8e_of : callable, optional
+        (a8_geometric_m2, vector_deg) -> C_A8e; required in compensated mode.
+    """
+
+    def __init__(self, cfg: ControllerConfig, mode: str = "baseline",
+                 c_a8e_of: Callable[[float, float], float] | None = None) -> None:
+        if mode not in ("baseline", "compensated"):
+            raise ValueError(f"mode must be 'baseline' or 'compensated' (got {mode!r})")
+        if mode == "compensated" and c_a8e_of is None:
+            raise ValueError("compensated mode needs c_a8e_of")
+        self.cfg = cfg
+        self.mode = mode
+        self.c_a8e_of = c_a8e_of
+
+    def demands(self, pla_deg: float, tt2_k: float) -> tuple[float, float]:
+        """(NH, NL) physical demands [rpm] from the corrected schedules."""
+        s = self.cfg.schedules
+        pla = min(pla_deg, s.pla_deg[-1])
+        th = math.sqrt(tt2_k / 288.15)
+        return float(np.interp(pla, s.pla_deg, s.nh_corr_rpm)) * th, float(np.interp(pla, s.pla_deg, s.nl_corr_rpm)) * th
+
+    def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
+                      sensed: Sensed | None = None) -> FadecState:
+        """Bumpless start from a trimmed engine."""
+        a8_state = a8_geom_m2
+        if self.mode == "compensated":
+            a8_state = a8_geom_m2 * self.c_a8e_of(a8_geom_m2, vector_deg)
+        errs = self._errors(sensed) if sensed is not None else (0.0,) * 6
+        return FadecState(wf_kg_s, wf_ab_kg_s, a8_state, vector_deg, errs)
+
+    def _errors(self, s: Sensed) -> tuple[float, ...]:
+        lim = self.cfg.limits
+        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
+        return (nh_d - s.nh_rpm, lim.nh_max_rpm - s.nh_rpm, lim.nl_max_rpm - s.nl_rpm,
+                lim.t41_max_k - s.t41_k, s.sm_hpc_pct - lim.sm_hpc_min_pct, nl_d - s.nl_rpm)
+
+    def step(self, state: FadecState, s: Sensed, dt: float) -> tuple[FadecState, FadecOutput]:
+        """One control step of ``dt`` seconds."""
+        cfg, lim, g = self.cfg, self.cfg.limits, self.cfg.gains
+        errs = self._errors(s)
+        prev = state.prev_errors
+        names = ("nh", "nh_max", "nl_max", "t41_max", "sm_min")
+        gains = (g.nh, g.nh_max, g.nl_max, g.t41_max, g.sm_min)
+        rates = [gk.kp * (e - ep) / dt + gk.ki * e for gk, e, ep in zip(gains, errs[:5], prev[:5])]
+        k = int(np.argmin(rates))
+        wf_dot, winner = rates[k], names[k]
+        flags = 0 if winner == "nh" else LIMIT_BITS[winner]
+        if wf_dot > lim.wf_rate_up_kg_s2:
+            wf_dot, winner, flags = lim.wf_rate_up_kg_s2, ("wf_rate" if winner == "nh" else winner), flags | LIMIT_BITS["wf_rate"]
+        elif wf_dot < -lim.wf_rate_down_kg_s2:
+            wf_dot, winner, flags = -lim.wf_rate_down_kg_s2, ("wf_rate" if winner == "nh" else winner), flags | LIMIT_BITS["wf_rate"]
+        wf = state.wf_kg_s + wf_dot * dt
+        floor = max(lim.wf_min_kg_s, lim.wf_over_p3_min * s.p3_pa * 1e-6)
+        if wf < floor:
+            wf, winner, flags = floor, "decel", flags | LIMIT_BITS["decel"]
+        wf = min(wf, lim.wf_max_kg_s)
+        # afterburner
+        ab = cfg.afterburner
+        lit = s.pla_deg > ab.pla_light_deg
+        wf_ab_target = float(np.interp(s.pla_deg, ab.pla_deg, ab.wf_over_p3)) * s.p3_pa * 1e-6 if lit else 0.0
+        step_ab = ab.rate_kg_s2 * dt
+        wf_ab = state.wf_ab_kg_s + min(max(wf_ab_target - state.wf_ab_kg_s, -step_ab), step_ab)
+        # NL by A8 (velocity form), range and rate limits
+        g8 = g.nl_a8
+        a8_dot = g8.kp * (errs[5] - prev[5]) / dt + g8.ki * errs[5]
+        if abs(a8_dot) > lim.a8_rate_m2_s:
+            a8_dot = math.copysign(lim.a8_rate_m2_s, a8_dot)
+            flags |= LIMIT_BITS["a8_rate"]
+        a8_state = state.a8_state_m2 + a8_dot * dt
+        # vector angle: range then rate
+        v_target = min(max(s.vector_demand_deg, -lim.vector_range_deg), lim.vector_range_deg)
+        dv = lim.vector_rate_deg_s * dt
+        vec = state.vector_deg + min(max(v_target - state.vector_deg, -dv), dv)
+        if abs(v_target - vec) > 1e-9:
+            flags |= LIMIT_BITS["vector_rate"]
+        a8_geom = a8_state
+        lo, hi = lim.a8_range_m2
+        if self.mode == "compensated":
+            c = self.c_a8e_of(min(max(a8_state, lo), hi), vec)
+            a8_geom = a8_state / c  # eq 34 fed forward: keep the effective throat
+            lo_s, hi_s = lo * c, hi * c
+        else:
+            lo_s, hi_s = lo, hi
+        if a8_geom < lo or a8_geom > hi:
+            flags |= LIMIT_BITS["a8_range"]
+            a8_geom = min(max(a8_geom, lo), hi)
+            a8_state = min(max(a8_state, lo_s), hi_s)
+        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
+        new = replace(state, wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_state_m2=a8_state, vector_deg=vec,
+                      prev_errors=errs, in_control=winner, flags=flags)
+        return new, FadecOutput(wf, wf_ab, a8_geom, vec, nh_d, nl_d, winner, flags, lit)

@@ -14,6 +14,13 @@ afterburner:
   pla_deg:      [70.0, 80.0, 90.0, 100.0, 110.0]
   wf_over_p3:   [0.0, 0.66, 0.88, 1.11, 1.36]
   rate_kg_s2: 1.5
+a8_schedule:
+  # open-loop A8 vs the afterburner fuel actually delivered (Wf_ab/P3, kg/s per MPa): design
+  # A8 dry, opening with the afterburner as the same engine's schedule does to hold NL; the NL
+  # loop trims around it within +-trim_max
+  wf_ab_over_p3: [0.0, 0.66, 0.88, 1.11, 1.36]
+  a8_m2:         [0.1914, 0.2622, 0.2799, 0.2970, 0.3138]
+  trim_max: 0.15
 limits:
   t41_max_k: 1720.0
   nh_max_rpm: 14250.0
@@ -34,5 +41,5 @@ gains:
   nh_max:  {kp: 1.0e-3, ki: 5.0e-3}
   nl_max:  {kp: 1.0e-3, ki: 5.0e-3}
   t41_max: {kp: 2.0e-3, ki: 1.0e-2}     # kg/s per K
-  sm_min:  {kp: 5.0e-2, ki: 2.0e-1}     # kg/s per % margin
-  nl_a8:   {kp: 6.0e-5, ki: 1.5e-4}     # m^2 per rpm
+  sm_min:  {kp: 0.0, ki: 2.0e-1}        # kg/s per % margin (integral only: the margin estimate is noisy)
+  nl_a8:   {kp: 3.0e-4, ki: 8.0e-4}     # A8 trim (fraction of the scheduled A8) per rpm

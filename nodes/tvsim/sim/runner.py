@@ -286,6 +286,8 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
         "sm_hpc_min_pct": float(np.min(s["sm_hpc_pct"])), "t41_max_k": float(np.max(s["t41_k"])),
         "nh_max_rpm": float(np.max(s["nh_rpm"])), "nl_max_rpm": float(np.max(s["nl_rpm"])),
         "a8_tracking_error_max_m2": float(np.max(np.abs(s["a8_m2"][settle] - s["a8_cmd_m2"][settle]))),
+        "a8_tracking_error_rms_m2": float(np.sqrt(np.mean((s["a8_m2"][settle] - s["a8_cmd_m2"][settle]) ** 2))),
+        "a8_eff_variation_pct": var_pct("a8_eff_m2"),
         "a8_upper_fluctuation_pct": float(np.max(dev[settle]) / span8 * 100.0),
         "c_a8e_min": float(np.min(s["c_a8e"])), "c_thr_min": float(np.min(s["c_thr"])),
         "a8_upper_load_ratio": float(np.max(np.abs(s["load_a8_upper_n"])) / abs(s["load_a8_upper_n"][0]))

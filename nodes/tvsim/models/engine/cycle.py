@@ -171,10 +171,11 @@ class CycleModel:
         return mix(duct(fs44, self.spec.losses.hpt_duct), bleed_lpt)
 
     def _exhaust(
-        self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None, wf_ab: float | None
+        self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None, wf_ab: float | None,
+        statics=None,
     ) -> tuple[FlowStation, FlowStation, float]:
         L = self.spec.losses
-        fs64 = duct(mix_out(fs6, fs16, a6, a16), L.mixer_duct)
+        fs64 = duct(mix_out(fs6, fs16, a6, a16, statics), L.mixer_duct)
         fs7, wfab = afterburner(fs64, self.spec.afterburner_eff, L.afterburner_unlit, L.afterburner_lit, t7, wf_ab)
         return fs64, fs7, wfab
 
@@ -385,10 +386,9 @@ class CycleModel:
         fs16 = duct(fs13, L.bypass_duct)
         if fs16.w <= 0.0:  # reversed bypass: keep the residual defined and push back
             fs16 = fs16._replace(w=1e-6 * w2)
-        ps6, _, _ = static_state(fs6, sz.a6_m2)
-        ps16, _, _ = static_state(fs16, sz.a16_m2)
-        e5 = (ps6 - ps16) / ps6
-        fs64, fs7, wfab = self._exhaust(fs6, fs16, sz.a6_m2, sz.a16_m2, op.t7_k, op.wf_ab_kg_s)
+        st6, st16 = static_state(fs6, sz.a6_m2), static_state(fs16, sz.a16_m2)
+        e5 = (st6[0] - st16[0]) / st6[0]
+        fs64, fs7, wfab = self._exhaust(fs6, fs16, sz.a6_m2, sz.a16_m2, op.t7_k, op.wf_ab_kg_s, (st6, st16))
         # nozzle throat (eq 31, 35)
         a8_eff = op.a8_m2 * s.nozzle.cd8 * op.c_a8e
         cap, _ = throat_capacity(fs7, a8_eff, amb.p_pa)

@@ -40,10 +40,13 @@ def _impulse(fs: FlowStation, area: float, ps: float, mach: float) -> float:
     return ps * area * (1.0 + g * mach * mach)
 
 
-def mix_out(core: FlowStation, bypass: FlowStation, a_core: float, a_bypass: float) -> FlowStation:
-    """Fully mixed stream at the exit of a constant-area mixer."""
-    ps6, m6, _ = static_state(core, a_core)
-    ps16, m16, _ = static_state(bypass, a_bypass)
+def mix_out(core: FlowStation, bypass: FlowStation, a_core: float, a_bypass: float,
+            statics: tuple[tuple[float, float, bool], tuple[float, float, bool]] | None = None) -> FlowStation:
+    """Fully mixed stream at the exit of a constant-area mixer.
+
+    ``statics`` = (static_state(core), static_state(bypass)) when the caller has them.
+    """
+    (ps6, m6, _), (ps16, m16, _) = statics or (static_state(core, a_core), static_state(bypass, a_bypass))
     imp = _impulse(core, a_core, ps6, m6) + _impulse(bypass, a_bypass, ps16, m16)
     w = core.w + bypass.w
     wa = core.w_air + bypass.w_air

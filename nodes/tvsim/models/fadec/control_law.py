@@ -6,10 +6,11 @@ fuel-rate demand wins (min selection), then the fuel-rate limits, then the floor
 fuel, the Wf/P3 deceleration schedule) and the ceiling; one integrator for all loops, so the
 transfer between loops is bumpless and nothing winds up. ``in_control`` names the winner.
 
-A8: a velocity-form PI on NL (opening A8 raises NL), rate- and range-limited. In the
-*compensated* mode the loop acts on the effective throat area and the geometric command is
-A8_eff / C_A8e(pose): the throat-area loss of the vector deflection (eq 34) is fed forward
-from the nozzle model instead of waiting for the NL error (beyond the paper).
+A8: the scheduled A8(PLA) times (1 + trim), the trim from a velocity-form PI on NL (opening
+A8 raises NL) within +-trim_max, then rate- and range-limited. In the *compensated* mode the
+result is an effective throat area and the geometric command is A8_eff / C_A8e(pose): the
+throat-area loss of the vector deflection (eq 34) is fed forward from the nozzle model
+instead of waiting for the NL error (beyond the paper).
 
 Afterburner: above the light-off PLA, fuel from the Wf_ab/P3 schedule, rate-limited; the NL
 loop opens A8 to hold NL. Vector angle: the flight-side demand, range- and rate-limited.
@@ -52,7 +53,8 @@ class FadecState:
 
     wf_kg_s: float
     wf_ab_kg_s: float
-    a8_state_m2: float  # geometric (baseline) or effective (compensated) throat command
+    a8_trim: float  # NL-loop trim of the scheduled A8 (fraction)
+    a8_cmd_m2: float  # last geometric command (for the rate limit)
     vector_deg: float
     prev_errors: tuple[float, ...]  # nh, nh_max, nl_max, t41_max, sm_min, nl
     in_control: str = "nh"
@@ -102,14 +104,21 @@ class Fadec:
         th = math.sqrt(tt2_k / 288.15)
         return float(np.interp(pla, s.pla_deg, s.nh_corr_rpm)) * th, float(np.interp(pla, s.pla_deg, s.nl_corr_rpm)) * th
 
+    def a8_scheduled(self, wf_ab_kg_s: float, p3_pa: float) -> float:
+        """Open-loop A8 for the afterburner fuel being delivered [m^2]."""
+        sch = self.cfg.a8_schedule
+        return float(np.interp(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), sch.wf_ab_over_p3, sch.a8_m2))
+
     def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
                       sensed: Sensed | None = None) -> FadecState:
-        """Bumpless start from a trimmed engine."""
-        a8_state = a8_geom_m2
+        """Bumpless start from a trimmed engine (the trim absorbs the A8 the trim found)."""
+        a8_eff = a8_geom_m2
         if self.mode == "compensated":
-            a8_state = a8_geom_m2 * self.c_a8e_of(a8_geom_m2, vector_deg)
+            a8_eff = a8_geom_m2 * self.c_a8e_of(a8_geom_m2, vector_deg)
+        p3 = sensed.p3_pa if sensed is not None else 1e6
+        trim = a8_eff / self.a8_scheduled(wf_ab_kg_s, p3) - 1.0
         errs = self._errors(sensed) if sensed is not None else (0.0,) * 6
-        return FadecState(wf_kg_s, wf_ab_kg_s, a8_state, vector_deg, errs)
+        return FadecState(wf_kg_s, wf_ab_kg_s, trim, a8_geom_m2, vector_deg, errs)
 
     def _errors(self, s: Sensed) -> tuple[float, ...]:
         lim = self.cfg.limits
@@ -143,13 +152,12 @@ class Fadec:
         wf_ab_target = float(np.interp(s.pla_deg, ab.pla_deg, ab.wf_over_p3)) * s.p3_pa * 1e-6 if lit else 0.0
         step_ab = ab.rate_kg_s2 * dt
         wf_ab = state.wf_ab_kg_s + min(max(wf_ab_target - state.wf_ab_kg_s, -step_ab), step_ab)
-        # NL by A8 (velocity form), range and rate limits
+        # NL by A8: scheduled A8 with a PI trim (velocity form), then range and rate limits
         g8 = g.nl_a8
-        a8_dot = g8.kp * (errs[5] - prev[5]) / dt + g8.ki * errs[5]
-        if abs(a8_dot) > lim.a8_rate_m2_s:
-            a8_dot = math.copysign(lim.a8_rate_m2_s, a8_dot)
-            flags |= LIMIT_BITS["a8_rate"]
-        a8_state = state.a8_state_m2 + a8_dot * dt
+        tmax = cfg.a8_schedule.trim_max
+        trim = state.a8_trim + (g8.kp * (errs[5] - prev[5]) / dt + g8.ki * errs[5]) * dt
+        trim = min(max(trim, -tmax), tmax)
+        a8_state = self.a8_scheduled(wf_ab, s.p3_pa) * (1.0 + trim)
         # vector angle: range then rate
         v_target = min(max(s.vector_demand_deg, -lim.vector_range_deg), lim.vector_range_deg)
         dv = lim.vector_rate_deg_s * dt
@@ -159,16 +167,15 @@ class Fadec:
         a8_geom = a8_state
         lo, hi = lim.a8_range_m2
         if self.mode == "compensated":
-            c = self.c_a8e_of(min(max(a8_state, lo), hi), vec)
-            a8_geom = a8_state / c  # eq 34 fed forward: keep the effective throat
-            lo_s, hi_s = lo * c, hi * c
-        else:
-            lo_s, hi_s = lo, hi
+            a8_geom = a8_state / self.c_a8e_of(min(max(a8_state, lo), hi), vec)  # eq 34 fed forward
         if a8_geom < lo or a8_geom > hi:
             flags |= LIMIT_BITS["a8_range"]
             a8_geom = min(max(a8_geom, lo), hi)
-            a8_state = min(max(a8_state, lo_s), hi_s)
+        da = lim.a8_rate_m2_s * dt
+        if abs(a8_geom - state.a8_cmd_m2) > da:
+            flags |= LIMIT_BITS["a8_rate"]
+            a8_geom = state.a8_cmd_m2 + math.copysign(da, a8_geom - state.a8_cmd_m2)
         nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
-        new = replace(state, wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_state_m2=a8_state, vector_deg=vec,
+        new = replace(state, wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_trim=trim, a8_cmd_m2=a8_geom, vector_deg=vec,
                       prev_errors=errs, in_control=winner, flags=flags)
         return new, FadecOutput(wf, wf_ab, a8_geom, vec, nh_d, nl_d, winner, flags, lit)

@@ -37,6 +37,18 @@ class Afterburner(StrictModel):
         return self
 
 
+class A8Schedule(StrictModel):
+    wf_ab_over_p3: tuple[float, ...]
+    a8_m2: tuple[float, ...]
+    trim_max: float = Field(gt=0.0, le=0.5)
+
+    @model_validator(mode="after")
+    def _shape(self) -> "A8Schedule":
+        if len(self.wf_ab_over_p3) != len(self.a8_m2) or len(self.a8_m2) < 2:
+            raise ValueError("a8_schedule: wf_ab_over_p3 and a8_m2 must have the same length >= 2")
+        return self
+
+
 class Limits(StrictModel):
     t41_max_k: float = Field(gt=800.0, le=2300.0)
     nh_max_rpm: float = Field(gt=0.0)
@@ -73,5 +85,6 @@ class ControllerConfig(StrictModel):
     name: str
     schedules: Schedules
     afterburner: Afterburner
+    a8_schedule: A8Schedule
     limits: Limits
     gains: Gains

@@ -140,8 +140,15 @@ class Gas:
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
         t = min(max(t_guess, _T_MIN), _T_MAX)
+        inv = 1.0 / (1.0 + far)
         for _ in range(30):
-            dt = (self.h(t, far) - h) / self.cp(t, far)
+            a, d = self._sets(t)
+            # h and cp in one pass of each polynomial (Horner)
+            ha = t * (a[0] + t * (a[1] / 2 + t * (a[2] / 3 + t * (a[3] / 4 + t * a[4] / 5)))) + a[5]
+            hd = t * (d[0] + t * (d[1] / 2 + t * (d[2] / 3 + t * (d[3] / 4 + t * d[4] / 5)))) + d[5]
+            cpa = a[0] + t * (a[1] + t * (a[2] + t * (a[3] + t * a[4])))
+            cpd = d[0] + t * (d[1] + t * (d[2] + t * (d[3] + t * d[4])))
+            dt = ((ha + far * hd) * inv - h) / ((cpa + far * cpd) * inv)
             t = min(max(t - dt, _T_MIN), _T_MAX)
             if abs(dt) < 1e-9 * t:
                 return t

@@ -205,6 +205,8 @@ class ActuatorBank:
         self.h = cfg.integration.substep_s
         self._rng = np.random.default_rng(cfg.sensor.seed)
         self._noise_std = cfg.sensor.noise_std_m
+        self._no_fault_arrays = None
+        self._zero_noise: np.ndarray | None = None
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
@@ -225,21 +227,34 @@ class ActuatorBank:
         return BankState(0.0, y, z.copy(), x.copy(), x.copy(), z.copy(), x.copy(), np.zeros(n, dtype=np.int64), np.zeros(n),
                          np.zeros(n, dtype=np.int64), 0)
 
+    def _fault_arrays(self, faults: Faults):
+        if faults is NO_FAULTS and self._no_fault_arrays is not None:
+            return self._no_fault_arrays
+        sel = list(self.channels)
+        arrays = (np.array(faults.supply_loss)[sel], np.array(faults.stuck_spool)[sel],
+                  np.array(faults.sensor_bias_m, dtype=float)[sel], np.array(faults.sensor_freeze)[sel],
+                  np.array(faults.open_wire)[sel])
+        if faults is NO_FAULTS:
+            self._no_fault_arrays = arrays
+        return arrays
+
     def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS) -> BankState:
         """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state."""
         n_sub = max(1, int(round(dt_s / self.h)))
         n = len(self.channels)
-        sel = list(self.channels)
         y = state.y.copy()
         integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
         cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
         stops = state.stop_substeps.copy()
-        noise = self._rng.normal(0.0, self._noise_std, (n_sub, n)) if self._noise_std > 0 else np.zeros((n_sub, n))
+        if self._noise_std > 0:
+            noise = self._rng.normal(0.0, self._noise_std, (n_sub, n))
+        else:
+            if self._zero_noise is None or self._zero_noise.shape != (n_sub, n):
+                self._zero_noise = np.zeros((n_sub, n))
+            noise = self._zero_noise
         _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
                 np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float), n_sub, self.h,
-                np.array(faults.supply_loss)[sel], np.array(faults.stuck_spool)[sel],
-                np.array(faults.sensor_bias_m, dtype=float)[sel], np.array(faults.sensor_freeze)[sel],
-                np.array(faults.open_wire)[sel], noise)
+                *self._fault_arrays(faults), noise)
         return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,
                        current_a=cur, sensor_m=sens, status=status, max_pressure_pa=pmax, stop_substeps=stops,
                        steps=state.steps + 1)

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -94,11 +95,18 @@ def prandtl_meyer(m: np.ndarray, g: float) -> np.ndarray:
     return a * np.arctan(b / a) - np.arctan(b)
 
 
+@lru_cache(maxsize=64)
+def _pm_table(g_key: float) -> tuple[np.ndarray, np.ndarray]:
+    m = 1.0 + np.geomspace(1e-8, 9.0, 6000)
+    return prandtl_meyer(m, g_key), m
+
+
 def mach_from_prandtl_meyer(nu: np.ndarray, g: float) -> np.ndarray:
-    """Inverse of :func:`prandtl_meyer` (Newton, vectorised)."""
+    """Inverse of :func:`prandtl_meyer`: table start, then Newton (vectorised)."""
     nu = np.clip(nu, 0.0, 0.95 * (math.pi / 2) * (math.sqrt((g + 1) / (g - 1)) - 1))
-    m = 1.0 + 1.3 * nu ** 0.7 + 1e-9
-    for _ in range(40):
+    tab_nu, tab_m = _pm_table(round(g, 4))
+    m = np.maximum(np.interp(nu, tab_nu, tab_m), 1.0 + 1e-12)
+    for _ in range(10):
         f = prandtl_meyer(m, g) - nu
         df = np.sqrt(m * m - 1.0) / (m * (1 + 0.5 * (g - 1) * m * m))
         step = f / np.maximum(df, 1e-9)
@@ -108,8 +116,36 @@ def mach_from_prandtl_meyer(nu: np.ndarray, g: float) -> np.ndarray:
     return np.where(nu <= 0.0, 1.0, m)
 
 
+@lru_cache(maxsize=64)
+def _area_mach_table(g_key: float, supersonic: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(A/A*, Mach) on one branch, dense in log(A/A* - 1), for a gamma rounded to 1e-4."""
+    g = g_key
+    if supersonic:
+        m = 1.0 + np.geomspace(1e-7, 5.0, 6000)
+    else:
+        m = 1.0 - np.geomspace(1e-7, 1.0 - 1e-4, 6000)
+    ar = (1 / m) * ((2 / (g + 1)) * (1 + 0.5 * (g - 1) * m * m)) ** ((g + 1) / (2 * (g - 1)))
+    order = np.argsort(ar)
+    return ar[order], m[order]
+
+
 def _mach_from_area(ar: np.ndarray, g: float, supersonic: bool) -> np.ndarray:
-    """Vectorised A/A* -> Mach on one branch (Newton on the flow function)."""
+    """Vectorised A/A* -> Mach on one branch: table interpolation, then one Newton step."""
+    ar = np.maximum(ar, 1.0)
+    tab_ar, tab_m = _area_mach_table(round(g, 4), supersonic)
+    m = np.interp(ar, tab_ar, tab_m)
+    k = (g + 1) / (2 * (g - 1))
+    t = 1 + 0.5 * (g - 1) * m * m
+    base = ((2 / (g + 1)) * t) ** k
+    df = base * ((m * m - 1) / (m * m * t))
+    ok = np.abs(df) > 1e-9
+    m = np.where(ok, m - (base / m - ar) / np.where(ok, df, 1.0), m)
+    m = np.maximum(m, 1.0) if supersonic else np.minimum(m, 1.0)
+    return np.where(ar <= 1.0 + 1e-12, 1.0, m)
+
+
+def _mach_from_area_newton(ar: np.ndarray, g: float, supersonic: bool) -> np.ndarray:
+    """Vectorised A/A* -> Mach on one branch (Newton on the flow function); the reference."""
     ar = np.maximum(ar, 1.0)
     # starting points from the asymptotes: subsonic M ~ 1/ar-like, supersonic from the
     # near-sonic expansion M - 1 ~ sqrt(2 (ar - 1) / (g + 1)) blended with the large-ar form

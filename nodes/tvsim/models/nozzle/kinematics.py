@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from tvsim.models.nozzle.geometry import NozzleGeometry
 
 __all__ = ["SideAngles", "NozzlePose", "Kinematics", "KinematicsError"]
@@ -122,6 +124,16 @@ class Kinematics:
         env = g.envelope
         self._eps_bracket = (self._eps_for_half_height(env.a8_m2[1] / g.width_m / 2) - math.radians(10.0),
                              self._eps_for_half_height(env.a8_m2[0] / g.width_m / 2) + math.radians(10.0))
+        self._eps_table = None
+        try:
+            e_grid = np.linspace(self._eps_bracket[0], self._eps_bracket[1], 400)
+            s_grid = np.array([self._actuator_length(e) for e in e_grid])
+            if np.all(np.diff(s_grid) > 0):
+                self._eps_table = (s_grid, e_grid)
+            elif np.all(np.diff(s_grid) < 0):
+                self._eps_table = (s_grid[::-1], e_grid[::-1])
+        except KinematicsError:
+            self._eps_table = None  # part of the bracket unreachable: the bracketed solve remains
 
     # -- A8 chain -----------------------------------------------------------------------
     def _eps_for_half_height(self, half: float) -> float:
@@ -152,7 +164,21 @@ class Kinematics:
         return math.hypot(k[0] - self._m[0], k[1] - self._m[1]) - self._l_mk0
 
     def _eps_from_a8_stroke(self, stroke: float) -> float:
-        """Forward A8 chain: actuator stroke -> convergent angle (Newton on the closed inverse)."""
+        """Forward A8 chain: actuator stroke -> convergent angle.
+
+        A start from a dense table of the closed-form inverse, then Newton (bracketed)."""
+        if self._eps_table is not None:
+            s_tab, e_tab = self._eps_table
+            if s_tab[0] <= stroke <= s_tab[-1]:
+                eps = float(np.interp(stroke, s_tab, e_tab))
+                for _ in range(8):
+                    f = self._actuator_length(eps) - stroke
+                    if abs(f) < 1e-14:
+                        return eps
+                    de = 1e-7
+                    df = (self._actuator_length(eps + de) - f - stroke) / de
+                    eps -= f / df
+                return eps
         lo, hi = self._eps_bracket
         f_lo, f_hi = self._actuator_length(lo) - stroke, self._actuator_length(hi) - stroke
         if f_lo * f_hi > 0:

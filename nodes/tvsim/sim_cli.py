@@ -1,0 +1,168 @@
+"""``./tvsim sim`` (one scenario in process) and ``./tvsim paper`` (the paper's figures beside ours)."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+
+from tvsim.jsonio import dumps
+
+__all__ = ["sim", "paper", "build_runner"]
+
+
+def build_runner(scenario: str, controller: Optional[str]):
+    """Load every config and wire a :class:`~tvsim.sim.runner.Runner`."""
+    from tvsim.bus.topics import load_bus
+    from tvsim.loaders import load_actuators, load_controller, load_engine, load_nozzle, load_scenario
+    from tvsim.models.engine.cycle import CycleModel
+    from tvsim.sim.runner import Rates, Runner
+
+    sc = load_scenario(scenario)
+    return Runner(CycleModel(*load_engine()), load_nozzle(), load_actuators(), load_controller(),
+                  Rates.from_bus(load_bus()), sc, controller)
+
+
+def _run(runner, quiet: bool):
+    from rich.progress import Progress
+
+    with Progress(transient=True, disable=quiet) as prog:
+        task = prog.add_task(f"sim {runner.sc.name} ({runner.mode})", total=1.0)
+        res = runner.run(lambda f: prog.update(task, completed=f))
+    return res
+
+
+def _write(res, out: Path, name: str) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    keys = list(res.signals)
+    with (out / "signals.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(keys)
+        cols = [res.signals[k] for k in keys]
+        for i in range(cols[0].size):
+            w.writerow([c[i] if isinstance(c[i], str) else f"{c[i]:.9g}" for c in cols])
+    (out / "summary.json").write_text(dumps(res.summary))
+    _plot(res.signals, out / "fig17.png", name)
+
+
+def _plot(s: dict, path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = s["t_s"]
+    panels = [
+        ("vector angle [deg]", [("vector_demand_deg", "demand"), ("vector_geom_deg", "geometric"), ("vector_eff_deg", "effective")]),
+        ("A8 [m^2]", [("a8_cmd_m2", "command"), ("a8_m2", "geometric"), ("a8_eff_m2", "effective")]),
+        ("NL [rpm]", [("nl_rpm", "NL"), ("nl_demand_rpm", "demand")]),
+        ("NH [rpm]", [("nh_rpm", "NH"), ("nh_demand_rpm", "demand")]),
+        ("net thrust [kN]", [("thrust_net_n", "F_net")]),
+        ("T41 [K]", [("t41_k", "T41")]),
+        ("HPC surge margin [%]", [("sm_hpc_pct", "SM_HPC")]),
+        ("main fuel [kg/s]", [("wf_kg_s", "Wf")]),
+        ("A8 upper actuator", [("stroke_cmd_a8_upper_m", "command [m]"), ("stroke_a8_upper_m", "position [m]")]),
+        ("actuator loads [kN]", [("load_a8_upper_n", "A8 upper"), ("load_a8_lower_n", "A8 lower"),
+                                 ("load_a9_upper_n", "A9 upper"), ("load_a9_lower_n", "A9 lower")]),
+    ]
+    fig, axes = plt.subplots(5, 2, figsize=(11, 13), sharex=True)
+    for ax, (label, series) in zip(axes.flat, panels):
+        for key, name in series:
+            scale = 1e-3 if key.startswith(("thrust", "load")) else 1.0
+            ax.plot(t, s[key] * scale, label=name)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if len(series) > 1:
+            ax.legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(f"{title} (paper Fig 17 style)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def sim(
+    scenario: str = typer.Argument(..., help="Scenario name under config/scenarios/ or a path."),
+    controller: Optional[str] = typer.Option(None, "--controller", help="baseline (the paper's PID) or compensated."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Folder for signals.csv, summary.json, fig17.png."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+) -> None:
+    """Run one scenario through the comprehensive model in one process (the reference).
+
+    Examples: ./tvsim sim cruise_vector_20  |  ./tvsim sim cruise_vector_20 --controller compensated --out out/cvc
+    """
+    if controller not in (None, "baseline", "compensated"):
+        raise typer.BadParameter("must be baseline or compensated", param_hint="--controller")
+    runner = build_runner(scenario, controller)
+    res = _run(runner, as_json)
+    if out is not None:
+        _write(res, out, f"{runner.sc.name}, {runner.mode}")
+    if as_json:
+        typer.echo(dumps(res.summary))
+    else:
+        for k, v in res.summary.items():
+            typer.echo(f"{k:<28} {v:.6g}" if isinstance(v, float) else f"{k:<28} {v}")
+
+
+PAPER = {
+    "flow_capacity_change_pct_20deg": (-6.5, "C_A8e at 20 deg vs 0 (eq 34), spectrum at subsonic cruise"),
+    "thrust_coeff_change_pct_20deg": (-0.5, "C_thR at 20 deg (eq 36), spectrum at subsonic cruise"),
+    "a8_upper_load_ratio_20deg": (2.0, "|F_A8 upper| at 20 deg / at 0 deg, spectrum at subsonic cruise"),
+    "a8_displacement_fluctuation_pct": (1.225, "max |x - x_cmd| of the upper A8 actuator / its working stroke, cruise_vector_20"),
+    "nl_variation_pct": (1.78, "max |NL - NL(0)| / NL(0), cruise_vector_20"),
+    "sm_hpc_variation_pct": (2.88, "max |SM_HPC - SM_HPC(0)| in margin points, cruise_vector_20"),
+    "nh_variation_pct": ("small", "max |NH - NH(0)| / NH(0), cruise_vector_20"),
+    "t41_variation_pct": ("small", "max |T41 - T41(0)| / T41(0), cruise_vector_20"),
+}
+
+
+def paper_table() -> dict:
+    """Run what is needed and return {key: {paper, baseline, compensated, definition}}."""
+    from tvsim.loaders import load_engine, load_nozzle
+    from tvsim.models.engine.cycle import CycleModel
+    from tvsim.nozzle_cli import load_point
+
+    em, noz = CycleModel(*load_engine()), load_nozzle()
+    e0 = load_point(em, noz, 10000.0, 0.8, 70.0, 0.0)[0]
+    e20 = load_point(em, noz, 10000.0, 0.8, 70.0, 20.0)[0]
+    spectrum = {
+        "flow_capacity_change_pct_20deg": (e20.loads.c_a8e - 1.0) * 100.0,
+        "thrust_coeff_change_pct_20deg": (e20.loads.c_thr - 1.0) * 100.0,
+        "a8_upper_load_ratio_20deg": abs(e20.upper.f_a8_n) / abs(e0.upper.f_a8_n),
+    }
+    runs = {mode: build_runner("cruise_vector_20", mode).run().summary for mode in ("baseline", "compensated")}
+    out = {}
+    for key, (ref, definition) in PAPER.items():
+        if key in spectrum:
+            vals = {"baseline": spectrum[key], "compensated": spectrum[key]}
+        elif key == "a8_displacement_fluctuation_pct":
+            vals = {m: runs[m]["a8_upper_fluctuation_pct"] for m in runs}
+        else:
+            vals = {m: runs[m][key] for m in runs}
+        out[key] = {"paper": ref, **vals, "definition": definition}
+    return out
+
+
+def paper(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Also write the table as Markdown to this file."),
+) -> None:
+    """The paper's figures beside ours (baseline PID and deflection-compensated FADEC).
+
+    Examples: ./tvsim paper  |  ./tvsim paper --out docs/PAPER_COMPARISON.md  |  ./tvsim paper --json
+    """
+    table = paper_table()
+    lines = ["| quantity | paper | baseline | compensated | definition |", "|---|---|---|---|---|"]
+    for k, v in table.items():
+        fmt = (lambda x: x if isinstance(x, str) else f"{x:.3g}")
+        lines.append(f"| `{k}` | {fmt(v['paper'])} | {fmt(v['baseline'])} | {fmt(v['compensated'])} | {v['definition']} |")
+    md = "\n".join(lines) + "\n"
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text("# The paper's figures beside tvsim's\n\nGenerated by `./tvsim paper --out docs/PAPER_COMPARISON.md`.\n\n" + md)
+    typer.echo(dumps({k: {kk: vv for kk, vv in v.items()} for k, v in table.items()}) if as_json else md)

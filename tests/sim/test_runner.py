@@ -1,0 +1,71 @@
+"""The comprehensive model in one process: the paper's manoeuvre, compensation, limiters."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tvsim.errors import ConfigError
+from tvsim.loaders import load_controller, load_scenario
+from tvsim.sim_cli import build_runner
+
+
+@pytest.fixture(scope="module")
+def cruise():
+    return {m: build_runner("cruise_vector_20", m).run() for m in ("baseline", "compensated")}
+
+
+def test_baseline_shows_the_paper_disturbance(cruise):
+    s = cruise["baseline"].summary
+    assert 0.2 < s["nl_variation_pct"] < 5.0  # paper 1.78 %
+    assert 0.3 < s["sm_hpc_variation_pct"] < 6.0  # paper 2.88 points
+    assert s["nh_variation_pct"] < 0.2  # paper: small
+    assert s["c_a8e_min"] < 0.96 and s["engine_failed_steps"] == 0
+
+
+def test_compensated_beats_the_paper_controller(cruise):
+    b, c = cruise["baseline"].summary, cruise["compensated"].summary
+    assert c["nl_variation_pct"] < 0.5 and c["sm_hpc_variation_pct"] < 1.0
+    assert c["nl_variation_pct"] < 0.5 * b["nl_variation_pct"]
+    assert c["a8_eff_variation_pct"] < b["a8_eff_variation_pct"]
+    lim = load_controller().limits
+    assert c["t41_max_k"] < lim.t41_max_k and c["nh_max_rpm"] < lim.nh_max_rpm and c["sm_hpc_min_pct"] > lim.sm_hpc_min_pct
+    assert c["a8_tracking_error_rms_m2"] < 1e-3
+
+
+def test_deflection_reaches_20_deg_and_returns(cruise):
+    sig = cruise["baseline"].signals
+    assert np.max(sig["vector_geom_deg"]) == pytest.approx(20.0, abs=0.5)  # A9 servo overshoot under fast deflection
+    assert abs(sig["vector_geom_deg"][-1]) < 0.2
+
+
+def test_limiters_hold_in_pla_transient():
+    res = build_runner("pla_transient", None).run()
+    s, lim = res.signals, load_controller().limits
+    assert np.max(s["t41_k"]) <= lim.t41_max_k + 1.0
+    assert np.max(s["nh_rpm"]) <= lim.nh_max_rpm
+    assert np.min(s["sm_hpc_pct"]) >= lim.sm_hpc_min_pct
+    loops = set(s["in_control"].tolist())
+    assert "nh" in loops and loops & {"t41_max", "sm_min", "wf_rate"}
+    assert np.max(s["thrust_net_n"]) > 4 * s["thrust_net_n"][0]  # it did go to max afterburner
+
+
+def test_deterministic():
+    sc = load_scenario("cruise_vector_20").model_copy(update={"duration_s": 1.5})
+    runs = []
+    for _ in range(2):
+        r = build_runner("cruise_vector_20", None)
+        r.sc = sc
+        runs.append(r.run().signals)
+    for key in ("nl_rpm", "stroke_a8_upper_m", "load_a8_upper_n"):
+        assert np.array_equal(runs[0][key], runs[1][key])
+
+
+def test_bad_scenario_is_a_config_error(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("name: x\ndescription: y\nduration_s: -1\naltitude_m: 0\nmach: 0\npla_deg: [[0, 70]]\nvector_deg: [[0, 0]]\n")
+    with pytest.raises(ConfigError, match=r"s\.yaml: duration_s: Input should be greater than 0"):
+        load_scenario(p)
+    p.write_text("name: x\ndescription: y\nduration_s: 1\naltitude_m: 0\nmach: 0\npla_deg: [[1, 70], [0, 60]]\nvector_deg: [[0, 0]]\n")
+    with pytest.raises(ConfigError, match=r"pla_deg: times must start at >= 0 and increase"):
+        load_scenario(p)

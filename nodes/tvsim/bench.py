@@ -103,6 +103,13 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
     out["actuator_bus_period_s"] = 0.005
     out["actuator_substep_s"] = bank.h
     out["actuator_real_time_factor"] = 0.005 * len(cmds) / wall
+    progress("comprehensive model, cruise_vector_20")
+    from tvsim.sim_cli import build_runner
+
+    for mode in ("baseline", "compensated"):
+        res = build_runner("cruise_vector_20", mode).run()
+        out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
+        out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
     return out
 
 

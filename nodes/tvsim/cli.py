@@ -156,8 +156,8 @@ def demo() -> None:
     """Run the default scenario through the full node graph, record it and summarise it."""
     typer.echo(
         "tvsim demo: the node graph (engine, controller, nozzle kinematics, actuators, load "
-        "estimator, flight conditions) is not built yet; what exists now: ./tvsim doctor, "
-        "./tvsim icd, ./tvsim doctor --dds, ./tvsim test.",
+        "estimator, flight conditions) is not built yet. The same comprehensive model runs in one "
+        "process: ./tvsim sim cruise_vector_20 (see ./tvsim --help).",
         err=True,
     )
     raise typer.Exit(4)

@@ -160,7 +160,8 @@ def paper(
     lines = ["| quantity | paper | baseline | compensated | definition |", "|---|---|---|---|---|"]
     for k, v in table.items():
         fmt = (lambda x: x if isinstance(x, str) else f"{x:.3g}")
-        lines.append(f"| `{k}` | {fmt(v['paper'])} | {fmt(v['baseline'])} | {fmt(v['compensated'])} | {v['definition']} |")
+        definition = v["definition"].replace("|", "\\|")
+        lines.append(f"| `{k}` | {fmt(v['paper'])} | {fmt(v['baseline'])} | {fmt(v['compensated'])} | {definition} |")
     md = "\n".join(lines) + "\n"
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)

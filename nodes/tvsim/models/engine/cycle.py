@@ -139,6 +139,14 @@ def _theta_rel(tt: float, tt_des: float) -> float:
     return math.sqrt(tt / tt_des)
 
 
+def _turbine_stage(tmap: TurbineMap, fs_in: FlowStation, n_rel: float, tt_des: float, z: float):
+    """(exit station, power [W], flow residual, map point) of a turbine on its map (eq 28-29)."""
+    mp = tmap.lookup(n_rel / _theta_rel(fs_in.tt, tt_des), z)
+    w_map = mp.flow * fs_in.pt / math.sqrt(fs_in.tt)
+    fs_out, power = expand(fs_in, mp.pr, mp.eff)
+    return fs_out, power, (fs_in.w - w_map) / fs_in.w, mp
+
+
 class CycleModel:
     """Design point and off-design evaluation of one engine specification.
 
@@ -363,21 +371,10 @@ class CycleModel:
         p_fan = w2 * (fs21f.h - fs2.h)
         fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, mc.pr, mc.eff)
         fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
-        # HPT (eq 28)
-        n_ht = nh_rel / _theta_rel(fs41.tt, sz.tt41_des_k)
-        mh = sz.hpt.lookup(n_ht, zth)
-        off |= mh.off_map
-        w41_map = mh.flow * fs41.pt / math.sqrt(fs41.tt)
-        e3 = (fs41.w - w41_map) / fs41.w
-        fs44, p_hpt = expand(fs41, mh.pr, mh.eff)
+        fs44, p_hpt, e3, mh = _turbine_stage(sz.hpt, fs41, nh_rel, sz.tt41_des_k, zth)  # eq 28
         fs45 = self._lpt_inlet(fs44, bleed_lpt)
-        # LPT (eq 29)
-        n_lt = nl_rel / _theta_rel(fs45.tt, sz.tt45_des_k)
-        ml = sz.lpt.lookup(n_lt, ztl)
-        off |= ml.off_map
-        w45_map = ml.flow * fs45.pt / math.sqrt(fs45.tt)
-        e4 = (fs45.w - w45_map) / fs45.w
-        fs5, p_lpt = expand(fs45, ml.pr, ml.eff)
+        fs5, p_lpt, e4, ml = _turbine_stage(sz.lpt, fs45, nl_rel, sz.tt45_des_k, ztl)  # eq 29
+        off |= mh.off_map or ml.off_map
         # power balances (eq 26, 27)
         e1 = (p_lpt * s.lpt.mech_eff - p_fan - p_boost) / max(p_lpt * s.lpt.mech_eff, 1.0)
         e2 = (p_hpt * s.hpt.mech_eff - p_hpc - op.w_ext_w) / max(p_hpt * s.hpt.mech_eff, 1.0)

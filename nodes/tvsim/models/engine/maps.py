@@ -100,8 +100,8 @@ class _OffMapCounter:
 
 
 @dataclass(frozen=True)
-class CompressorMap:
-    """A compressor map scaled to an engine: lookup by (N_rel corrected, Z)."""
+class _ScaledMap:
+    """What compressor and turbine maps share: the table, four scalars, an off-map counter."""
 
     table: MapTable
     s_flow: float
@@ -110,30 +110,45 @@ class CompressorMap:
     s_n: float
     off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
 
+    @property
+    def z_design(self) -> float:
+        """Z of the map's design third-axis value (R-line or PR)."""
+        t = self.table.third
+        return (self.table.design_third - t[0]) / (t[-1] - t[0])
+
+    def _cell(self, n_corr_rel: float, z: float):
+        """Grid cell of (speed, Z), the third-axis value, and whether it was clamped (counted)."""
+        t = self.table
+        third = t.third[0] + z * (t.third[-1] - t.third[0])
+        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
+        j, fj, c2 = _locate(t.third, third)
+        off = c1 or c2
+        if off:
+            self.off_map.count += 1
+        return i, fi, j, fj, third, off
+
+
+def _design_cell(table: MapTable):
+    i, fi, _ = _locate(table.speed, table.design_speed)
+    j, fj, _ = _locate(table.third, table.design_third)
+    return i, fi, j, fj
+
+
+@dataclass(frozen=True)
+class CompressorMap(_ScaledMap):
+    """A compressor map scaled to an engine: lookup by (N_rel corrected, Z)."""
+
     @classmethod
     def scaled(cls, table: MapTable, wc_des: float, pr_des: float, eff_des: float) -> "CompressorMap":
         """Scale so (N_rel=1, Z_des) gives the design corrected flow, PR and efficiency."""
-        i, fi, _ = _locate(table.speed, table.design_speed)
-        j, fj, _ = _locate(table.third, table.design_third)
-        wc = _bilinear(table.flow, i, fi, j, fj)
-        pr = _bilinear(table.pr, i, fi, j, fj)
-        eff = _bilinear(table.eff, i, fi, j, fj)
+        c = _design_cell(table)
+        wc, pr, eff = (_bilinear(tab, *c) for tab in (table.flow, table.pr, table.eff))
         return cls(table, wc_des / wc, (pr_des - 1.0) / (pr - 1.0), eff_des / eff, table.design_speed)
-
-    @property
-    def z_design(self) -> float:
-        """Z of the map's design R-line."""
-        t = self.table.third
-        return (self.table.design_third - t[0]) / (t[-1] - t[0])
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
         t = self.table
-        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
-        j, fj, c2 = _locate(t.third, t.third[0] + z * (t.third[-1] - t.third[0]))
-        off = c1 or c2
-        if off:
-            self.off_map.count += 1
+        i, fi, j, fj, _, off = self._cell(n_corr_rel, z)
         return MapLookup(
             flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
             pr=1.0 + self.s_pr * (_bilinear(t.pr, i, fi, j, fj) - 1.0),
@@ -148,40 +163,20 @@ class CompressorMap:
 
 
 @dataclass(frozen=True)
-class TurbineMap:
+class TurbineMap(_ScaledMap):
     """A turbine map scaled to an engine: lookup by (N_rel corrected, Z)."""
-
-    table: MapTable
-    s_flow: float
-    s_pr: float
-    s_eff: float
-    s_n: float
-    off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
 
     @classmethod
     def scaled(cls, table: MapTable, wp_des: float, pr_des: float, eff_des: float) -> "TurbineMap":
         """Scale so (N_rel=1, Z_des) gives the design flow parameter, PR and efficiency."""
-        i, fi, _ = _locate(table.speed, table.design_speed)
-        j, fj, _ = _locate(table.third, table.design_third)
-        wp = _bilinear(table.flow, i, fi, j, fj)
-        eff = _bilinear(table.eff, i, fi, j, fj)
+        c = _design_cell(table)
+        wp, eff = _bilinear(table.flow, *c), _bilinear(table.eff, *c)
         return cls(table, wp_des / wp, (pr_des - 1.0) / (table.design_third - 1.0), eff_des / eff, table.design_speed)
-
-    @property
-    def z_design(self) -> float:
-        """Z of the map's design pressure ratio."""
-        t = self.table.third
-        return (self.table.design_third - t[0]) / (t[-1] - t[0])
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
         t = self.table
-        pr_map = t.third[0] + z * (t.third[-1] - t.third[0])
-        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
-        j, fj, c2 = _locate(t.third, pr_map)
-        off = c1 or c2
-        if off:
-            self.off_map.count += 1
+        i, fi, j, fj, pr_map, off = self._cell(n_corr_rel, z)
         return MapLookup(
             flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
             pr=1.0 + self.s_pr * (min(max(pr_map, t.third[0]), t.third[-1]) - 1.0),

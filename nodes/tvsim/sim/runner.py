@@ -13,25 +13,27 @@ the loads) -> kinematics (forward, from the sensed strokes: real A8, A9, deflect
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import reduce
 from typing import Callable
 
 import numpy as np
 
-from tvsim.models.engine.cycle import CycleModel, OperatingInputs
-from tvsim.models.engine.steady import PowerSetting, solve_steady
-from tvsim.models.engine.transient import Engine, EngineInputs
-from tvsim.models.fadec.control_law import Fadec, FadecOutput, Sensed
+from tvsim.models.engine.cycle import CycleModel
+from tvsim.models.engine.transient import Engine
+from tvsim.models.fadec.control_law import Fadec, FadecOutput
 from tvsim.models.fadec.params import ControllerConfig
-from tvsim.models.gas import GAS
 from tvsim.models.hydraulics.bank import ActuatorBank
 from tvsim.models.hydraulics.params import CHANNELS, ActuatorConfig
-from tvsim.models.nozzle.aero import NozzleInlet
-from tvsim.models.nozzle.estimator import Nozzle, a9_for_npr
-from tvsim.sim.scenario import Scenario, profile_value
+from tvsim.models.nozzle.estimator import Nozzle
+from tvsim.sim.scenario import Scenario
+from tvsim.sim.steppers import (
+    ActuatorStepper, ControllerStepper, EngineStepper, FlightStepper, Initial, KinematicsStepper, LoadStepper,
+    c_a8e_function, trim,
+)
+from tvsim.sim.wire import ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut
 
-__all__ = ["Rates", "Runner", "SimResult"]
+__all__ = ["Rates", "Runner", "SimResult", "NODES", "record", "summarise"]
 
 NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 
@@ -65,19 +67,20 @@ class SimResult:
 
 @dataclass
 class _Bus:
-    flight: dict = field(default_factory=dict)
-    fadec: FadecOutput | None = None
-    nozzle_cmd: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    stroke_cmd: np.ndarray | None = None
-    act_pos: np.ndarray | None = None
-    act_sensor: np.ndarray | None = None
-    nozzle_state: dict = field(default_factory=dict)
-    loads: dict = field(default_factory=dict)
-    engine: object = None
+    """Latest published output of every node (what a subscriber holds)."""
+
+    flight: FlightOut
+    fadec: FadecOutput
+    nozzle_cmd: NozzleCmdOut
+    strokes: StrokesOut
+    actuators: ActuatorOut
+    nozzle_state: NozzleStateOut
+    loads: LoadsOut
+    engine: EngineOut
 
 
 class Runner:
-    """Wires the models for one scenario.
+    """Wires the steppers of the six nodes for one scenario.
 
     Parameters
     ----------
@@ -97,141 +100,52 @@ class Runner:
         self.mode = controller or scenario.controller
         self.engine = Engine(engine_model, dt_s=rates.periods["engine"])
         self.bank = ActuatorBank(act_cfg)
-        self.fadec = Fadec(ctl_cfg, self.mode, c_a8e_of=self._c_a8e_of)
-        self._c_cache: dict = {}
+        self.fadec = Fadec(ctl_cfg, self.mode, c_a8e_of=c_a8e_function(nozzle))
 
-    # -- helpers ------------------------------------------------------------------------
-    def _c_a8e_of(self, a8: float, vec: float) -> float:
-        key = (round(a8, 5), round(vec, 3))
-        c = self._c_cache.get(key)
-        if c is None:
-            c = self.noz.aero.c_a8e(self.noz.kin.inverse(a8, a8 * 1.3, vec))
-            if len(self._c_cache) > 20000:
-                self._c_cache.clear()
-            self._c_cache[key] = c
-        return c
+    def initial(self) -> Initial:
+        """The trimmed start (every node computes the same one)."""
+        return trim(self.m, self.engine, self.noz, self.bank, self.fadec, self.sc)
 
-    def _a9(self, a8: float, npr: float) -> float:
-        return a9_for_npr(a8, npr, 1.33, self.noz.kin.g.envelope.a9_over_a8)
+    def steppers(self, ini: Initial) -> dict:
+        """The six steppers, set on the trimmed start."""
+        r, sc = self.rates, self.sc
+        return {
+            "flight_conditions": FlightStepper(sc),
+            "controller": ControllerStepper(self.fadec, self.noz, sc, ini.fadec_state, r.periods["controller"]),
+            "nozzle_kinematics": KinematicsStepper(self.noz, sc),
+            "actuators": ActuatorStepper(self.bank, sc, ini.bank_state, r.periods["actuators"]),
+            "load_estimator": LoadStepper(self.noz, sc.load_model),
+            "engine": EngineStepper(self.engine, sc, ini.engine_state),
+        }
 
-    def _flight(self, t: float) -> dict:
-        return {"pla_deg": profile_value(self.sc.pla_deg, t), "vector_deg": profile_value(self.sc.vector_deg, t)}
-
-    def _op(self, bus: _Bus, wf_ab: float) -> OperatingInputs:
-        ns, ld = bus.nozzle_state, bus.loads
-        return OperatingInputs(altitude_m=self.sc.altitude_m, mach=self.sc.mach, dt_isa_k=self.sc.dt_isa_k,
-                               a8_m2=ns["a8_m2"], a9_m2=ns["a9_m2"], c_a8e=ns["c_a8e"],
-                               c_thr=ld.get("c_thr", 1.0), vector_eff_rad=ld.get("vector_eff_rad", 0.0),
-                               wf_ab_kg_s=wf_ab)
-
-    def _sensed(self, bus: _Bus) -> Sensed:
-        p = bus.engine.point
-        return Sensed(p.nl_rpm, p.nh_rpm, p.t41_k, p.stations["3"].pt, p.sm_hpc_pct, p.stations["2"].tt,
-                      bus.flight["pla_deg"], bus.flight["vector_deg"], p.nozzle.npr if p.nozzle else 1.0)
-
-    def _inlet(self, p, c_a8e: float) -> NozzleInlet:
-        fs7 = p.stations["7"]
-        return NozzleInlet(fs7.pt, fs7.tt, GAS.gamma(fs7.tt, fs7.far), GAS.r(fs7.far), fs7.w, p.p_amb_pa)
-
-    def _loads(self, bus: _Bus) -> dict:
-        pose = bus.nozzle_state["pose"]
-        est = self.noz.at_pose(pose, self._inlet(bus.engine.point, bus.nozzle_state["c_a8e"]))
-        f = est.actuator_forces_n
-        return {"forces": np.array([f[c] for c in CHANNELS]), "c_thr": est.loads.c_thr,
-                "vector_eff_rad": est.loads.vector_eff_rad}
-
-    def _nozzle_state(self, sensed_strokes: np.ndarray) -> dict:
-        pose = self.noz.kin.forward(tuple(float(s) for s in sensed_strokes))
-        return {"pose": pose, "a8_m2": pose.a8_m2, "a9_m2": pose.a9_m2, "c_a8e": self.noz.aero.c_a8e(pose),
-                "vector_geom_deg": math.degrees(pose.vector_geom_rad)}
-
-    # -- trim ---------------------------------------------------------------------------
-    def _trim(self) -> _Bus:
-        sc, m = self.sc, self.m
-        fl = self._flight(0.0)
-        from tvsim.models.engine.inlet import freestream
-        from tvsim.models.atmosphere import isa
-
-        tt2 = freestream(isa(sc.altitude_m, sc.dt_isa_k), sc.mach)[0]
-        nh_d, nl_d = self.fadec.demands(fl["pla_deg"], tt2)
-        a8 = m.sizing.a8_m2
-        op = OperatingInputs(altitude_m=sc.altitude_m, mach=sc.mach, dt_isa_k=sc.dt_isa_k, a8_m2=a8)
-        if sc.open_loop_fuel_kg_s is not None:
-            res = solve_steady(m, PowerSetting("wf", profile_value(sc.open_loop_fuel_kg_s, 0.0)), op)
-        else:
-            res = solve_steady(m, PowerSetting("nh", nh_d), op, hold_nl_rpm=nl_d)
-            ab = self.fadec.cfg.afterburner
-            if fl["pla_deg"] > ab.pla_light_deg:
-                for _ in range(4):  # afterburner fuel from the Wf_ab/P3 schedule at the trimmed P3
-                    wf_ab = float(np.interp(fl["pla_deg"], ab.pla_deg, ab.wf_over_p3)) * res.point.stations["3"].pt * 1e-6
-                    op = replace(op, a8_m2=res.point.a8_eff_m2 / m.spec.nozzle.cd8, wf_ab_kg_s=wf_ab)
-                    res = solve_steady(m, PowerSetting("nh", nh_d), op, u0=np.array(res.unknowns), hold_nl_rpm=nl_d)
-        if not res.success:
-            raise RuntimeError(f"scenario {sc.name}: no trimmed start ({res.message})")
-        p = res.point
-        a8 = p.a8_eff_m2 / m.spec.nozzle.cd8
-        a9 = self._a9(a8, p.nozzle.npr)
-        pose = self.noz.kin.inverse(a8, a9, 0.0)
-        strokes = np.array(pose.strokes_m)
-        bus = _Bus(flight=fl)
-        bus.nozzle_state = self._nozzle_state(strokes)
-        op0 = OperatingInputs(altitude_m=sc.altitude_m, mach=sc.mach, dt_isa_k=sc.dt_isa_k, a8_m2=pose.a8_m2,
-                              a9_m2=pose.a9_m2, wf_ab_kg_s=p.wf_ab_kg_s)
-        self._engine_state = self.engine.initial_state(EngineInputs(p.wf_kg_s, op0))
-        bus.engine = self._engine_state
-        bus.loads = self._loads(bus) if sc.load_model else {"forces": np.zeros(4), "c_thr": 1.0, "vector_eff_rad": 0.0}
-        self._bank_state = self.bank.initial_state(strokes, bus.loads["forces"])
-        bus.stroke_cmd, bus.act_pos, bus.act_sensor = strokes.copy(), strokes.copy(), strokes.copy()
-        self._fadec_state = self.fadec.initial_state(p.wf_kg_s, a8, p.wf_ab_kg_s, 0.0, self._sensed(bus))
-        bus.fadec = FadecOutput(p.wf_kg_s, p.wf_ab_kg_s, a8, 0.0, nh_d, nl_d, "nh", 0, p.wf_ab_kg_s > 0)
-        bus.nozzle_cmd = (a8, a9, 0.0)
-        return bus
-
-    # -- run ----------------------------------------------------------------------------
     def run(self, progress: Callable[[float], None] | None = None) -> SimResult:
         """Run the scenario; ``progress(fraction)`` is called now and then."""
         import time
 
         t_wall = time.perf_counter()
         sc, r = self.sc, self.rates
-        bus = self._trim()
+        ini = self.initial()
+        st = self.steppers(ini)
+        bus = _Bus(ini.flight, ini.fadec, ini.nozzle_cmd, ini.strokes, ini.actuators, ini.nozzle_state, ini.loads, ini.engine)
         n_ticks = int(round(sc.duration_s / r.base_s))
         ev = {n: r.every(n) for n in NODES}
         log: dict[str, list] = {}
-        test = sc.actuator_test
-        test_ch = CHANNELS.index(test.channel) if test else -1
         for k in range(n_ticks):
             t = k * r.base_s
             nxt = replace(bus)
             if k % ev["flight_conditions"] == 0:
-                nxt.flight = self._flight(t)
+                nxt.flight = st["flight_conditions"].step(t)
             if k % ev["controller"] == 0:
-                self._fadec_state, out = self.fadec.step(self._fadec_state, self._sensed(bus), r.periods["controller"])
-                if sc.open_loop_fuel_kg_s is not None:
-                    out = replace(out, wf_kg_s=profile_value(sc.open_loop_fuel_kg_s, t), a8_cmd_m2=bus.nozzle_cmd[0])
-                nxt.fadec = out
-                npr = bus.engine.point.nozzle.npr if bus.engine.point.nozzle else 1.0
-                nxt.nozzle_cmd = (out.a8_cmd_m2, self._a9(out.a8_cmd_m2, npr), out.vector_cmd_deg)
+                nxt.fadec, nxt.nozzle_cmd = st["controller"].step(t, bus.engine, bus.flight, bus.nozzle_cmd)
             if k % ev["nozzle_kinematics"] == 0:
-                a8c, a9c, vc = bus.nozzle_cmd
-                cmd = np.array(self.noz.kin.inverse(a8c, a9c, vc).strokes_m)
-                if test is not None:
-                    cmd[test_ch] = profile_value(test.stroke_m, t)
-                nxt.stroke_cmd = cmd
-                nxt.nozzle_state = self._nozzle_state(bus.act_sensor)
+                nxt.strokes, nxt.nozzle_state = st["nozzle_kinematics"].step(t, bus.nozzle_cmd, bus.actuators, bus.loads)
             if k % ev["actuators"] == 0:
-                loads = bus.loads["forces"].copy()
-                if test is not None:
-                    loads[test_ch] = test.load_n
-                self._bank_state = self.bank.step(self._bank_state, r.periods["actuators"], bus.stroke_cmd, loads)
-                nxt.act_pos = self._bank_state.position_m.copy()
-                nxt.act_sensor = self._bank_state.sensor_m.copy()
-            if k % ev["load_estimator"] == 0 and sc.load_model:
-                nxt.loads = self._loads(bus)
+                nxt.actuators = st["actuators"].step(t, bus.strokes, bus.loads)
+            if k % ev["load_estimator"] == 0:
+                nxt.loads = st["load_estimator"].step(bus.engine, bus.nozzle_state, bus.flight)
             if k % ev["engine"] == 0:
-                self._engine_state = self.engine.step(self._engine_state, EngineInputs(bus.fadec.wf_kg_s, self._op(bus, bus.fadec.wf_ab_kg_s)))
-                nxt.engine = self._engine_state
-                self._record(log, t, bus)
+                nxt.engine = st["engine"].step(bus.fadec, bus.nozzle_state, bus.loads)
+                record(log, t, bus)
             bus = nxt
             if progress is not None and k % 200 == 0:
                 progress(k / n_ticks)
@@ -240,30 +154,29 @@ class Runner:
         res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s)
         return res
 
-    def _record(self, log: dict, t: float, bus: _Bus) -> None:
-        p = bus.engine.point
-        f = bus.fadec
-        ns = bus.nozzle_state
-        sz = self.m.sizing
-        row = {
-            "t_s": t, "pla_deg": bus.flight["pla_deg"], "vector_demand_deg": bus.flight["vector_deg"],
-            "vector_cmd_deg": f.vector_cmd_deg, "vector_geom_deg": ns["vector_geom_deg"],
-            "vector_eff_deg": math.degrees(bus.loads.get("vector_eff_rad", 0.0)),
-            "nl_rpm": p.nl_rpm, "nh_rpm": p.nh_rpm, "nl_rel": p.nl_rpm / sz.nl_des_rpm, "nh_rel": p.nh_rpm / sz.nh_des_rpm,
-            "nl_demand_rpm": f.nl_demand_rpm, "nh_demand_rpm": f.nh_demand_rpm,
-            "wf_kg_s": f.wf_kg_s, "wf_ab_kg_s": f.wf_ab_kg_s, "a8_cmd_m2": f.a8_cmd_m2, "a8_m2": ns["a8_m2"],
-            "a9_m2": ns["a9_m2"], "c_a8e": ns["c_a8e"], "a8_eff_m2": ns["a8_m2"] * ns["c_a8e"],
-            "c_thr": bus.loads.get("c_thr", 1.0), "t41_k": p.t41_k, "sm_hpc_pct": p.sm_hpc_pct, "sm_fan_pct": p.sm_fan_pct,
-            "thrust_net_n": p.thrust_net_n, "thrust_axial_n": p.thrust_axial_n, "thrust_normal_n": p.thrust_normal_n,
-            "airflow_kg_s": p.airflow_kg_s, "p3_pa": p.stations["3"].pt, "engine_converged": float(bus.engine.converged),
-            "limit_flags": float(f.flags), "in_control": f.in_control,
-        }
-        for i, c in enumerate(CHANNELS):
-            row[f"stroke_cmd_{c}_m"] = bus.stroke_cmd[i]
-            row[f"stroke_{c}_m"] = bus.act_pos[i]
-            row[f"load_{c}_n"] = bus.loads["forces"][i]
-        for key, val in row.items():
-            log.setdefault(key, []).append(val)
+
+def record(log: dict, t: float, bus: _Bus) -> None:
+    """Append one row of signals (what the bus carries at time t) to ``log``."""
+    e, f, ns, ld, a = bus.engine, bus.fadec, bus.nozzle_state, bus.loads, bus.actuators
+    row = {
+        "t_s": t, "pla_deg": bus.flight.pla_deg, "vector_demand_deg": bus.flight.vector_cmd_deg,
+        "vector_cmd_deg": f.vector_cmd_deg, "vector_geom_deg": ns.vector_geom_deg,
+        "vector_eff_deg": math.degrees(ld.vector_eff_rad),
+        "nl_rpm": e.nl_rpm, "nh_rpm": e.nh_rpm, "nl_rel": e.nl_rel, "nh_rel": e.nh_rel,
+        "nl_demand_rpm": f.nl_demand_rpm, "nh_demand_rpm": f.nh_demand_rpm,
+        "wf_kg_s": f.wf_kg_s, "wf_ab_kg_s": f.wf_ab_kg_s, "a8_cmd_m2": f.a8_cmd_m2, "a8_m2": ns.a8_m2,
+        "a9_m2": ns.a9_m2, "c_a8e": ns.c_a8e, "a8_eff_m2": ns.a8_m2 * ns.c_a8e,
+        "c_thr": ld.c_thr, "t41_k": e.t41_k, "sm_hpc_pct": e.sm_hpc_pct, "sm_fan_pct": e.sm_fan_pct,
+        "thrust_net_n": e.thrust_net_n, "thrust_axial_n": e.thrust_axial_n, "thrust_normal_n": e.thrust_normal_n,
+        "airflow_kg_s": e.airflow_kg_s, "p3_pa": e.station("3")[1], "engine_converged": float(e.solver_converged),
+        "limit_flags": float(f.flags), "in_control": f.in_control,
+    }
+    for i, c in enumerate(CHANNELS):
+        row[f"stroke_cmd_{c}_m"] = bus.strokes.strokes_m[i]
+        row[f"stroke_{c}_m"] = a.position_m[i]
+        row[f"load_{c}_n"] = ld.actuator_force_n[i]
+    for key, val in row.items():
+        log.setdefault(key, []).append(val)
 
 
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float) -> dict:

@@ -1,0 +1,247 @@
+"""One stepper per node: the model calls of a node's tick, on plain wire data.
+
+The in-process runner and the ROS nodes both call these, so the node graph in lockstep is
+the runner by construction. Each stepper holds its model's state; ``step`` takes the latest
+inputs (wire dataclasses) and returns its outputs. :func:`trim` computes the common start.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from tvsim.models.atmosphere import isa
+from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
+from tvsim.models.engine.inlet import freestream
+from tvsim.models.engine.steady import PowerSetting, solve_steady
+from tvsim.models.engine.transient import Engine, EngineInputs, EngineState
+from tvsim.models.fadec.control_law import Fadec, FadecOutput, FadecState, Sensed
+from tvsim.models.gas import GAS
+from tvsim.models.hydraulics.bank import ActuatorBank, BankState
+from tvsim.models.hydraulics.params import CHANNELS
+from tvsim.models.nozzle.aero import NozzleInlet
+from tvsim.models.nozzle.estimator import Nozzle, a9_for_npr
+from tvsim.models.nozzle.kinematics import SideAngles
+from tvsim.sim.scenario import Scenario, profile_value
+from tvsim.sim.wire import (
+    STATIONS, ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut,
+)
+
+__all__ = ["FlightStepper", "ControllerStepper", "KinematicsStepper", "ActuatorStepper", "LoadStepper",
+           "EngineStepper", "Initial", "trim", "engine_out", "c_a8e_function"]
+
+
+def engine_out(state: EngineState, model: CycleModel) -> EngineOut:
+    """The wire view of an engine state."""
+    p: CyclePoint = state.point
+    st = [p.stations[s] for s in STATIONS]
+    sz = model.sizing
+    return EngineOut(
+        nl_rpm=p.nl_rpm, nh_rpm=p.nh_rpm, nl_rel=p.nl_rpm / sz.nl_des_rpm, nh_rel=p.nh_rpm / sz.nh_des_rpm,
+        wf_main_kg_s=p.wf_kg_s, wf_ab_kg_s=p.wf_ab_kg_s, tt_k=tuple(f.tt for f in st), pt_pa=tuple(f.pt for f in st),
+        w_kg_s=tuple(f.w for f in st), far=tuple(f.far for f in st), airflow_kg_s=p.airflow_kg_s,
+        bypass_ratio=p.bypass_ratio, thrust_gross_n=p.thrust_gross_n, thrust_net_n=p.thrust_net_n,
+        thrust_axial_n=p.thrust_axial_n, thrust_normal_n=p.thrust_normal_n,
+        tsfc_kg_n_s=p.tsfc_kg_n_s if math.isfinite(p.tsfc_kg_n_s) else 0.0, sm_fan_pct=p.sm_fan_pct,
+        sm_hpc_pct=p.sm_hpc_pct, t41_k=p.t41_k, npr=p.nozzle.npr if p.nozzle else 1.0, a8_eff_m2=p.a8_eff_m2,
+        solver_residual=float(state.residual_norm), solver_iterations=int(state.iterations),
+        solver_converged=bool(state.converged),
+    )
+
+
+def c_a8e_function(nozzle: Nozzle):
+    """C_A8e(A8, vector) of the nozzle model for the compensated FADEC (memoised)."""
+    cache: dict = {}
+
+    def c_a8e_of(a8: float, vec: float) -> float:
+        key = (round(a8, 5), round(vec, 3))
+        c = cache.get(key)
+        if c is None:
+            c = nozzle.aero.c_a8e(nozzle.kin.inverse(a8, a8 * 1.3, vec))
+            if len(cache) > 20000:
+                cache.clear()
+            cache[key] = c
+        return c
+
+    return c_a8e_of
+
+
+class FlightStepper:
+    """flight_conditions: the scenario's profiles and the ISA ambient."""
+
+    def __init__(self, sc: Scenario) -> None:
+        self.sc = sc
+        self._amb = isa(sc.altitude_m, sc.dt_isa_k)
+
+    def step(self, t: float) -> FlightOut:
+        sc = self.sc
+        return FlightOut(sc.altitude_m, sc.mach, profile_value(sc.pla_deg, t), self._amb.t_k, self._amb.p_pa,
+                         sc.dt_isa_k, profile_value(sc.vector_deg, t))
+
+
+class ControllerStepper:
+    """controller: the FADEC, plus the A9/A8 schedule of the nozzle demand."""
+
+    def __init__(self, fadec: Fadec, nozzle: Nozzle, sc: Scenario, state: FadecState, dt: float) -> None:
+        self.fadec, self.nozzle, self.sc, self.state, self.dt = fadec, nozzle, sc, state, dt
+
+    def a9(self, a8: float, npr: float) -> float:
+        return a9_for_npr(a8, npr, 1.33, self.nozzle.kin.g.envelope.a9_over_a8)
+
+    def step(self, t: float, eng: EngineOut, fl: FlightOut, prev_cmd: NozzleCmdOut) -> tuple[FadecOutput, NozzleCmdOut]:
+        sensed = Sensed(eng.nl_rpm, eng.nh_rpm, eng.t41_k, eng.station("3")[1], eng.sm_hpc_pct, eng.station("2")[0],
+                        fl.pla_deg, fl.vector_cmd_deg, eng.npr)
+        self.state, out = self.fadec.step(self.state, sensed, self.dt)
+        if self.sc.open_loop_fuel_kg_s is not None:
+            out = replace(out, wf_kg_s=profile_value(self.sc.open_loop_fuel_kg_s, t), a8_cmd_m2=prev_cmd.a8_m2)
+        return out, NozzleCmdOut(out.a8_cmd_m2, self.a9(out.a8_cmd_m2, eng.npr), out.vector_cmd_deg)
+
+
+class KinematicsStepper:
+    """nozzle_kinematics: inverse (demands -> strokes) and forward (sensed strokes -> state)."""
+
+    def __init__(self, nozzle: Nozzle, sc: Scenario) -> None:
+        self.nozzle, self.sc = nozzle, sc
+        self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
+
+    def strokes(self, t: float, cmd: NozzleCmdOut) -> StrokesOut:
+        s = list(self.nozzle.kin.inverse(cmd.a8_m2, cmd.a9_m2, cmd.vector_deg).strokes_m)
+        if self._test_ch >= 0:
+            s[self._test_ch] = profile_value(self.sc.actuator_test.stroke_m, t)
+        return StrokesOut(tuple(float(x) for x in s))
+
+    def state(self, act: ActuatorOut, loads: LoadsOut) -> NozzleStateOut:
+        pose = self.nozzle.kin.forward(tuple(float(s) for s in act.sensor_m))
+        flags = 1 if self.nozzle.kin.stroke_flags(act.sensor_m) else 0
+        return NozzleStateOut(pose.a8_m2, pose.a9_m2, pose.h8_m, pose.h9_m, pose.upper.eps, pose.lower.eps,
+                              pose.upper.ups, pose.lower.ups, pose.throat_tilt_rad, math.degrees(pose.vector_geom_rad),
+                              math.degrees(loads.vector_eff_rad), self.nozzle.aero.c_a8e(pose), loads.c_thr, flags)
+
+    def step(self, t: float, cmd: NozzleCmdOut, act: ActuatorOut, loads: LoadsOut) -> tuple[StrokesOut, NozzleStateOut]:
+        return self.strokes(t, cmd), self.state(act, loads)
+
+
+def actuator_out(st: BankState, channels: tuple[int, ...], cmd, loads) -> ActuatorOut:
+    """The wire view of the actuator bank."""
+    y = st.y
+    tup = lambda a: tuple(float(v) for v in a)  # noqa: E731
+    return ActuatorOut(tuple(channels), tup(y[:, 0]), tup(y[:, 1]), tup(y[:, 2]), tup(y[:, 3]), tup(y[:, 4]),
+                       tup(st.sensor_m), tup(loads), tup(cmd), tup(st.current_a), tuple(int(s) for s in st.status))
+
+
+class ActuatorStepper:
+    """actuators: the four servo channels, substepped inside."""
+
+    def __init__(self, bank: ActuatorBank, sc: Scenario, state: BankState, dt: float) -> None:
+        self.bank, self.sc, self.state, self.dt = bank, sc, state, dt
+        self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
+
+    def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
+        sel = list(self.bank.channels)
+        f = np.array(loads.actuator_force_n, dtype=float)
+        if self._test_ch >= 0:
+            f[self._test_ch] = self.sc.actuator_test.load_n
+        c = np.array(cmd.strokes_m, dtype=float)[sel]
+        self.state = self.bank.step(self.state, self.dt, c, f[sel])
+        return actuator_out(self.state, self.bank.channels, c, f[sel])
+
+
+class LoadStepper:
+    """load_estimator: flap loads and actuator forces at the sensed pose and the engine state."""
+
+    def __init__(self, nozzle: Nozzle, enabled: bool) -> None:
+        self.nozzle, self.enabled = nozzle, enabled
+
+    def step(self, eng: EngineOut, ns: NozzleStateOut, fl: FlightOut) -> LoadsOut:
+        pose = self.nozzle.kin.pose_from_angles(SideAngles(ns.conv_angle_upper_rad, ns.div_angle_upper_rad),
+                                                SideAngles(ns.conv_angle_lower_rad, ns.div_angle_lower_rad))
+        vec = math.degrees(pose.vector_geom_rad)
+        if not self.enabled:
+            return LoadsOut(fl.altitude_m, fl.mach, fl.pla_deg, vec, eng.npr, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0),
+                            (0.0, 0.0), (0.0, 0.0, 0.0, 0.0), 1.0, 0.0)
+        tt, pt, w, far = eng.station("7")
+        inlet = NozzleInlet(pt, tt, GAS.gamma(tt, far), GAS.r(far), w, fl.p_amb_pa)
+        est = self.nozzle.at_pose(pose, inlet)
+        L = est.loads
+        f = est.actuator_forces_n
+        return LoadsOut(fl.altitude_m, fl.mach, fl.pla_deg, vec, L.npr, L.conv_force_n, L.conv_centre_m, L.div_force_n,
+                        L.div_centre_m, tuple(float(f[c]) for c in CHANNELS), L.c_thr, L.vector_eff_rad)
+
+
+class EngineStepper:
+    """engine: the transient turbofan with the nozzle's real A8, A9, C_A8e and C_thR."""
+
+    def __init__(self, engine: Engine, sc: Scenario, state: EngineState) -> None:
+        self.engine, self.sc, self.state = engine, sc, state
+
+    def step(self, fadec: FadecOutput, ns: NozzleStateOut, loads: LoadsOut) -> EngineOut:
+        sc = self.sc
+        op = OperatingInputs(altitude_m=sc.altitude_m, mach=sc.mach, dt_isa_k=sc.dt_isa_k, a8_m2=ns.a8_m2,
+                             a9_m2=ns.a9_m2, c_a8e=ns.c_a8e, c_thr=loads.c_thr, vector_eff_rad=loads.vector_eff_rad,
+                             wf_ab_kg_s=fadec.wf_ab_kg_s)
+        self.state = self.engine.step(self.state, EngineInputs(fadec.wf_kg_s, op))
+        return engine_out(self.state, self.engine.model)
+
+
+@dataclass(frozen=True)
+class Initial:
+    """The trimmed start: every output at t < 0 and every model state."""
+
+    flight: FlightOut
+    engine: EngineOut
+    fadec: FadecOutput
+    nozzle_cmd: NozzleCmdOut
+    strokes: StrokesOut
+    actuators: ActuatorOut
+    nozzle_state: NozzleStateOut
+    loads: LoadsOut
+    engine_state: EngineState
+    bank_state: BankState
+    fadec_state: FadecState
+
+
+def trim(model: CycleModel, engine: Engine, nozzle: Nozzle, bank: ActuatorBank, fadec: Fadec, sc: Scenario) -> Initial:
+    """Trim the engine at the scenario's start (NH and NL on their demands) and set every model on it."""
+    fl = FlightStepper(sc).step(0.0)
+    tt2 = freestream(isa(sc.altitude_m, sc.dt_isa_k), sc.mach)[0]
+    nh_d, nl_d = fadec.demands(fl.pla_deg, tt2)
+    op = OperatingInputs(altitude_m=sc.altitude_m, mach=sc.mach, dt_isa_k=sc.dt_isa_k, a8_m2=model.sizing.a8_m2)
+    if sc.open_loop_fuel_kg_s is not None:
+        res = solve_steady(model, PowerSetting("wf", profile_value(sc.open_loop_fuel_kg_s, 0.0)), op)
+    else:
+        res = solve_steady(model, PowerSetting("nh", nh_d), op, hold_nl_rpm=nl_d)
+        ab = fadec.cfg.afterburner
+        if fl.pla_deg > ab.pla_light_deg:
+            for _ in range(4):  # afterburner fuel from the Wf_ab/P3 schedule at the trimmed P3
+                wf_ab = float(np.interp(fl.pla_deg, ab.pla_deg, ab.wf_over_p3)) * res.point.stations["3"].pt * 1e-6
+                op = replace(op, a8_m2=res.point.a8_eff_m2 / model.spec.nozzle.cd8, wf_ab_kg_s=wf_ab)
+                res = solve_steady(model, PowerSetting("nh", nh_d), op, u0=np.array(res.unknowns), hold_nl_rpm=nl_d)
+    if not res.success:
+        raise RuntimeError(f"scenario {sc.name}: no trimmed start ({res.message})")
+    p = res.point
+    a8 = p.a8_eff_m2 / model.spec.nozzle.cd8
+    a9 = a9_for_npr(a8, p.nozzle.npr, 1.33, nozzle.kin.g.envelope.a9_over_a8)
+    pose = nozzle.kin.inverse(a8, a9, 0.0)
+    strokes = StrokesOut(tuple(float(s) for s in pose.strokes_m))
+    op0 = OperatingInputs(altitude_m=sc.altitude_m, mach=sc.mach, dt_isa_k=sc.dt_isa_k, a8_m2=pose.a8_m2,
+                          a9_m2=pose.a9_m2, wf_ab_kg_s=p.wf_ab_kg_s)
+    est = engine.initial_state(EngineInputs(p.wf_kg_s, op0))
+    eng = engine_out(est, model)
+    kin = KinematicsStepper(nozzle, sc)
+    zero_loads = LoadsOut(sc.altitude_m, sc.mach, fl.pla_deg, 0.0, eng.npr, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0),
+                          (0.0, 0.0), (0.0, 0.0, 0.0, 0.0), 1.0, 0.0)
+    sensor0 = ActuatorOut((0, 1, 2, 3), strokes.strokes_m, (0.0,) * 4, (0.0,) * 4, (0.0,) * 4, (0.0,) * 4,
+                          strokes.strokes_m, (0.0,) * 4, strokes.strokes_m, (0.0,) * 4, (0,) * 4)
+    ns = kin.state(sensor0, zero_loads)
+    loads = LoadStepper(nozzle, sc.load_model).step(eng, ns, fl)
+    ns = kin.state(sensor0, loads)
+    sel = list(bank.channels)
+    bank_state = bank.initial_state(np.array(strokes.strokes_m)[sel], np.array(loads.actuator_force_n)[sel])
+    act = actuator_out(bank_state, bank.channels, np.array(strokes.strokes_m)[sel], np.array(loads.actuator_force_n)[sel])
+    sensed = Sensed(eng.nl_rpm, eng.nh_rpm, eng.t41_k, eng.station("3")[1], eng.sm_hpc_pct, eng.station("2")[0],
+                    fl.pla_deg, fl.vector_cmd_deg, eng.npr)
+    fst = fadec.initial_state(p.wf_kg_s, a8, p.wf_ab_kg_s, 0.0, sensed)
+    fout = FadecOutput(p.wf_kg_s, p.wf_ab_kg_s, a8, 0.0, nh_d, nl_d, "nh", 0, p.wf_ab_kg_s > 0)
+    return Initial(fl, eng, fout, NozzleCmdOut(a8, a9, 0.0), strokes, act, ns, loads, est, bank_state, fst)

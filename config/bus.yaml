@@ -27,6 +27,12 @@ qos_profiles:
     history: keep_last
     depth: 100
     liveliness: automatic
+  lockstep:           # tick protocol: nothing may be lost, a burst of answers is queued
+    reliability: reliable
+    durability: volatile
+    history: keep_last
+    depth: 100
+    liveliness: automatic
   clock:              # /clock as rclcpp::ClockQoS: best effort, depth 1
     reliability: best_effort
     durability: volatile
@@ -103,10 +109,24 @@ topics:
   - name: /nozzle/loads
     type: tvsim_msgs/msg/ActuatorLoads
     publisher: load_estimator
-    subscribers: [actuators, controller, recorder]
+    subscribers: [actuators, controller, nozzle_kinematics, engine, recorder]
     rate_hz: 50
     qos: control
-    description: flap resultant forces and centres, and the actuator forces they need
+    description: flap resultant forces and centres, the actuator forces they need, C_thR and the effective vector angle
+  - name: /tvsim/tick
+    type: tvsim_msgs/msg/LockstepTick
+    publisher: supervisor
+    subscribers: [flight_conditions, controller, nozzle_kinematics, actuators, load_estimator, engine, recorder]
+    rate_hz: 200
+    qos: lockstep
+    description: lockstep mode only, the supervisor announces each tick of simulated time
+  - name: /tvsim/tick_done
+    type: tvsim_msgs/msg/LockstepTick
+    publisher: all
+    subscribers: [supervisor, recorder]
+    rate_hz: null
+    qos: lockstep
+    description: lockstep mode only, every node answers when its step for the tick is published
   - name: /engine/state
     type: tvsim_msgs/msg/EngineState
     publisher: engine

@@ -22,3 +22,6 @@ float64 f_a8_upper_n     # A8 upper actuator force, eq 8 [N]
 float64 f_a8_lower_n     # A8 lower actuator force, eq 8 [N]
 float64 f_a9_upper_n     # A9 upper actuator force, eq 4 [N]
 float64 f_a9_lower_n     # A9 lower actuator force, eq 4 [N]
+
+float64 c_thr            # relative thrust coefficient at this pose, eq 36 [-]
+float64 vector_eff_rad   # effective vector angle from the exit-plane thrust, eq 18 [rad]

@@ -11,10 +11,11 @@ float64 wf_ab_kg_s       # afterburner fuel flow [kg/s]
 
 # Station totals, numbering as in the paper (2 fan inlet ... 9 nozzle exit).
 # Index order of every station array: see station_names.
-string[] station_names   # station labels, e.g. "2", "13", "16", "21", "22", "25", "3", "4", "41", "45", "5", "6", "7", "8", "9"
+string[] station_names   # station labels, e.g. "2", "13", "16", "21", "22", "25", "3", "4", "41", "45", "5", "6", "7", "8", "9" (8 and 9 are in the nozzle fields)
 float64[] tt_k           # total temperature per station [K]
 float64[] pt_pa          # total pressure per station [Pa]
 float64[] w_kg_s         # mass flow per station [kg/s]
+float64[] far            # fuel-air ratio of the stream per station [-]
 
 float64 airflow_kg_s     # engine inlet airflow W2 [kg/s]
 float64 bypass_ratio     # bypass ratio W13/W21 [-]

@@ -5,11 +5,11 @@
 version: 1
 
 qos_profiles:
-  control:            # periodic control signals: only the latest sample matters
-    reliability: reliable
+  control:            # periodic control signals: subscribers use the latest sample; the short
+    reliability: reliable   # history lets a lockstep subscriber pick the exact tick's sample
     durability: volatile
     history: keep_last
-    depth: 1
+    depth: 10
     deadline_ms: 100  # >= 5 periods of the slowest control topic (50 Hz)
     liveliness: automatic
     liveliness_lease_ms: 1000
@@ -67,7 +67,7 @@ topics:
   - name: /fcc/flight_condition
     type: tvsim_msgs/msg/FlightCondition
     publisher: flight_conditions
-    subscribers: [controller, engine, load_estimator, recorder]
+    subscribers: [controller, load_estimator, recorder]
     rate_hz: 50
     qos: control
     description: flight condition, PLA and pitch vector-angle demand
@@ -102,14 +102,14 @@ topics:
   - name: /nozzle/state
     type: tvsim_msgs/msg/NozzleState
     publisher: nozzle_kinematics
-    subscribers: [engine, controller, load_estimator, recorder]
+    subscribers: [engine, load_estimator, recorder]
     rate_hz: 100
     qos: control
     description: real A8, A9, flap angles and vector angle from the sensed strokes, C_A8e and C_thR
   - name: /nozzle/loads
     type: tvsim_msgs/msg/ActuatorLoads
     publisher: load_estimator
-    subscribers: [actuators, controller, nozzle_kinematics, engine, recorder]
+    subscribers: [actuators, nozzle_kinematics, engine, recorder]
     rate_hz: 50
     qos: control
     description: flap resultant forces and centres, the actuator forces they need, C_thR and the effective vector angle

@@ -182,7 +182,7 @@ def bench(
     con.print(f"wrote {js} and {md}")
 
 
-from tvsim import actuator_cli, engine_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
+from tvsim import actuator_cli, engine_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
 
 app.command("engine-design")(engine_cli.engine_design)
 app.command("steady")(engine_cli.steady)
@@ -192,6 +192,9 @@ app.command("kinematics")(nozzle_cli.kinematics)
 app.add_typer(actuator_cli.app, name="actuator")
 app.command("sim")(sim_cli.sim)
 app.command("paper")(sim_cli.paper)
+app.command("run")(graph_cli.run_cmd)
+app.command("node")(graph_cli.node_cmd)
+app.command("record")(graph_cli.record_cmd)
 
 
 def main() -> None:

@@ -118,8 +118,12 @@ class Runner:
             "engine": EngineStepper(self.engine, sc, ini.engine_state),
         }
 
-    def run(self, progress: Callable[[float], None] | None = None) -> SimResult:
-        """Run the scenario; ``progress(fraction)`` is called now and then."""
+    def run(self, progress: Callable[[float], None] | None = None, trace: dict | None = None) -> SimResult:
+        """Run the scenario; ``progress(fraction)`` is called now and then.
+
+        With ``trace`` (a dict), every published output is appended to ``trace[topic]`` as
+        (stamp_ns, wire object): what the node graph publishes, for comparisons.
+        """
         import time
 
         t_wall = time.perf_counter()
@@ -146,6 +150,11 @@ class Runner:
             if k % ev["engine"] == 0:
                 nxt.engine = st["engine"].step(bus.fadec, bus.nozzle_state, bus.loads)
                 record(log, t, bus)
+            if trace is not None:
+                stamp = int(round(t * 1e9))
+                for key, topic in _TOPIC_OF.items():
+                    if getattr(nxt, key) is not getattr(bus, key):
+                        trace.setdefault(topic, []).append((stamp, getattr(nxt, key)))
             bus = nxt
             if progress is not None and k % 200 == 0:
                 progress(k / n_ticks)
@@ -153,6 +162,11 @@ class Runner:
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
         res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s)
         return res
+
+
+_TOPIC_OF = {"flight": "/fcc/flight_condition", "fadec": "/fadec/command", "nozzle_cmd": "/fadec/nozzle_command",
+             "strokes": "/nozzle/actuator_command", "actuators": "/nozzle/actuator_state", "nozzle_state": "/nozzle/state",
+             "loads": "/nozzle/loads", "engine": "/engine/state"}
 
 
 def record(log: dict, t: float, bus: _Bus) -> None:

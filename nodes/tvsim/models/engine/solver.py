@@ -28,6 +28,28 @@ class SolveResult:
     jacobian: np.ndarray | None
 
 
+def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Gaussian elimination with partial pivoting on element-wise numpy operations.
+
+    Used instead of LAPACK so that the result does not depend on BLAS kernels or memory
+    alignment: the same inputs give the same bits in every process (the node graph in
+    lockstep must reproduce the in-process runner). Raises LinAlgError when singular.
+    """
+    n = b.size
+    m = np.hstack([a.astype(float), b.reshape(n, 1).astype(float)])
+    for k in range(n):
+        p = k + int(np.argmax(np.abs(m[k:, k])))
+        if m[p, k] == 0.0 or not np.isfinite(m[p, k]):
+            raise np.linalg.LinAlgError("singular Jacobian")
+        if p != k:
+            m[[k, p]] = m[[p, k]]
+        m[k + 1:] -= np.multiply.outer(m[k + 1:, k] / m[k, k], m[k])
+    x = np.zeros(n)
+    for k in range(n - 1, -1, -1):
+        x[k] = (m[k, n] - np.sum(m[k, k + 1:n] * x[k + 1:])) / m[k, k]
+    return x
+
+
 def fd_jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, r0: np.ndarray, step: float = 1e-6) -> np.ndarray:
     """Forward-difference Jacobian d fun / d x at ``x`` (``r0`` = fun(x))."""
     n = x.size
@@ -88,7 +110,7 @@ def newton(
             evals += x.size
             fresh = True
         try:
-            dx = np.linalg.solve(jac, -r)
+            dx = _solve(jac, -r)
         except np.linalg.LinAlgError:
             if fresh:
                 break
@@ -112,7 +134,8 @@ def newton(
             continue
         step = x_new - x
         if broyden:
-            jac = jac + np.outer((r_new - r) - jac @ step, step) / float(step @ step)
+            jstep = np.sum(jac * step, axis=1)  # element-wise, not BLAS: reproducible bits
+            jac = jac + np.multiply.outer((r_new - r) - jstep, step) / float(np.sum(step * step))
         new_norm = float(np.max(np.abs(r_new)))
         if new_norm > 0.5 * norm and not fresh:
             jac = None  # Broyden is not converging fast: recompute next time

@@ -201,8 +201,10 @@ class NozzleAero:
         _, _, du_w, dl_w = self._walls(pose)
         def min_dist(points: np.ndarray, seg0: np.ndarray, seg1: np.ndarray) -> float:
             d = seg1 - seg0
-            t = np.clip(((points - seg0) @ d) / float(d @ d), 0.0, 1.0)
-            return float(np.min(np.linalg.norm(points - (seg0 + t[:, None] * d), axis=1)))
+            rel = points - seg0
+            t = np.clip((rel[:, 0] * d[0] + rel[:, 1] * d[1]) / float(d[0] * d[0] + d[1] * d[1]), 0.0, 1.0)
+            gap = points - (seg0 + t[:, None] * d)
+            return float(np.min(np.hypot(gap[:, 0], gap[:, 1])))
         h = min(min_dist(du_w, dl_w[0], dl_w[-1]), min_dist(dl_w, du_w[0], du_w[-1]), pose.h8_m)
         return h / pose.h8_m
 
@@ -221,8 +223,8 @@ class NozzleAero:
         g, gm = self.g, inlet.gamma
         w = g.width_m
         cu, cl, du_w, dl_w = self._walls(pose)
-        h_conv = np.linalg.norm(cu - cl, axis=1)
-        h_div = np.linalg.norm(du_w - dl_w, axis=1)
+        h_conv = np.hypot(cu[:, 0] - cl[:, 0], cu[:, 1] - cl[:, 1])  # element-wise: reproducible bits
+        h_div = np.hypot(du_w[:, 0] - dl_w[:, 0], du_w[:, 1] - dl_w[:, 1])
         ff_star = math.sqrt(gm / inlet.r_j_kg_k) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))
         c_a8e = self.c_a8e(pose)
         a_eff = pose.a8_m2 * c_a8e
@@ -288,8 +290,9 @@ class NozzleAero:
         p = p_lo + mid * (p_up - p_lo)
         th = -pose.lower.ups + mid * (pose.upper.ups + pose.lower.ups)
         seg = pu - pl
-        n = np.array([seg[1], -seg[0]]) / np.linalg.norm(seg)  # exit normal, downstream
-        da = np.linalg.norm(seg) * self.g.width_m / (fe.size - 1)
+        n = np.array([seg[1], -seg[0]]) / math.hypot(float(seg[0]), float(seg[1]))  # exit normal, downstream
+        seg_len = math.hypot(float(seg[0]), float(seg[1]))
+        da = seg_len * self.g.width_m / (fe.size - 1)
         ratio = np.clip(p / inlet.pt_pa, 1e-6, 1.0)
         v = np.sqrt(2 * cp * inlet.tt_k * (1 - ratio ** ((gm - 1) / gm)))
         t = inlet.tt_k - v * v / (2 * cp)

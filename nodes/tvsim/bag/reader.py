@@ -1,0 +1,66 @@
+"""Reading tvsim bags back: raw records (no ROS) and, with rclpy, exact message objects."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterator
+
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
+
+__all__ = ["mcap_file", "iter_raw", "read_messages"]
+
+
+def mcap_file(bag: Path) -> Path:
+    """The .mcap of a bag directory (or the file itself)."""
+    bag = Path(bag)
+    if bag.is_file():
+        return bag
+    files = sorted(bag.glob("*.mcap"))
+    if not files:
+        raise FileNotFoundError(f"{bag}: no .mcap file in the bag directory")
+    return files[0]
+
+
+def iter_raw(bag: Path, topics: list[str] | None = None) -> Iterator[tuple[str, str, int, int, bytes]]:
+    """(topic, type, log_time_ns, publish_time_ns, cdr bytes) in log-time order.
+
+    A file without a summary (writer killed) is read record by record instead.
+    """
+    path = mcap_file(bag)
+    with open(path, "rb") as fh:
+        try:
+            reader = make_reader(fh)
+            for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=True):
+                yield channel.topic, schema.name, message.log_time, message.publish_time, message.data
+            return
+        except Exception:  # noqa: BLE001 - an unfinished file has no summary/footer: stream it
+            pass
+    schemas, channels = {}, {}
+    from mcap.records import Channel, Message, Schema
+
+    with open(path, "rb") as fh:
+        try:
+            for rec in StreamReader(fh, skip_magic=False).records:
+                if isinstance(rec, Schema):
+                    schemas[rec.id] = rec
+                elif isinstance(rec, Channel):
+                    channels[rec.id] = rec
+                elif isinstance(rec, Message):
+                    ch = channels[rec.channel_id]
+                    if topics is None or ch.topic in topics:
+                        yield ch.topic, schemas[ch.schema_id].name, rec.log_time, rec.publish_time, rec.data
+        except Exception:  # noqa: BLE001 - a truncated last record ends the readable part
+            return
+
+
+def read_messages(bag: Path, topics: list[str] | None = None):
+    """{topic: [(log_time_ns, message), ...]} decoded with rclpy (exact values)."""
+    from rclpy.serialization import deserialize_message
+
+    from tvsim.bus.ros import message_class
+
+    out: dict[str, list] = {}
+    for topic, typ, log_t, _pub_t, data in iter_raw(bag, topics):
+        out.setdefault(topic, []).append((log_t, deserialize_message(data, message_class(typ))))
+    return out

@@ -1,0 +1,1 @@
+"""The ROS 2 node graph: thin rclpy nodes over the steppers, the recorder, the supervisor."""

@@ -1,0 +1,267 @@
+"""What every tvsim node does: bus-table topics and QoS, inputs with a short stamped history,
+lockstep ticks or realtime deadlines, health and input validation.
+
+A subclass names its inputs and outputs (topics of ``config/bus.yaml``) and implements
+``compute(tick, t_s)``, which calls its stepper on the held inputs and returns the outputs.
+
+Lockstep: on ``/tvsim/tick`` k the node, if due (k a multiple of its period in ticks), waits
+until it holds, for every input topic, the message its publisher produced at the last tick
+j < k it was due (exactly what the in-process runner hands over), steps, publishes with
+stamp t_k, then answers on ``/tvsim/tick_done``. Realtime: a loop to absolute deadlines at
+the node's period, stepping on the latest inputs, stamping with wall time.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import fields, is_dataclass
+from typing import Any
+
+import rclpy
+from rclpy.node import Node
+
+from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
+from tvsim.bus.ros import message_class, qos_profile
+from tvsim.bus.topics import load_bus
+from tvsim.sim.runner import Rates
+
+__all__ = ["BusNode", "run_node"]
+
+HEALTH_PERIOD_S = 0.1
+
+
+def _finite(obj: Any) -> bool:
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    if isinstance(obj, tuple):
+        return all(_finite(v) for v in obj)
+    if is_dataclass(obj):
+        return all(_finite(getattr(obj, f.name)) for f in fields(obj))
+    return True
+
+
+class BusNode(Node):
+    """Base of the six simulation nodes (not instantiated alone)."""
+
+    inputs: dict[str, str] = {}  # wire key -> topic
+    outputs: dict[str, str] = {}  # wire key -> topic
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self.declare_parameter("scenario", "cruise_vector_20")
+        self.declare_parameter("clock", "lockstep")
+        self.declare_parameter("controller", "")
+        self.declare_parameter("recording", False)
+        self.scenario_name = self.get_parameter("scenario").value
+        self.clock_mode = self.get_parameter("clock").value
+        self.controller_mode = self.get_parameter("controller").value or None
+        self.recording = bool(self.get_parameter("recording").value)
+        if self.clock_mode not in ("lockstep", "realtime"):
+            raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
+        self.bus = load_bus()
+        self.rates = Rates.from_bus(self.bus)
+        self.every = self.rates.every(name)
+        self.period_s = self.rates.periods[name]
+        self.step_count = self.overruns = self.rejected = 0
+        self.last_step_s = self.max_step_s = 0.0
+        self.seq: dict[str, int] = {}
+        self.history: dict[str, dict[int, Any]] = {}
+        self.latest: dict[str, Any] = {}
+        self._pubs: dict[str, Any] = {}
+        self._pending: int | None = None
+        self.stopped = False
+        self.state_code = 0
+        self.is_matched = False
+
+    # -- wiring (call from the subclass once its stepper exists) -------------------------
+    def wire(self, initial: dict[str, Any]) -> None:
+        """Create publishers and subscriptions from the bus table; ``initial`` holds t<0 inputs."""
+        for key, topic in self.inputs.items():
+            spec = self.bus.topic(topic)
+            self.latest[key] = initial[key]
+            self.history[key] = {}
+            self.create_subscription(message_class(spec.type), topic, self._make_input(key), qos_profile(self.bus.qos_of(spec)))
+        for key, topic in self.outputs.items():
+            spec = self.bus.topic(topic)
+            self._pubs[key] = self.create_publisher(message_class(spec.type), topic, qos_profile(self.bus.qos_of(spec)))
+        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done"):
+            spec = self.bus.topic(topic)
+            self._pubs[topic] = self.create_publisher(message_class(spec.type), topic, qos_profile(self.bus.qos_of(spec)))
+        tick = self.bus.topic("/tvsim/tick")
+        self.create_subscription(message_class(tick.type), "/tvsim/tick", self._on_tick, qos_profile(self.bus.qos_of(tick)))
+        self.get_logger().info(f"{self.get_name()}: {self.clock_mode}, every {self.every} ticks ({1 / self.period_s:g} Hz), "
+                               f"inputs {list(self.inputs.values())}, outputs {list(self.outputs.values())}")
+
+    def _make_input(self, key: str):
+        def on_input(msg: Any) -> None:
+            try:
+                obj = from_msg(msg)
+            except (ValueError, TypeError) as exc:
+                self.rejected += 1
+                self.fault("rejected_input", f"{key}: {exc}")
+                return
+            if not _finite(obj):
+                self.rejected += 1
+                self.fault("nan_input", f"{key}: non-finite value rejected")
+                return
+            st = stamp_of(msg)
+            hist = self.history[key]
+            hist[st] = obj
+            if len(hist) > 64:
+                for old in sorted(hist)[:-32]:
+                    del hist[old]
+            self.latest[key] = obj
+
+        return on_input
+
+    def _on_tick(self, msg: Any) -> None:
+        if msg.stop:
+            self.stopped = True
+            return
+        self._pending = int(msg.tick)
+
+    # -- publishing -----------------------------------------------------------------------
+    def publish(self, key_or_topic: str, obj_or_msg: Any, stamp_ns: int) -> None:
+        n = self.seq.get(key_or_topic, 0)
+        self.seq[key_or_topic] = n + 1
+        msg = obj_or_msg if hasattr(obj_or_msg, "header") else to_msg(obj_or_msg, stamp_ns, n)
+        if hasattr(obj_or_msg, "header"):
+            set_header(msg, stamp_ns, n)
+        self._pubs[key_or_topic].publish(msg)
+
+    def fault(self, kind: str, detail: str, severity: int = 1) -> None:
+        from tvsim_msgs.msg import FaultEvent
+
+        ev = FaultEvent(source=self.get_name(), kind=kind, severity=severity, detail=detail)
+        self.publish("/tvsim/faults", ev, time.time_ns())
+
+    def unmatched(self) -> list[str]:
+        """Output topics whose publisher does not yet see every subscriber the table lists."""
+        running = set(self.bus.nodes) - ({"recorder"} if not self.recording else set())
+        out = []
+        for key, topic in list(self.outputs.items()):
+            want = len([s for s in self.bus.topic(topic).subscribers if s in running])
+            if self._pubs[key].get_subscription_count() < want:
+                out.append(topic)
+        return out
+
+    def health(self, stamp_ns: int) -> None:
+        from tvsim_msgs.msg import NodeHealth
+
+        if not self.is_matched:
+            missing = self.unmatched()
+            self.is_matched = not missing
+        state = NodeHealth.STATE_RUNNING if self.is_matched else NodeHealth.STATE_STARTING
+        if self.state_code != 0:
+            state = NodeHealth.STATE_DEGRADED
+        h = NodeHealth(node_name=self.get_name(), step_count=self.step_count, overruns=self.overruns,
+                       rejected_inputs=self.rejected, last_step_s=self.last_step_s, max_step_s=self.max_step_s,
+                       state=state, detail="" if self.is_matched else "waiting for subscribers")
+        self.publish("/tvsim/health", h, stamp_ns)
+
+    # -- the step -------------------------------------------------------------------------
+    def compute(self, tick: int, t_s: float) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def _expected_stamp(self, key: str, tick: int) -> int | None:
+        pub = self.bus.topic(self.inputs[key]).publisher
+        every = self.rates.every(pub)
+        j = ((tick - 1) // every) * every
+        return None if tick == 0 or j < 0 else int(round(j * self.rates.base_s * 1e9))
+
+    def _inputs_ready(self, tick: int) -> bool:
+        for key in self.inputs:
+            st = self._expected_stamp(key, tick)
+            if st is None:
+                continue
+            obj = self.history[key].get(st)
+            if obj is None:
+                return False
+            self.latest[key] = obj
+        return True
+
+    def _step(self, tick: int, t_s: float, stamp_ns: int) -> None:
+        t0 = time.perf_counter()
+        outs = self.compute(tick, t_s)
+        for key, obj in outs.items():
+            self.publish(key, obj, stamp_ns)
+        dt = time.perf_counter() - t0
+        self.step_count += 1
+        self.last_step_s, self.max_step_s = dt, max(self.max_step_s, dt)
+
+    def spin_lockstep(self) -> None:
+        """Serve ticks until the supervisor's stop (or shutdown)."""
+        from tvsim_msgs.msg import LockstepTick
+
+        health_every = max(1, int(round(HEALTH_PERIOD_S / self.rates.base_s)))
+        self.health(0)
+        last_health = time.monotonic()
+        while rclpy.ok() and not self.stopped:
+            rclpy.spin_once(self, timeout_sec=0.001 if self._pending is not None else 0.05)
+            if self._pending is None:
+                if time.monotonic() - last_health > HEALTH_PERIOD_S:  # alive while waiting for the start
+                    self.health(0)
+                    last_health = time.monotonic()
+                continue
+            k = self._pending
+            stamp = int(round(k * self.rates.base_s * 1e9))
+            if k % self.every == 0:
+                if not self._inputs_ready(k):
+                    continue
+                self._step(k, k * self.rates.base_s, stamp)
+            self._pending = None
+            self.publish("/tvsim/tick_done", LockstepTick(tick=k, node_name=self.get_name()), stamp)
+            if k % health_every == 0:
+                self.health(stamp)
+                last_health = time.monotonic()
+
+    def spin_realtime(self) -> None:
+        """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""
+        while rclpy.ok() and not self.stopped and self._pending is None:
+            rclpy.spin_once(self, timeout_sec=0.05)
+            self.health(time.time_ns())
+        t0 = time.monotonic()
+        n = 0
+        next_health = t0
+        while rclpy.ok() and not self.stopped:
+            deadline = t0 + n * self.period_s
+            while True:
+                now = time.monotonic()
+                if now >= deadline:
+                    break
+                rclpy.spin_once(self, timeout_sec=min(deadline - now, 0.002))
+            if now - deadline > self.period_s:
+                self.overruns += 1
+            self._step(n * self.every, n * self.period_s, time.time_ns())
+            n += 1
+            if now >= next_health:
+                self.health(time.time_ns())
+                next_health += HEALTH_PERIOD_S
+            rclpy.spin_once(self, timeout_sec=0)
+
+
+def run_node(cls, args=None) -> int:
+    """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code."""
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = cls()
+        print(f"{node.get_name()} ready", flush=True)
+        if node.clock_mode == "lockstep":
+            node.spin_lockstep()
+        else:
+            node.spin_realtime()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception as exc:  # noqa: BLE001 - report one line, exit non-zero for the supervisor
+        print(f"node error: {type(exc).__name__}: {exc}", flush=True)
+        code = 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

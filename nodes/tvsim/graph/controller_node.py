@@ -1,0 +1,30 @@
+"""controller: the FADEC (fuel and nozzle demands with limit protection)."""
+
+from __future__ import annotations
+
+from tvsim.graph._setup import stepper_for
+from tvsim.graph.base import BusNode, run_node
+
+__all__ = ["ControllerNode", "main"]
+
+
+class ControllerNode(BusNode):
+    """Reads the engine state and the flight condition; publishes the FADEC and nozzle commands."""
+
+    inputs = {"engine": "/engine/state", "flight": "/fcc/flight_condition"}
+    outputs = {"fadec": "/fadec/command", "nozzle_cmd": "/fadec/nozzle_command"}
+
+    def __init__(self) -> None:
+        super().__init__("controller")
+        self.stepper, ini, _ = stepper_for("controller", self.scenario_name, self.controller_mode)
+        self.prev_cmd = ini.nozzle_cmd
+        self.wire({"engine": ini.engine, "flight": ini.flight})
+
+    def compute(self, tick: int, t_s: float) -> dict:
+        fadec, cmd = self.stepper.step(t_s, self.latest["engine"], self.latest["flight"], self.prev_cmd)
+        self.prev_cmd = cmd
+        return {"fadec": fadec, "nozzle_cmd": cmd}
+
+
+def main(args=None) -> int:
+    return run_node(ControllerNode, args)

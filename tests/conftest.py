@@ -48,16 +48,29 @@ def pytest_report_header(config: pytest.Config) -> str:
 
 
 @pytest.fixture
+def ros_env():
+    """A factory: ``ros_env()`` returns an environment on one more ROS domain claimed for this run."""
+
+    def _env() -> dict:
+        env = os.environ.copy()
+        env["ROS_DOMAIN_ID"] = str(_claim_domain())
+        return env
+
+    return _env
+
+
+@pytest.fixture
 def run_cli():
     """Run ``python -m tvsim ARGS`` in a real process; returns the CompletedProcess."""
 
-    def _run(*args: str, timeout: float = 120.0, check_rc: int | None = None) -> subprocess.CompletedProcess:
+    def _run(*args: str, timeout: float = 120.0, check_rc: int | None = None, env: dict | None = None) -> subprocess.CompletedProcess:
         proc = subprocess.run(
             [sys.executable, "-m", "tvsim", *args],
             capture_output=True,
             text=True,
             timeout=timeout,
             cwd=ROOT,
+            env=env,
         )
         if check_rc is not None:
             assert proc.returncode == check_rc, f"rc {proc.returncode}\n{proc.stdout}\n{proc.stderr}"

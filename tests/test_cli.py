@@ -34,12 +34,6 @@ def test_bad_cli_argument_is_a_usage_error(run_cli):
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
 
 
-def test_demo_says_what_is_missing(run_cli):
-    proc = run_cli("demo")
-    assert proc.returncode != 0
-    assert "not built yet" in proc.stderr
-
-
 def test_second_bootstrap_call_rebuilds_nothing():
     proc = subprocess.run(["bash", str(ROOT / "tvsim"), "exec", "true"], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr

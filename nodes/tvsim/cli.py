@@ -151,18 +151,6 @@ def bus_probe(
     raise typer.Exit(0 if res.ok else 1)
 
 
-@app.command(epilog="Example: ./tvsim demo")
-def demo() -> None:
-    """Run the default scenario through the full node graph, record it and summarise it."""
-    typer.echo(
-        "tvsim demo: the node graph (engine, controller, nozzle kinematics, actuators, load "
-        "estimator, flight conditions) is not built yet. The same comprehensive model runs in one "
-        "process: ./tvsim sim cruise_vector_20 (see ./tvsim --help).",
-        err=True,
-    )
-    raise typer.Exit(4)
-
-
 @app.command(epilog="Examples: ./tvsim bench  |  ./tvsim bench --json  |  ./tvsim bench --out /tmp/bench")
 def bench(
     as_json: bool = typer.Option(False, "--json", help="Print the figures as JSON too."),
@@ -195,6 +183,8 @@ app.command("paper")(sim_cli.paper)
 app.command("run")(graph_cli.run_cmd)
 app.command("node")(graph_cli.node_cmd)
 app.command("record")(graph_cli.record_cmd)
+app.command("demo")(graph_cli.demo_cmd)
+app.command("graph")(graph_cli.graph_cmd)
 
 
 def main() -> None:

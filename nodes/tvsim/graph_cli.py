@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-__all__ = ["run_cmd", "node_cmd", "record_cmd", "demo_cmd"]
+__all__ = ["run_cmd", "node_cmd", "record_cmd", "demo_cmd", "graph_cmd"]
 
 NODE_MODULES = {
     "flight_conditions": "tvsim.graph.flight_conditions_node",
@@ -27,6 +27,50 @@ def _default_bag(scenario: str) -> Path:
     return repo_root() / "bags" / f"{time.strftime('%Y%m%d-%H%M%S')}_{Path(scenario).stem}"
 
 
+class _Progress:
+    """The supervisor's progress line: rewritten in place on a terminal, a line every 2 s otherwise."""
+
+    def __init__(self) -> None:
+        self.tty = sys.stderr.isatty()
+        self.last = -1e9
+
+    def __call__(self, t: float, total: float, wall: float, states: str) -> None:
+        now = time.monotonic()
+        if not self.tty and now - self.last < 2.0:
+            return
+        self.last = now
+        rtf = t / wall if wall > 0 else 0.0
+        line = f"[supervisor] sim {t:6.2f} / {total:g} s  RTF {rtf:4.2f}  {states}"
+        sys.stderr.write(f"\r{line}   " if self.tty else line + "\n")
+        sys.stderr.flush()
+
+
+def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]) -> None:
+    import os
+
+    if clock not in ("lockstep", "realtime"):
+        raise typer.BadParameter("must be lockstep or realtime", param_hint="--clock")
+    if controller not in (None, "baseline", "compensated"):
+        raise typer.BadParameter("must be baseline or compensated", param_hint="--controller")
+    if domain is not None:
+        os.environ["ROS_DOMAIN_ID"] = str(domain)
+
+
+def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
+               quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False):
+    from tvsim.graph.supervisor import run
+
+    try:
+        res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart)
+    except ValueError as exc:
+        typer.echo(f"tvsim run: {exc}", err=True)
+        raise typer.Exit(2) from None
+    sys.stderr.write("\n")
+    if res.code != 0:  # the supervisor has printed the one-line reason
+        raise typer.Exit(res.code)
+    return res
+
+
 def run_cmd(
     scenario: str = typer.Argument(..., help="Scenario name under config/scenarios/ or a path."),
     clock: str = typer.Option("lockstep", "--clock", help="lockstep (deterministic, /tvsim/tick) or realtime (wall clock)."),
@@ -35,35 +79,42 @@ def run_cmd(
     duration: Optional[float] = typer.Option(None, "--duration", min=0.01, help="Simulated seconds (default: the scenario's)."),
     domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID for this run."),
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated (default: the scenario's)."),
-    quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output."),
+    restart: list[str] = typer.Option([], "--restart", help="Restart this node if it dies (realtime; repeatable; overrides config/bus.yaml on_exit)."),
+    quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
 
-    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3
+    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine
     """
-    import os
-
-    from tvsim.graph.supervisor import run
-
-    if clock not in ("lockstep", "realtime"):
-        raise typer.BadParameter("must be lockstep or realtime", param_hint="--clock")
-    if controller not in (None, "baseline", "compensated"):
-        raise typer.BadParameter("must be baseline or compensated", param_hint="--controller")
-    if domain is not None:
-        os.environ["ROS_DOMAIN_ID"] = str(domain)
+    _check_run_args(clock, controller, domain)
     bag = None if no_record else (record or _default_bag(scenario))
-
-    def progress(t, total, wall):
-        rtf = t / wall if wall > 0 else 0.0
-        sys.stderr.write(f"\r[supervisor] sim {t:6.2f} / {total:g} s  RTF {rtf:5.2f}  ")
-        sys.stderr.flush()
-
-    res = run(scenario, clock, bag, duration, controller, quiet, progress if not quiet else None)
-    sys.stderr.write("\n")
-    if res.code != 0:
-        typer.echo(f"tvsim run: {res.reason}", err=True)
-        raise typer.Exit(res.code)
+    res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart))
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
+    if res.reason != "completed":
+        typer.echo(res.reason)
+
+
+def demo_cmd(
+    out: Optional[Path] = typer.Option(None, "--record", help="Bag directory (default: a new dated one under bags/)."),
+    duration: Optional[float] = typer.Option(None, "--duration", min=0.5, help="Simulated seconds (default: the scenario's 9 s)."),
+    clock: str = typer.Option("realtime", "--clock", help="realtime (default) or lockstep."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    verbose: bool = typer.Option(False, "--verbose", help="Echo the nodes' output."),
+) -> None:
+    """The main job: cruise_vector_20 through the full node graph in real time, recorded and summarised.
+
+    Six node processes, the recorder and the supervisor on this machine's ROS domain; the bag
+    goes under bags/, the paper Fig 17 plot and summary.json next to it, and the run's key
+    figures are printed beside the paper's and the in-process reference's.
+
+    Examples: ./tvsim demo  |  ./tvsim demo --duration 4  |  ./tvsim demo --clock lockstep --json
+    """
+    from tvsim.demo import demo_report
+
+    _check_run_args(clock, None, None)
+    bag = out or _default_bag("demo_cruise_vector_20")
+    res = _supervise("cruise_vector_20", clock, bag, duration, None, quiet=not verbose, show_progress=True)
+    typer.echo(demo_report(bag, res, as_json))
 
 
 def node_cmd(
@@ -103,3 +154,29 @@ def record_cmd(
     if manifest is not None:
         args += ["-p", f"manifest:={manifest}"]
     raise typer.Exit(main(args))
+
+
+def graph_cmd(
+    window: float = typer.Option(2.0, "--window", min=0.2, max=60.0, help="Seconds to listen when measuring rates."),
+    domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID to look at (default: the current one)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+) -> None:
+    """Print the live node/topic graph of a running system: who publishes and subscribes what, at which rate.
+
+    Examples: ./tvsim graph  |  ./tvsim graph --window 5 --domain 43  |  ./tvsim graph --json
+    """
+    import os
+
+    from tvsim.graph.introspect import live_graph, render
+
+    if domain is not None:
+        os.environ["ROS_DOMAIN_ID"] = str(domain)
+    g = live_graph(window)
+    if as_json:
+        from tvsim.jsonio import dumps
+
+        typer.echo(dumps(g))
+    else:
+        render(g)
+    if not g["nodes"]:
+        raise typer.Exit(1)

@@ -8,7 +8,7 @@ from typing import Iterator
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 
-__all__ = ["mcap_file", "iter_raw", "read_messages"]
+__all__ = ["mcap_file", "iter_raw", "read_messages", "read_manifest"]
 
 
 def mcap_file(bag: Path) -> Path:
@@ -64,3 +64,18 @@ def read_messages(bag: Path, topics: list[str] | None = None):
     for topic, typ, log_t, _pub_t, data in iter_raw(bag, topics):
         out.setdefault(topic, []).append((log_t, deserialize_message(data, message_class(typ))))
     return out
+
+
+def read_manifest(bag: Path) -> dict:
+    """The run manifest (``tvsim_manifest`` metadata record) or {} when the bag has none."""
+    path = mcap_file(bag)
+    from mcap.records import Metadata
+
+    with open(path, "rb") as fh:
+        try:
+            for rec in StreamReader(fh, skip_magic=False).records:
+                if isinstance(rec, Metadata) and rec.name == "tvsim_manifest":
+                    return dict(rec.metadata)
+        except Exception:  # noqa: BLE001 - a cut file: whatever was read before the cut
+            pass
+    return {}

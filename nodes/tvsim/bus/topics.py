@@ -39,6 +39,10 @@ class NodeSpec(StrictModel):
 
     description: str
     step_rate_hz: float | None = Field(default=None, gt=0, le=10000)
+    on_exit: Literal["abort", "restart"] = "abort"  # supervisor policy when the process dies or goes silent
+    max_restarts: int = Field(default=3, ge=0, le=100)
+    restart_backoff_s: float = Field(default=1.0, ge=0.0, le=60.0)  # doubled at each restart
+    heartbeat_timeout_s: float = Field(default=1.0, ge=0.2, le=60.0)  # silent this long (realtime): failed
 
 
 class TopicSpec(StrictModel):

@@ -77,6 +77,7 @@ class BusNode(Node):
     # -- wiring (call from the subclass once its stepper exists) -------------------------
     def wire(self, initial: dict[str, Any]) -> None:
         """Create publishers and subscriptions from the bus table; ``initial`` holds t<0 inputs."""
+        self.initial = dict(initial)
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
             self.latest[key] = initial[key]
@@ -173,7 +174,8 @@ class BusNode(Node):
     def _inputs_ready(self, tick: int) -> bool:
         for key in self.inputs:
             st = self._expected_stamp(key, tick)
-            if st is None:
+            if st is None:  # before the publisher's first step: the trimmed start, never a fresh message
+                self.latest[key] = self.initial[key]
                 continue
             obj = self.history[key].get(st)
             if obj is None:
@@ -221,9 +223,10 @@ class BusNode(Node):
         while rclpy.ok() and not self.stopped and self._pending is None:
             rclpy.spin_once(self, timeout_sec=0.05)
             self.health(time.time_ns())
-        t0 = time.monotonic()
-        n = 0
-        next_health = t0
+        k0 = self._pending or 0  # 0 at the run's start; the current tick for a restarted node
+        n = -(-k0 // self.every)
+        t0 = time.monotonic() - k0 * self.rates.base_s
+        next_health = time.monotonic()
         while rclpy.ok() and not self.stopped:
             deadline = t0 + n * self.period_s
             while True:

@@ -21,6 +21,8 @@ from tvsim.bus.topics import load_bus
 
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
+READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
+
 
 def header_stamp_ns(cdr: bytes) -> int:
     """Stamp of the leading std_msgs/Header (or Clock) in CDR bytes: int32 sec, uint32 nanosec."""
@@ -48,7 +50,9 @@ class RecorderNode(Node):
             self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
         self.received = 0
         for t in bus.topics:
-            self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos_profile(bus.qos_of(t)), raw=True)
+            qos = qos_profile(bus.qos_of(t))
+            qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
+            self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos, raw=True)
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out}")
 
     def _make_cb(self, topic: str):

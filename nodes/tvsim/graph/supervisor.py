@@ -38,6 +38,16 @@ class RunResult:
     wall_s: float
 
 
+def _die_with_parent() -> None:
+    """In the child: get SIGTERM when the supervisor dies (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+    except OSError:
+        pass
+
+
 def _pump(proc: subprocess.Popen, prefix: str, quiet: bool) -> None:
     for line in proc.stdout:
         if not quiet:
@@ -67,14 +77,115 @@ class _Stop(Exception):
     pass
 
 
+STATE_NAMES = {0: "starting", 1: "running", 2: "degraded", 3: "fault", 4: "stopped"}
+
+
+class _Graph:
+    """The launched processes, their health as heard on the bus, and the restart policy."""
+
+    def __init__(self, node, bus, cmds: dict[str, list[str]], quiet: bool, clock: str, restart: set[str]) -> None:
+        from tvsim_msgs.msg import NodeHealth
+
+        from tvsim.bus.ros import qos_profile
+
+        self.bus, self.cmds, self.quiet, self.clock = bus, cmds, quiet, clock
+        self.policy = {n: ("restart" if n in restart else bus.nodes[n].on_exit) for n in GRAPH_NODES}
+        self.restarts: dict[str, int] = {n: 0 for n in GRAPH_NODES}
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.heard: dict[str, float] = {}
+        self.states: dict[str, int] = {}
+        self.rejoining: dict[str, float] = {}  # node -> when its restart was launched
+        self.due: dict[str, float] = {}  # node -> when to launch it again (back-off)
+        self.events: list[str] = []
+        node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
+
+    def _on_health(self, m) -> None:
+        self.heard[m.node_name] = time.monotonic()
+        self.states[m.node_name] = m.state
+
+    def launch(self, name: str) -> None:
+        p = subprocess.Popen(self.cmds[name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             env=os.environ.copy(), start_new_session=True, preexec_fn=_die_with_parent)
+        self.procs[name] = p
+        self.states.pop(name, None)
+        threading.Thread(target=_pump, args=(p, name, self.quiet), daemon=True).start()
+
+    def _restart_or_stop(self, name: str, why: str) -> None:
+        if self.policy.get(name) != "restart":
+            raise _Stop(why)
+        if self.clock == "lockstep":
+            raise _Stop(f"{why} (policy restart, but a lockstep run cannot take a restarted node: aborted)")
+        spec = self.bus.nodes[name]
+        if self.restarts[name] >= spec.max_restarts:
+            raise _Stop(f"{why}; {spec.max_restarts} restarts used up")
+        back = spec.restart_backoff_s * 2 ** self.restarts[name]
+        self.restarts[name] += 1
+        self.events.append(f"{why}: restart {self.restarts[name]}/{spec.max_restarts} after {back:g} s")
+        sys.stderr.write(f"\n[supervisor] {self.events[-1]}\n")
+        old = self.procs.pop(name)
+        if old.poll() is None:
+            old.kill()
+            old.wait(timeout=5)
+        self.due[name] = time.monotonic() + back
+        self.rejoining[name] = self.due[name]
+
+    def _relaunch_due(self) -> None:
+        now = time.monotonic()
+        for name, t in list(self.due.items()):
+            if now >= t:
+                del self.due[name]
+                self.launch(name)
+                self.rejoining[name] = now
+
+    def check(self, stop_reason: list[str], watch_heartbeats: bool = False) -> None:
+        """Raise _Stop on a signal or an aborting failure; restart where the policy says so."""
+        if stop_reason:
+            raise _Stop(stop_reason[0])
+        self._relaunch_due()
+        for name, p in list(self.procs.items()):
+            rc = p.poll()
+            if rc is not None:
+                if name == "recorder":
+                    raise _Stop(f"process recorder exited with code {rc}")
+                self._restart_or_stop(name, f"process {name} exited with code {rc}")
+        if watch_heartbeats:
+            now = time.monotonic()
+            for name in GRAPH_NODES:
+                limit = self.bus.nodes[name].heartbeat_timeout_s
+                if name not in self.rejoining and now - self.heard.get(name, 0.0) > limit:
+                    self._restart_or_stop(name, f"no heartbeat from {name} for {limit:g} s")
+
+    def rejoined(self) -> list[str]:
+        """Restarted nodes that are running again (they then get the start tick)."""
+        back = [n for n, t in self.rejoining.items()
+                if n not in self.due and self.states.get(n) == 1 and self.heard.get(n, 0.0) > t]
+        for n in back:
+            del self.rejoining[n]
+            self.events.append(f"{n} rejoined")
+            sys.stderr.write(f"\n[supervisor] {n} rejoined the run\n")
+        return back
+
+    def state_line(self) -> str:
+        def short(n: str) -> str:
+            if n in self.rejoining:
+                return "restarting"
+            return STATE_NAMES.get(self.states.get(n, -1), "silent")
+
+        return " ".join(f"{n.split('_')[0][:5]}:{short(n)}" for n in GRAPH_NODES)
+
+
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
-        controller: str | None = None, quiet: bool = False, progress=None) -> RunResult:
-    """Run a scenario through the node graph."""
+        controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = ()) -> RunResult:
+    """Run a scenario through the node graph.
+
+    ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
+    names nodes whose policy is restart whatever config/bus.yaml says.
+    """
     import rclpy
     from rosgraph_msgs.msg import Clock
     from tvsim_msgs.msg import LockstepTick, NodeHealth
 
-    from tvsim.bus.ros import message_class, qos_profile
+    from tvsim.bus.ros import qos_profile
     from tvsim.bus.topics import load_bus
     from tvsim.loaders import _named, load_scenario
     from tvsim.sim.runner import Rates
@@ -82,10 +193,12 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     sc = load_scenario(scenario)
     sc_path = _named("scenarios", scenario)
     bus = load_bus()
+    unknown = sorted(set(restart) - set(GRAPH_NODES))
+    if unknown:
+        raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
     rates = Rates.from_bus(bus)
     sim_s = duration or sc.duration_s
     n_ticks = int(round(sim_s / rates.base_s))
-    procs: dict[str, subprocess.Popen] = {}
     stop_reason: list[str] = []
 
     def on_signal(signum, frame):  # noqa: ARG001
@@ -96,59 +209,48 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     node = rclpy.create_node("supervisor")
     t_wall0 = time.monotonic()
     code, reason = 0, "completed"
+    base = [sys.executable, "-m", "tvsim"]
+    ros = (["--scenario", scenario, "--clock", clock] + (["--controller", controller] if controller else [])
+           + (["--recording"] if record is not None else []))
+    cmds = {}
+    if record is not None:
+        import tempfile
+
+        mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
+        mf.write_text(json.dumps({**_manifest(sc_path, clock, controller), "duration_s": sim_s}))
+        cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)]
+    cmds.update({n: base + ["node", n] + ros for n in GRAPH_NODES})
+    g = _Graph(node, bus, cmds, quiet, clock, set(restart))
+    tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
+    clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
+    answers: dict[int, set] = {}
+    node.create_subscription(LockstepTick, "/tvsim/tick_done", lambda m: answers.setdefault(int(m.tick), set()).add(m.node_name),
+                             qos_profile(bus.qos_of(bus.topic("/tvsim/tick_done"))))
+    last_progress = 0.0
+
+    def report(t_sim: float, wall: float) -> None:
+        nonlocal last_progress
+        if progress is not None and time.monotonic() - last_progress > 0.25:
+            last_progress = time.monotonic()
+            progress(t_sim, sim_s, wall, g.state_line())
+
     try:
-        base = [sys.executable, "-m", "tvsim"]
-        ros = (["--scenario", scenario, "--clock", clock] + (["--controller", controller] if controller else [])
-               + (["--recording"] if record is not None else []))
-        launch = []
-        if record is not None:
-            import tempfile
-
-            mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
-            mf.write_text(json.dumps(_manifest(sc_path, clock, controller)))
-            launch.append(("recorder", base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)]))
-        launch += [(n, base + ["node", n] + ros) for n in GRAPH_NODES]
-        for name, cmd in launch:
-            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=os.environ.copy(),
-                                 start_new_session=True)
-            procs[name] = p
-            threading.Thread(target=_pump, args=(p, name, quiet), daemon=True).start()
-        tick_spec, done_spec = bus.topic("/tvsim/tick"), bus.topic("/tvsim/tick_done")
-        tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(tick_spec)))
-        clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
-        answers: dict[int, set] = {}
-        health: dict[str, float] = {}
-        node.create_subscription(LockstepTick, "/tvsim/tick_done",
-                                 lambda m: answers.setdefault(int(m.tick), set()).add(m.node_name),
-                                 qos_profile(bus.qos_of(done_spec)))
-        states: dict[str, int] = {}
-
-        def on_health(m) -> None:
-            health[m.node_name] = time.monotonic()
-            states[m.node_name] = m.state
-
-        node.create_subscription(NodeHealth, "/tvsim/health", on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
-
-        def check():
-            if stop_reason:
-                raise _Stop(stop_reason[0])
-            for name, p in procs.items():
-                rc = p.poll()
-                if rc is not None:
-                    raise _Stop(f"process {name} exited with code {rc}")
-
+        for name in cmds:
+            g.launch(name)
         # readiness: every node alive (health) and every data topic matched
         t_ready = time.monotonic()
         while True:
             rclpy.spin_once(node, timeout_sec=0.05)
-            check()
-            missing = [n for n in GRAPH_NODES if states.get(n) != NodeHealth.STATE_RUNNING]
+            g.check(stop_reason)
+            missing = [n for n in GRAPH_NODES if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
             want_tick = len(GRAPH_NODES) + (1 if record is not None else 0)
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:
                 break
             if time.monotonic() - t_ready > READY_TIMEOUT_S:
-                raise _Stop(f"not ready after {READY_TIMEOUT_S:g} s: nodes {missing or 'ok'}, topics {sorted(set(unmatched)) or 'ok'}")
+                raise _Stop(f"not ready after {READY_TIMEOUT_S:g} s: nodes not running {missing or 'none'}, "
+                            f"topics without publisher {sorted(set(unmatched)) or 'none'}")
+            report(0.0, 0.0)
         t_run0 = time.monotonic()
         if clock == "lockstep":
             for k in range(n_ticks):
@@ -162,41 +264,40 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
                 t_ask = time.monotonic()
                 while len(answers.get(k, ())) < len(GRAPH_NODES):
                     rclpy.spin_once(node, timeout_sec=0.01)
-                    check()
+                    g.check(stop_reason)
                     if time.monotonic() - t_ask > ANSWER_TIMEOUT_S:
                         late = sorted(set(GRAPH_NODES) - answers.get(k, set()))
                         raise _Stop(f"no answer to tick {k} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
                 answers.pop(k, None)
-                if progress is not None and k % 100 == 0:
-                    progress(k * rates.base_s, sim_s, time.monotonic() - t_run0)
+                report(k * rates.base_s, time.monotonic() - t_run0)
         else:
             tick_pub.publish(LockstepTick(tick=0))
-            hb_limit = 2 * 0.1 + 0.5
             while time.monotonic() - t_run0 < sim_s:
                 rclpy.spin_once(node, timeout_sec=0.02)
-                check()
-                now = time.monotonic()
-                if now - t_run0 > 2.0:
-                    silent = [n for n in GRAPH_NODES if now - health.get(n, 0.0) > hb_limit]
-                    if silent:
-                        raise _Stop(f"no heartbeat from {', '.join(silent)} for {hb_limit:g} s")
-                if progress is not None:
-                    progress(now - t_run0, sim_s, now - t_run0)
+                for _ in range(30):  # drain what queued while this process was not scheduled
+                    rclpy.spin_once(node, timeout_sec=0)
+                elapsed = time.monotonic() - t_run0
+                g.check(stop_reason, watch_heartbeats=elapsed > 2.0)
+                for _ in g.rejoined():  # a restarted node starts at the current tick
+                    tick_pub.publish(LockstepTick(tick=int((time.monotonic() - t_run0) / rates.base_s)))
+                report(elapsed, elapsed)
     except _Stop as exc:
-        code, reason = 1, str(exc)
+        reason = str(exc)
+        code = 130 if reason.startswith("stopped by") else 1
+        sys.stderr.write(f"\ntvsim run: {reason}\n")
+        sys.stderr.flush()
     finally:
-        try:
-            node.get_logger()  # the node may still publish the stop
-            tick_pub.publish(LockstepTick(tick=0, stop=True))  # noqa: F821 - defined once launched
-        except (NameError, RuntimeError):
-            pass
-        _stop_all(procs, record is not None)
+        tick_pub.publish(LockstepTick(tick=0, stop=True))
+        _stop_all(g.procs, record is not None)
         node.destroy_node()
         rclpy.try_shutdown()
         for s, h in old.items():
             signal.signal(s, h)
     if code == 0 and stop_reason:
         code, reason = 130, stop_reason[0]
+        sys.stderr.write(f"\ntvsim run: {reason}\n")
+    if code == 0 and g.events:
+        reason = "completed; " + "; ".join(g.events)
     return RunResult(code, reason, record, sim_s, time.monotonic() - t_wall0)
 
 

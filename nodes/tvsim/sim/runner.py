@@ -149,12 +149,13 @@ class Runner:
                 nxt.loads = st["load_estimator"].step(bus.engine, bus.nozzle_state, bus.flight)
             if k % ev["engine"] == 0:
                 nxt.engine = st["engine"].step(bus.fadec, bus.nozzle_state, bus.loads)
-                record(log, t, bus)
             if trace is not None:
                 stamp = int(round(t * 1e9))
                 for key, topic in _TOPIC_OF.items():
                     if getattr(nxt, key) is not getattr(bus, key):
                         trace.setdefault(topic, []).append((stamp, getattr(nxt, key)))
+            if k % ev["engine"] == 0:
+                record(log, t, nxt)  # what a bag holds at t: every topic's latest message stamped <= t
             bus = nxt
             if progress is not None and k % 200 == 0:
                 progress(k / n_ticks)

@@ -1,0 +1,81 @@
+"""The demo's report: the recorded run's figures beside the paper's and the in-process reference.
+
+Everything shown is computed from the bag (the runner's summary on the bag's signals); the
+reference is the in-process runner on the same scenario and duration.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tvsim.jsonio import dumps
+
+__all__ = ["demo_report", "FIGURES"]
+
+# (summary key, paper key in sim_cli.PAPER or None, label, unit)
+FIGURES = [
+    ("nl_variation_pct", "nl_variation_pct", "NL variation during deflection", "%"),
+    ("sm_hpc_variation_pct", "sm_hpc_variation_pct", "HPC surge-margin variation", "pts"),
+    ("a8_upper_fluctuation_pct", "a8_displacement_fluctuation_pct", "A8 upper displacement fluctuation", "% stroke"),
+    ("nh_variation_pct", "nh_variation_pct", "NH variation", "%"),
+    ("t41_variation_pct", "t41_variation_pct", "T41 variation", "%"),
+    ("thrust_net_variation_pct", None, "net thrust variation", "%"),
+    ("c_a8e_min", None, "C_A8e minimum (eq 34)", "-"),
+    ("c_thr_min", None, "C_thR minimum (eq 36)", "-"),
+    ("a8_upper_load_ratio", "a8_upper_load_ratio_20deg", "A8 upper load peak / start", "-"),
+    ("vector_eff_max_deg", None, "effective vector angle max", "deg"),
+    ("sm_hpc_min_pct", None, "HPC surge margin min", "%"),
+    ("t41_max_k", None, "T41 max", "K"),
+    ("engine_failed_steps", None, "engine steps not converged", "-"),
+]
+
+
+def _fmt(v) -> str:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, int):
+        return str(v)
+    return f"{v:.4g}"
+
+
+def demo_report(bag: Path, res, as_json: bool = False) -> str:
+    """Summarise the bag, write summary.json and fig17.png beside it; return the text to print."""
+    from tvsim.bag.signals import bag_summary
+    from tvsim.sim_cli import PAPER, _plot, build_runner
+
+    summary, run = bag_summary(bag)
+    runner = build_runner("cruise_vector_20", None)
+    runner.sc = runner.sc.model_copy(update={"duration_s": res.sim_s})
+    ref = runner.run().summary
+    plot = bag / "fig17.png"
+    _plot(run.signals, plot, f"cruise_vector_20 through the node graph ({summary['clock_mode']})")
+    rows = []
+    for key, pkey, label, unit in FIGURES:
+        paper = PAPER[pkey][0] if pkey else "-"
+        rows.append({"key": key, "label": label, "unit": unit, "graph": summary.get(key), "inprocess": ref.get(key),
+                     "paper": paper})
+    out = {"bag": str(bag), "plot": str(plot), "sim_s": res.sim_s, "wall_s": res.wall_s, "clock": summary["clock_mode"],
+           "rows_skipped": run.rows_skipped, "figures": rows, "supervisor": res.reason}
+    (bag / "summary.json").write_text(dumps(out))
+    if as_json:
+        return dumps(out)
+    w = max(len(r["label"]) for r in rows)
+    lines = [f"tvsim demo: cruise_vector_20 (H 10 km, M 0.8, PLA 70, vector 0 -> 20 -> 0 deg), {summary['clock_mode']} graph, "
+             f"{res.sim_s:g} s simulated in {res.wall_s:.1f} s wall",
+             "",
+             f"{'figure':<{w}}  {'unit':<8} {'graph':>10} {'in-process':>10} {'paper':>8}",
+             "-" * (w + 42)]
+    for r in rows:
+        lines.append(f"{r['label']:<{w}}  {r['unit']:<8} {_fmt(r['graph']):>10} {_fmt(r['inprocess']):>10} {_fmt(r['paper']):>8}")
+    lines += ["",
+              "graph: computed from the bag; in-process: ./tvsim sim on the same scenario (the reference);",
+              "paper: the paper's Fig 17 / section V figures (definitions: docs/PAPER_COMPARISON.md).",
+              "A realtime graph differs from the in-process run by its scheduling (who sees which sample);",
+              "a lockstep graph equals it exactly (./tvsim demo --clock lockstep).",
+              "",
+              f"bag:     {bag}   (ros2 bag info / Foxglove read it)",
+              f"plot:    {plot}",
+              f"summary: {bag / 'summary.json'}"]
+    if res.reason != "completed":
+        lines.append(f"supervisor: {res.reason}")
+    return "\n".join(lines)

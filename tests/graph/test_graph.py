@@ -1,0 +1,157 @@
+"""The node graph with real processes and real DDS: lockstep == in-process, realtime rates,
+a killed node, SIGINT, and domain isolation. Each test gets its own ROS domain."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import fields
+from pathlib import Path
+
+import numpy as np
+import psutil
+import pytest
+
+from tvsim.bag.reader import iter_raw, read_messages
+from tvsim.bus.convert import from_msg, stamp_of
+from tvsim.bus.topics import load_bus
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.ros
+
+
+def _run(args: list[str], env: dict, timeout: float = 240.0) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tvsim", "run", *args, "--quiet"], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT, env=env)
+
+
+def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env):
+    from tvsim.sim_cli import build_runner
+
+    bag = tmp_path / "bag"
+    proc = _run(["cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", "--record", str(bag)], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    runner = build_runner("cruise_vector_20", None)
+    runner.sc = runner.sc.model_copy(update={"duration_s": 1.5})
+    trace: dict = {}
+    runner.run(trace=trace)
+    msgs = read_messages(bag)
+    worst, compared = 0.0, 0
+    for topic, items in trace.items():
+        recorded = {stamp_of(m): from_msg(m) for _, m in msgs[topic]}
+        assert set(recorded) == {st for st, _ in items}, topic
+        for f in fields(items[0][1]):
+            a = [np.atleast_1d(np.asarray(getattr(o, f.name), dtype=float)) for _, o in items if not isinstance(getattr(o, f.name), str)]
+            if not a:
+                continue
+            b = [np.atleast_1d(np.asarray(getattr(recorded[st], f.name), dtype=float)) for st, _ in items]
+            A, B = np.array(a), np.array(b)
+            worst = max(worst, float(np.max(np.abs(A - B)) / max(float(np.max(np.abs(A))), 1e-300)))
+            compared += A.size
+    assert compared > 5000
+    assert worst <= 1e-9, worst
+
+
+def test_realtime_rates_sequences_and_stamps(tmp_path, ros_env):
+    bag = tmp_path / "rt"
+    proc = _run(["cruise_vector_20", "--clock", "realtime", "--duration", "20", "--record", str(bag)], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    bus = load_bus()
+    msgs = read_messages(bag)
+    for t in bus.topics:
+        if t.publisher not in ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine"):
+            continue
+        got = msgs[t.name]
+        stamps = [stamp_of(m) for _, m in got]
+        span = (stamps[-1] - stamps[0]) * 1e-9
+        rate = (len(stamps) - 1) / span
+        assert rate == pytest.approx(t.rate_hz, rel=0.01), (t.name, rate)
+        seqs = [m.seq for _, m in got]
+        assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), f"{t.name}: sequence gap"
+        assert all(b > a for a, b in zip(stamps, stamps[1:])), f"{t.name}: stamps not monotonic"
+
+
+def _start(args: list[str], env: dict) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "tvsim", "run", *args, "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+
+
+def _wait_children(pid: int, n: int, timeout: float = 60.0) -> list[psutil.Process]:
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        kids = [c for c in psutil.Process(pid).children(recursive=True) if "tvsim" in " ".join(c.cmdline())]
+        if len(kids) >= n:
+            return kids
+        time.sleep(0.2)
+    raise AssertionError("children did not start")
+
+
+def _wait_bag_growing(bag: Path, timeout: float = 90.0) -> None:
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        files = list(bag.glob("*.mcap"))
+        if files and files[0].stat().st_size > 300_000:
+            return
+        time.sleep(0.2)
+    raise AssertionError("the run did not get going")
+
+
+def test_killed_node_is_reported_and_the_bag_reads_back(tmp_path, ros_env):
+    bag = tmp_path / "kill"
+    sup = _start(["cruise_vector_20", "--clock", "realtime", "--duration", "60", "--record", str(bag)], ros_env())
+    kids = _wait_children(sup.pid, 7)
+    _wait_bag_growing(bag)
+    engine = next(k for k in kids if "engine" in k.cmdline())
+    t_kill = time.monotonic()
+    engine.kill()
+    out, err = sup.communicate(timeout=30)
+    assert sup.returncode != 0
+    assert "process engine exited" in err
+    assert time.monotonic() - t_kill < 15
+    n = sum(1 for _ in iter_raw(bag, ["/engine/state"]))
+    assert n > 10
+    assert not [k for k in kids if k.is_running() and k.status() != psutil.STATUS_ZOMBIE]
+
+
+def test_sigint_stops_everything_and_closes_the_bag(tmp_path, ros_env):
+    from mcap.reader import make_reader
+
+    bag = tmp_path / "int"
+    sup = _start(["cruise_vector_20", "--clock", "lockstep", "--duration", "60", "--record", str(bag)], ros_env())
+    kids = _wait_children(sup.pid, 7)
+    _wait_bag_growing(bag)
+    t0 = time.monotonic()
+    sup.send_signal(signal.SIGINT)
+    sup.communicate(timeout=20)
+    assert time.monotonic() - t0 < 5.0
+    assert sup.returncode == 130
+    assert not [k for k in kids if k.is_running() and k.status() != psutil.STATUS_ZOMBIE]
+    assert (bag / "metadata.yaml").is_file()
+    with open(next(bag.glob("*.mcap")), "rb") as fh:
+        summary = make_reader(fh).get_summary()
+    assert summary is not None and summary.statistics.message_count > 100
+
+
+def test_two_domains_do_not_see_each_other(ros_env):
+    a, b = ros_env(), ros_env()
+    assert a["ROS_DOMAIN_ID"] != b["ROS_DOMAIN_ID"]
+    echo = subprocess.Popen([sys.executable, "-m", "tvsim", "bus-echo", "--prefix", "/iso"], stdout=subprocess.PIPE,
+                            text=True, cwd=ROOT, env=a)
+    try:
+        assert echo.stdout.readline().strip() == "bus-echo ready"
+        probe = subprocess.run([sys.executable, "-m", "tvsim", "bus-probe", "--prefix", "/iso", "--timeout", "3"],
+                               capture_output=True, text=True, cwd=ROOT, env=b, timeout=60)
+        assert probe.returncode == 1  # nothing echoes on the other domain
+        same = subprocess.run([sys.executable, "-m", "tvsim", "bus-probe", "--prefix", "/iso", "--timeout", "20"],
+                              capture_output=True, text=True, cwd=ROOT, env=a, timeout=60)
+        assert same.returncode == 0, same.stdout
+    finally:
+        echo.send_signal(signal.SIGINT)
+        echo.wait(timeout=20)
+    runs = [_start(["cruise_vector_20", "--clock", "lockstep", "--duration", "0.3", "--no-record"], e) for e in (a, b)]
+    for r in runs:
+        r.communicate(timeout=180)
+        assert r.returncode == 0

@@ -47,7 +47,7 @@ def pytest_report_header(config: pytest.Config) -> str:
     return f"tvsim: ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} discovery=LOCALHOST"
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def ros_env():
     """A factory: ``ros_env()`` returns an environment on one more ROS domain claimed for this run."""
 

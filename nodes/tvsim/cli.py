@@ -170,7 +170,7 @@ def bench(
     con.print(f"wrote {js} and {md}")
 
 
-from tvsim import actuator_cli, engine_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
+from tvsim import actuator_cli, bag_cli, engine_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
 
 app.command("engine-design")(engine_cli.engine_design)
 app.command("steady")(engine_cli.steady)
@@ -185,6 +185,10 @@ app.command("node")(graph_cli.node_cmd)
 app.command("record")(graph_cli.record_cmd)
 app.command("demo")(graph_cli.demo_cmd)
 app.command("graph")(graph_cli.graph_cmd)
+app.command("analyze")(bag_cli.analyze_cmd)
+app.command("compare")(bag_cli.compare_cmd)
+app.command("play")(bag_cli.play_cmd)
+app.command("rrd")(bag_cli.rrd_cmd)
 
 
 def main() -> None:

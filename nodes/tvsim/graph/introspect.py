@@ -12,6 +12,8 @@ SELF = "tvsim_graph_probe"
 def live_graph(window_s: float = 2.0, discovery_s: float = 3.0) -> dict:
     """Nodes, and per topic: type, publishers, subscribers, messages heard and rate over ``window_s``.
 
+    The rate is that of the publisher's header stamps of the messages heard.
+
     Topics of the bus table are listened to with their configured QoS; others best effort
     (compatible with any publisher).
     """
@@ -57,18 +59,29 @@ def live_graph(window_s: float = 2.0, discovery_s: float = 3.0) -> dict:
             else:
                 qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
             counts[name] = []
-            node.create_subscription(cls, name, lambda _m, n=name: counts[n].append(time.monotonic_ns()), qos, raw=True)
+            node.create_subscription(cls, name, lambda m, n=name: counts[n].append(_stamp(m)), qos, raw=True)
         t_end = time.monotonic() + window_s
         while time.monotonic() < t_end:
             rclpy.spin_once(node, timeout_sec=0.01)
         for name, stamps in counts.items():
             topics[name]["count"] = len(stamps)
-            if len(stamps) > 1:
+            stamps = sorted(stamps)
+            if len(stamps) > 1 and stamps[-1] > stamps[0]:
                 topics[name]["rate_hz"] = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
         return {"domain": _domain(), "window_s": window_s, "nodes": nodes, "topics": topics}
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def _stamp(cdr: bytes) -> int:
+    """The sender's header stamp (what the rate is measured on: receive times bunch up under load)."""
+    from tvsim.bag.timing import header_fields
+
+    try:
+        return header_fields(cdr)[0]
+    except Exception:  # noqa: BLE001 - a message without a header: its receive time
+        return time.time_ns()
 
 
 def _domain() -> int:

@@ -190,6 +190,11 @@ def record(log: dict, t: float, bus: _Bus) -> None:
         row[f"stroke_cmd_{c}_m"] = bus.strokes.strokes_m[i]
         row[f"stroke_{c}_m"] = a.position_m[i]
         row[f"load_{c}_n"] = ld.actuator_force_n[i]
+        row[f"p_a_{c}_pa"] = a.p_a_pa[i]
+        row[f"p_b_{c}_pa"] = a.p_b_pa[i]
+    for j, side in enumerate(("upper", "lower")):
+        row[f"flap_conv_{side}_n"] = ld.conv_force_n[j]
+        row[f"flap_div_{side}_n"] = ld.div_force_n[j]
     for key, val in row.items():
         log.setdefault(key, []).append(val)
 

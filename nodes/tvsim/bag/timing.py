@@ -1,0 +1,94 @@
+"""Bus timing of a bag, from the raw records: counts, rates, period jitter, sequence gaps, latency.
+
+Every tvsim message starts with ``std_msgs/Header header`` and ``uint64 seq``, so stamp and
+sequence number are read straight from the CDR bytes (no deserialisation). Period jitter is
+|interval between header stamps - configured period|; latency is log (receive) time minus
+header stamp (zero by construction in a lockstep bag, whose log time is the stamp).
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tvsim.bag.reader import iter_raw
+
+__all__ = ["TopicTiming", "header_fields", "topic_timing"]
+
+
+def header_fields(cdr: bytes) -> tuple[int, int | None]:
+    """(header stamp [ns], seq or None) from CDR bytes of a message starting with Header, seq."""
+    sec, nsec = struct.unpack_from("<iI", cdr, 4)
+    (n,) = struct.unpack_from("<I", cdr, 12)
+    pos = 16 + n
+    pos = 4 + -(-(pos - 4) // 8) * 8  # uint64 aligned to 8 from the end of the encapsulation header
+    seq = struct.unpack_from("<Q", cdr, pos)[0] if pos + 8 <= len(cdr) else None
+    return sec * 1_000_000_000 + nsec, seq
+
+
+def _clock_ns(cdr: bytes) -> int:
+    sec, nsec = struct.unpack_from("<iI", cdr, 4)
+    return sec * 1_000_000_000 + nsec
+
+
+@dataclass
+class TopicTiming:
+    """Timing figures of one topic."""
+
+    count: int
+    rate_hz: float
+    configured_hz: float | None
+    jitter_p50_ms: float
+    jitter_p99_ms: float
+    jitter_max_ms: float
+    gaps: int  # messages missing by sequence number
+    latency_p50_ms: float
+    latency_p99_ms: float
+    latency_max_ms: float
+    stamps_monotonic: bool
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _pct(x: np.ndarray, q: float) -> float:
+    return float(np.percentile(x, q)) if x.size else 0.0
+
+
+def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None) -> dict[str, TopicTiming]:
+    """Figures per topic; the configured rate (bus table) is the reference period where given."""
+    stamps: dict[str, list[int]] = {}
+    seqs: dict[str, list[int]] = {}
+    logs: dict[str, list[int]] = {}
+    for topic, typ, log_t, _pub, data in iter_raw(bag):
+        try:
+            st, seq = header_fields(data) if typ != "rosgraph_msgs/msg/Clock" else (_clock_ns(data), None)
+        except struct.error:
+            continue
+        stamps.setdefault(topic, []).append(st)
+        logs.setdefault(topic, []).append(log_t)
+        if seq is not None:
+            seqs.setdefault(topic, []).append(seq)
+    out = {}
+    conf = configured_hz or {}
+    for topic, st_list in stamps.items():
+        st = np.array(st_list, dtype=np.int64)
+        lg = np.array(logs[topic], dtype=np.int64)
+        order = np.argsort(st, kind="stable")
+        s_sorted = st[order]
+        dt = np.diff(s_sorted) * 1e-9
+        span = (s_sorted[-1] - s_sorted[0]) * 1e-9 if st.size > 1 else 0.0
+        rate = (st.size - 1) / span if span > 0 else 0.0
+        hz = conf.get(topic)
+        period = 1.0 / hz if hz else (float(np.median(dt)) if dt.size else 0.0)
+        jit = np.abs(dt - period) * 1e3 if dt.size and period > 0 else np.zeros(0)
+        sq = np.array(sorted(seqs.get(topic, [])), dtype=np.int64)
+        gaps = int(np.sum(np.maximum(np.diff(sq) - 1, 0))) if sq.size > 1 else 0
+        lat = (lg - st) * 1e-6
+        out[topic] = TopicTiming(int(st.size), float(rate), hz, _pct(jit, 50), _pct(jit, 99), float(jit.max()) if jit.size else 0.0,
+                                 gaps, _pct(lat, 50), _pct(lat, 99), float(lat.max()) if lat.size else 0.0,
+                                 bool(np.all(np.diff(st) > 0)) if st.size > 1 else True)
+    return out

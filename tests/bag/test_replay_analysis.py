@@ -1,0 +1,169 @@
+"""Bag replay, analysis, comparison and Rerun conversion on real bags of real runs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import signal
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tvsim.bag.reader import iter_raw
+from tvsim.bag.signals import bag_signals
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.ros
+DURATION = "1.5"
+
+
+def _tvsim(args: list[str], env: dict | None = None, timeout: float = 240.0) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tvsim", *args], capture_output=True, text=True, cwd=ROOT, env=env,
+                          timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def lockstep_bag(tmp_path_factory, ros_env) -> Path:
+    bag = tmp_path_factory.mktemp("bags") / "ls"
+    proc = _tvsim(["run", "cruise_vector_20", "--duration", DURATION, "--record", str(bag), "--quiet"], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return bag
+
+
+@pytest.fixture(scope="module")
+def realtime_bag(tmp_path_factory, ros_env) -> Path:
+    bag = tmp_path_factory.mktemp("bags") / "rt"
+    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--record", str(bag), "--quiet"], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return bag
+
+
+def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env):
+    env = ros_env()
+    again = tmp_path / "again"
+    rec = subprocess.Popen([sys.executable, "-m", "tvsim", "record", "--out", str(again), "--clock", "realtime"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT, env=env)
+    try:
+        for line in rec.stdout:
+            if "recorder ready" in line:
+                break
+        play = _tvsim(["play", str(realtime_bag), "--quiet"], env)
+        assert play.returncode == 0, play.stderr
+    finally:
+        rec.send_signal(signal.SIGINT)
+        rec.communicate(timeout=30)
+    a, b = defaultdict(list), defaultdict(list)
+    for topic, _t, log_t, _p, data in iter_raw(realtime_bag):
+        a[topic].append((log_t, data))
+    for topic, _t, log_t, _p, data in iter_raw(again):
+        b[topic].append((log_t, data))
+    assert set(a) == set(b)
+    errs = []
+    t0a, t0b = min(v[0][0] for v in a.values()), min(v[0][0] for v in b.values())
+    for topic in a:
+        assert [d for _, d in a[topic]] == [d for _, d in b[topic]], topic  # count, order and content
+        errs += [((lb - t0b) - (la - t0a)) * 1e-6 for (la, _), (lb, _) in zip(a[topic], b[topic])]
+    e = np.abs(np.array(errs) - np.median(errs))
+    # This shared 2-core VM stalls processes for tens of ms now and then (its bare-loop wake-up
+    # floor is ~6 ms p99, shared/notes/MACHINE_TIMING.md), and the re-recording adds DDS latency:
+    # hold the median to 1 ms and 95 % of the messages to 5 ms (p99 and max go to ./tvsim bench).
+    assert np.percentile(e, 50) < 1.0 and np.percentile(e, 95) < 5.0, (np.percentile(e, 50), np.percentile(e, 95), e.max())
+
+
+def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path):
+    from tvsim.sim_cli import build_runner
+
+    proc = _tvsim(["analyze", str(lockstep_bag), "--out", str(tmp_path / "a"), "--json"])
+    assert proc.returncode == 0, proc.stderr
+    rep = json.loads(proc.stdout)
+    runner = build_runner("cruise_vector_20", None)
+    runner.sc = runner.sc.model_copy(update={"duration_s": float(DURATION)})
+    ref = runner.run().summary
+    for k in ("nl_variation_pct", "sm_hpc_variation_pct", "nh_variation_pct", "t41_variation_pct", "a8_upper_fluctuation_pct",
+              "c_a8e_min", "a8_upper_load_ratio", "engine_failed_steps"):
+        assert rep["metrics"][k] == pytest.approx(ref[k], rel=1e-12, abs=1e-15), k
+    assert rep["metrics"]["a8_displacement_fluctuation_pct"] == rep["metrics"]["a8_upper_fluctuation_pct"]
+    assert rep["state"]["complete"]
+    for name in ("/engine/state", "/nozzle/actuator_state", "/fcc/flight_condition"):
+        t = rep["topics"][name]
+        assert t["rate_hz"] == pytest.approx(t["configured_hz"], rel=1e-6) and t["gaps"] == 0 and t["jitter_p99_ms"] < 1e-6
+    assert set(rep["health"]) >= {"engine", "controller", "actuators"}
+    for f in ("report.json", "report.md", "fig17.png", "timing.png"):
+        assert (tmp_path / "a" / f).stat().st_size > 500
+
+
+def test_compare_a_run_with_itself_shows_zero_differences(lockstep_bag, tmp_path):
+    proc = _tvsim(["compare", str(lockstep_bag), str(lockstep_bag), "--out", str(tmp_path / "c"), "--json"])
+    assert proc.returncode == 0, proc.stderr
+    cmp = json.loads(proc.stdout)
+    assert cmp["metrics"]["nl_variation_pct"]["diff"] == 0.0
+    assert (tmp_path / "c" / "overlay.png").stat().st_size > 10_000
+
+
+def test_rrd_holds_the_entities_values_and_a_blueprint_naming_every_view(lockstep_bag, tmp_path):
+    import rerun as rr
+
+    from tvsim.viz.rrd import GROUPS, VIEW_NAMES
+
+    out = tmp_path / "run.rrd"
+    proc = _tvsim(["rrd", str(lockstep_bag), str(out)])
+    assert proc.returncode == 0, proc.stderr
+    reader = rr.chunk.RrdReader(out)
+    store = reader.stream().collect()
+    values: dict[str, list] = defaultdict(list)
+    entities = set()
+    for ch in store.stream():
+        entities.add(ch.entity_path)
+        rb = ch.to_record_batch()
+        if "Scalars:scalars" in rb.schema.names:
+            values[ch.entity_path] += [v[0] for v in rb.column("Scalars:scalars").to_pylist()]
+    sig = bag_signals(lockstep_bag).signals
+    for _name, (grp, keys) in GROUPS.items():
+        for k in keys:
+            assert f"/plots/{grp}/{k}" in entities, k
+    assert values["/plots/spools/nl_rpm"] == list(sig["nl_rpm"])
+    assert values["/plots/loads/load_a8_upper_n"] == list(sig["load_a8_upper_n"])
+    assert {"/nozzle/flaps", "/nozzle/loads"} <= entities
+    names = set()
+    for ch in reader.stream(store=reader.blueprints()[0]).collect().stream():
+        rb = ch.to_record_batch()
+        for col in rb.schema.names:
+            if "name" in col.split(":")[-1] and ch.entity_path.startswith("/view/"):
+                names.update(x[0] for x in rb.column(col).to_pylist() if x)
+    assert names == set(VIEW_NAMES)
+
+
+def test_a_cut_bag_still_analyses_its_readable_part(lockstep_bag, tmp_path):
+    src = next(lockstep_bag.glob("*.mcap"))
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    data = src.read_bytes()
+    (cut / "cut_0.mcap").write_bytes(data[: len(data) // 2])
+    proc = _tvsim(["analyze", str(cut), "--json"])
+    assert proc.returncode == 0, proc.stderr
+    rep = json.loads(proc.stdout)
+    full = sum(1 for _ in iter_raw(lockstep_bag))
+    assert not rep["state"]["complete"] and 0 < rep["state"]["messages"] < full
+    assert "cut" in proc.stderr and "Traceback" not in proc.stderr
+    assert rep["metrics"]["nl_variation_pct"] > 0  # the first part of the run is there
+
+
+def test_bad_bags_get_a_clear_message(tmp_path):
+    notmcap = tmp_path / "x"
+    notmcap.mkdir()
+    (notmcap / "x.mcap").write_text("hello, not a bag")
+    for args, text in ((["analyze", str(notmcap)], "not an MCAP file"), (["analyze", str(tmp_path / "nope")], "no such bag"),
+                       (["rrd", str(notmcap), str(tmp_path / "o.rrd")], "not an MCAP file"),
+                       (["play", str(notmcap)], "not an MCAP file"), (["analyze", str(tmp_path)], "no .mcap file")):
+        proc = _tvsim(args)
+        assert proc.returncode == 2, (args, proc.stdout, proc.stderr)
+        assert text in proc.stderr and "Traceback" not in proc.stderr, (args, proc.stderr)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    shutil.copy(ROOT / "README.md", empty / "README.md")
+    proc = _tvsim(["play", str(empty), "--rate", "0"])
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr

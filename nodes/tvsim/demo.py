@@ -49,12 +49,16 @@ def demo_report(bag: Path, res, as_json: bool = False) -> str:
     ref = runner.run().summary
     plot = bag / "fig17.png"
     _plot(run.signals, plot, f"cruise_vector_20 through the node graph ({summary['clock_mode']})")
+    from tvsim.viz.rrd import bag_to_rrd
+
+    rrd = bag / "run.rrd"
+    bag_to_rrd(bag, rrd)
     rows = []
     for key, pkey, label, unit in FIGURES:
         paper = PAPER[pkey][0] if pkey else "-"
         rows.append({"key": key, "label": label, "unit": unit, "graph": summary.get(key), "inprocess": ref.get(key),
                      "paper": paper})
-    out = {"bag": str(bag), "plot": str(plot), "sim_s": res.sim_s, "wall_s": res.wall_s, "clock": summary["clock_mode"],
+    out = {"bag": str(bag), "plot": str(plot), "rrd": str(rrd), "sim_s": res.sim_s, "wall_s": res.wall_s, "clock": summary["clock_mode"],
            "rows_skipped": run.rows_skipped, "figures": rows, "supervisor": res.reason}
     (bag / "summary.json").write_text(dumps(out))
     if as_json:
@@ -75,6 +79,8 @@ def demo_report(bag: Path, res, as_json: bool = False) -> str:
               "",
               f"bag:     {bag}   (ros2 bag info / Foxglove read it)",
               f"plot:    {plot}",
+              f"rerun:   {rrd}   (open: ./tvsim exec rerun {rrd})",
+              f"more:    ./tvsim analyze {bag}   (bus timing, health, faults)",
               f"summary: {bag / 'summary.json'}"]
     if res.reason != "completed":
         lines.append(f"supervisor: {res.reason}")

@@ -57,11 +57,13 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]
 
 
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
-               quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False):
+               quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
+               replay_topics: tuple[str, ...] = ()):
     from tvsim.graph.supervisor import run
 
     try:
-        res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart)
+        res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
+                  replay, replay_topics)
     except ValueError as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
@@ -80,15 +82,22 @@ def run_cmd(
     domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID for this run."),
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated (default: the scenario's)."),
     restart: list[str] = typer.Option([], "--restart", help="Restart this node if it dies (realtime; repeatable; overrides config/bus.yaml on_exit)."),
+    replay: Optional[Path] = typer.Option(None, "--replay", help="Bag whose --replay-topics replace their live publisher."),
+    replay_topics: list[str] = typer.Option([], "--replay-topics", help="Topics to take from --replay (repeatable), e.g. /fcc/flight_condition."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
 
-    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine
+    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition
     """
     _check_run_args(clock, controller, domain)
+    if bool(replay) != bool(replay_topics):
+        raise typer.BadParameter("--replay and --replay-topics go together", param_hint="--replay")
+    if replay is not None and not replay.exists():
+        raise typer.BadParameter(f"{replay}: no such bag", param_hint="--replay")
     bag = None if no_record else (record or _default_bag(scenario))
-    res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart))
+    res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
+                     replay_topics=tuple(replay_topics))
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)
@@ -123,6 +132,7 @@ def node_cmd(
     clock: str = typer.Option("lockstep", "--clock", help="lockstep or realtime."),
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated."),
     recording: bool = typer.Option(False, "--recording", help="A recorder runs: wait for it to subscribe too."),
+    absent: str = typer.Option("", "--absent", help="Comma list of nodes that do not run (replayed or external)."),
 ) -> None:
     """Run one node of the graph (normally started by ./tvsim run).
 
@@ -133,7 +143,7 @@ def node_cmd(
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
     args = ["tvsim", "--ros-args", "-p", f"scenario:={scenario}", "-p", f"clock:={clock}",
-            "-p", f"recording:={'true' if recording else 'false'}"]
+            "-p", f"recording:={'true' if recording else 'false'}", "-p", f"absent:={absent or 'none'}"]
     if controller:
         args += ["-p", f"controller:={controller}"]
     raise typer.Exit(importlib.import_module(NODE_MODULES[name]).main(args))

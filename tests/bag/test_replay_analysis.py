@@ -42,6 +42,7 @@ def realtime_bag(tmp_path_factory, ros_env) -> Path:
     return bag
 
 
+@pytest.mark.flaky(reruns=1)  # timing on a shared 2-core VM: one stall of a few tens of ms can take 1 % of the messages
 def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env):
     env = ros_env()
     again = tmp_path / "again"
@@ -70,8 +71,9 @@ def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_
     e = np.abs(np.array(errs) - np.median(errs))
     # This shared 2-core VM stalls processes for tens of ms now and then (its bare-loop wake-up
     # floor is ~6 ms p99, shared/notes/MACHINE_TIMING.md), and the re-recording adds DDS latency:
-    # hold the median to 1 ms and 95 % of the messages to 5 ms (p99 and max go to ./tvsim bench).
-    assert np.percentile(e, 50) < 1.0 and np.percentile(e, 95) < 5.0, (np.percentile(e, 50), np.percentile(e, 95), e.max())
+    # hold the median to 1 ms and 99 % of the messages to 5 ms; the max is printed.
+    print(f"replay timing error: p50 {np.percentile(e, 50):.2f} ms, p99 {np.percentile(e, 99):.2f} ms, max {e.max():.2f} ms")
+    assert np.percentile(e, 50) < 1.0 and np.percentile(e, 99) < 5.0, (np.percentile(e, 50), np.percentile(e, 99), e.max())
 
 
 def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path):
@@ -167,3 +169,40 @@ def test_bad_bags_get_a_clear_message(tmp_path):
     shutil.copy(ROOT / "README.md", empty / "README.md")
     proc = _tvsim(["play", str(empty), "--rate", "0"])
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
+
+
+def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag, tmp_path, ros_env):
+    out = tmp_path / "replayed"
+    proc = _tvsim(["run", "cruise_vector_20", "--duration", DURATION, "--record", str(out), "--replay", str(lockstep_bag),
+                   "--replay-topics", "/fcc/flight_condition", "--quiet"], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "replayed 75 messages of /fcc/flight_condition" in proc.stdout
+    a, b = bag_signals(lockstep_bag).signals, bag_signals(out).signals
+    for k in a:
+        assert list(a[k]) == list(b[k]), k
+
+
+def test_realtime_replay_drives_a_changed_controller(realtime_bag, tmp_path, ros_env):
+    out = tmp_path / "comp"
+    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--controller", "compensated",
+                   "--record", str(out), "--replay", str(realtime_bag), "--replay-topics", "/fcc/flight_condition", "--quiet"],
+                  ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    n_rec = sum(1 for _ in iter_raw(realtime_bag, ["/fcc/flight_condition"]))
+    n_new = sum(1 for _ in iter_raw(out, ["/fcc/flight_condition"]))
+    assert n_new >= n_rec - 5  # the recorded inputs, at their recorded pace, within the run's 4 s
+    rep = json.loads(_tvsim(["analyze", str(out), "--json"]).stdout)
+    assert rep["topics"]["/fcc/flight_condition"]["rate_hz"] == pytest.approx(50.0, rel=0.05)
+    assert rep["metrics"]["controller"] == "compensated"
+
+
+def test_replay_arguments_are_checked(lockstep_bag, realtime_bag, ros_env):
+    env = ros_env()
+    bad = [(["--replay", str(lockstep_bag), "--replay-topics", "/fadec/command"], "add /fadec/nozzle_command"),
+           (["--replay", str(realtime_bag), "--replay-topics", "/fcc/flight_condition"], "a lockstep run replays a lockstep bag"),
+           (["--replay", str(lockstep_bag), "--replay-topics", "/no/such"], "not in config/bus.yaml"),
+           (["--replay", str(lockstep_bag)], "go together")]
+    for extra, text in bad:
+        proc = _tvsim(["run", "cruise_vector_20", "--duration", "0.2", "--no-record", "--quiet", *extra], env)
+        assert proc.returncode == 2, (extra, proc.stdout, proc.stderr)
+        assert text in proc.stderr and "Traceback" not in proc.stderr, (extra, proc.stderr)

@@ -108,16 +108,22 @@ def test_graph_shows_the_live_nodes_topics_and_rates(ros_env):
 
 def test_demo_runs_records_and_summarises(tmp_path, run_cli, ros_env):
     bag = tmp_path / "demo"
-    proc = run_cli("demo", "--duration", "3", "--record", str(bag), timeout=240, env=ros_env())
+    proc = run_cli("demo", "--duration", "6", "--record", str(bag), timeout=240, env=ros_env())
     assert proc.returncode == 0, proc.stderr[-2000:]
     for text in ("NL variation during deflection", "paper", "in-process", str(bag), "fig17.png"):
         assert text in proc.stdout
     summary = json.loads((bag / "summary.json").read_text())
-    assert summary["clock"] == "realtime" and summary["sim_s"] == 3
+    assert summary["clock"] == "realtime" and summary["sim_s"] == 6
     nl = next(r for r in summary["figures"] if r["key"] == "nl_variation_pct")
     assert 0.05 < nl["graph"] < 3.0 and nl["paper"] == 1.78
     assert (bag / "fig17.png").stat().st_size > 20_000
     assert (bag / "metadata.yaml").is_file()
+    assert (bag / "run.rrd").stat().st_size > 10_000 and "rerun" in proc.stdout
+    rep = json.loads(run_cli("analyze", str(bag), "--json", timeout=120).stdout)
+    for name, t in rep["topics"].items():  # a realtime run: every data topic at its configured rate within 2 %
+        if name.startswith(("/fcc", "/fadec", "/nozzle", "/engine")):
+            assert t["rate_hz"] == pytest.approx(t["configured_hz"], rel=0.02), (name, t)
+            assert t["gaps"] == 0 and t["stamps_monotonic"], name
 
 
 def test_bag_summary_of_a_lockstep_run_equals_the_inprocess_summary(tmp_path, ros_env):

@@ -2,8 +2,7 @@
 
 Messages go out raw (the recorded CDR bytes) on their topics, with the QoS offered at
 recording time (channel metadata ``offered_qos_profiles``), at their recorded log times scaled
-by the rate (absolute deadlines from the start, so no drift: sleep to 2 ms before each, then
-spin). Optionally ``/clock`` carries the bag's log time, published before each message.
+by the rate (absolute deadlines from the start, so no drift; plain sleeps, no busy wait). Optionally ``/clock`` carries the bag's log time, published before each message.
 """
 
 from __future__ import annotations
@@ -148,11 +147,9 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
                 t0 = time.monotonic()
                 for i, (log_t, topic, data) in enumerate(msgs):
                     deadline = t0 + (log_t - first) * 1e-9 / rate
-                    while True:
-                        left = deadline - time.monotonic()
-                        if left <= 0 or stop:
-                            break
-                        time.sleep(left - 0.002) if left > 0.003 else None
+                    left = deadline - time.monotonic()
+                    if left > 0:
+                        time.sleep(left)  # no busy wait: it would take the core the receivers need
                     if stop:
                         break
                     if clock_pub is not None:

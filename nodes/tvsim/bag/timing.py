@@ -1,5 +1,7 @@
 """Bus timing of a bag, from the raw records: counts, rates, period jitter, sequence gaps, latency.
 
+The rate is the inverse least-squares period of the header stamps.
+
 Every tvsim message starts with ``std_msgs/Header header`` and ``uint64 seq``, so stamp and
 sequence number are read straight from the CDR bytes (no deserialisation). Period jitter is
 |interval between header stamps - configured period|; latency is log (receive) time minus
@@ -54,6 +56,17 @@ class TopicTiming:
         return asdict(self)
 
 
+def _rate(stamps_ns: np.ndarray) -> float:
+    """Mean rate: the least-squares slope of stamp against index (one late first or last
+    sample does not bias it, as (n - 1) / span would over a short run)."""
+    if stamps_ns.size < 2:
+        return 0.0
+    t = (stamps_ns - stamps_ns[0]) * 1e-9
+    i = np.arange(t.size, dtype=float)
+    slope = float(np.sum((i - i.mean()) * (t - t.mean())) / np.sum((i - i.mean()) ** 2))
+    return 1.0 / slope if slope > 0 else 0.0
+
+
 def _pct(x: np.ndarray, q: float) -> float:
     return float(np.percentile(x, q)) if x.size else 0.0
 
@@ -80,8 +93,7 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
         order = np.argsort(st, kind="stable")
         s_sorted = st[order]
         dt = np.diff(s_sorted) * 1e-9
-        span = (s_sorted[-1] - s_sorted[0]) * 1e-9 if st.size > 1 else 0.0
-        rate = (st.size - 1) / span if span > 0 else 0.0
+        rate = _rate(s_sorted)
         hz = conf.get(topic)
         period = 1.0 / hz if hz else (float(np.median(dt)) if dt.size else 0.0)
         jit = np.abs(dt - period) * 1e3 if dt.size and period > 0 else np.zeros(0)

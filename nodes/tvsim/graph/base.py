@@ -14,6 +14,7 @@ the node's period, stepping on the latest inputs, stamping with wall time.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import fields, is_dataclass
 from typing import Any
@@ -53,10 +54,12 @@ class BusNode(Node):
         self.declare_parameter("clock", "lockstep")
         self.declare_parameter("controller", "")
         self.declare_parameter("recording", False)
+        self.declare_parameter("absent", "")  # comma list of nodes not running (replaced by a bag replay or external)
         self.scenario_name = self.get_parameter("scenario").value
         self.clock_mode = self.get_parameter("clock").value
         self.controller_mode = self.get_parameter("controller").value or None
         self.recording = bool(self.get_parameter("recording").value)
+        self.absent = {n for n in str(self.get_parameter("absent").value).split(",") if n and n != "none"}
         if self.clock_mode not in ("lockstep", "realtime"):
             raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
         self.bus = load_bus()
@@ -122,6 +125,19 @@ class BusNode(Node):
             return
         self._pending = int(msg.tick)
 
+    def warm_up(self) -> None:
+        """One throw-away step on a copy of the model, before the run: compiled kernels and caches
+        load now, not at the first real step (the actuators' first call takes ~0.5 s)."""
+        import copy
+
+        saved = {k: v for k, v in vars(self).items() if not k.startswith("_")}
+        self.stepper = copy.deepcopy(saved["stepper"])
+        try:
+            self.compute(0, 0.0)
+        finally:
+            for k, v in saved.items():
+                setattr(self, k, v)
+
     # -- publishing -----------------------------------------------------------------------
     def publish(self, key_or_topic: str, obj_or_msg: Any, stamp_ns: int) -> None:
         n = self.seq.get(key_or_topic, 0)
@@ -139,7 +155,7 @@ class BusNode(Node):
 
     def unmatched(self) -> list[str]:
         """Output topics whose publisher does not yet see every subscriber the table lists."""
-        running = set(self.bus.nodes) - ({"recorder"} if not self.recording else set())
+        running = set(self.bus.nodes) - ({"recorder"} if not self.recording else set()) - self.absent
         out = []
         for key, topic in list(self.outputs.items()):
             want = len([s for s in self.bus.topic(topic).subscribers if s in running])
@@ -233,7 +249,7 @@ class BusNode(Node):
                 now = time.monotonic()
                 if now >= deadline:
                     break
-                rclpy.spin_once(self, timeout_sec=min(deadline - now, 0.002))
+                rclpy.spin_once(self, timeout_sec=deadline - now)  # wakes on a message or at the deadline
             if now - deadline > self.period_s:
                 self.overruns += 1
             self._step(n * self.every, n * self.period_s, time.time_ns())
@@ -248,16 +264,29 @@ def run_node(cls, args=None) -> int:
     """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code."""
     from rclpy.executors import ExternalShutdownException
 
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except Exception as exc:  # noqa: BLE001 - bad --ros-args: one line, not a traceback
+        print(f"node error: {type(exc).__name__}: {exc}", flush=True)
+        return 2
     node = None
     code = 0
     try:
         node = cls()
+        node.warm_up()
         print(f"{node.get_name()} ready", flush=True)
-        if node.clock_mode == "lockstep":
-            node.spin_lockstep()
+        spin = node.spin_lockstep if node.clock_mode == "lockstep" else node.spin_realtime
+        prof_dir = os.environ.get("TVSIM_PROFILE_DIR")  # profile every node of a run: cProfile stats per node
+        if prof_dir:
+            import cProfile
+
+            prof = cProfile.Profile()
+            try:
+                prof.runcall(spin)
+            finally:
+                prof.dump_stats(os.path.join(prof_dir, f"{node.get_name()}.prof"))
         else:
-            node.spin_realtime()
+            spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:  # noqa: BLE001 - report one line, exit non-zero for the supervisor

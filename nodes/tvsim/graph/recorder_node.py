@@ -56,9 +56,12 @@ class RecorderNode(Node):
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out}")
 
     def _make_cb(self, topic: str):
-        def on_message(data: bytes) -> None:
+        def on_message(data: bytes, info: dict) -> None:
             stamp = header_stamp_ns(data)
-            self.bag.write(topic, data, stamp if self.lockstep else time.time_ns(), stamp)
+            if self.lockstep:
+                self.bag.write(topic, data, stamp, stamp)
+            else:  # the middleware's receive and send times (as rosbag2): a busy moment here does not shift them
+                self.bag.write(topic, data, info.get("received_timestamp") or time.time_ns(), info.get("source_timestamp") or stamp)
             self.received += 1
 
         return on_message

@@ -83,12 +83,13 @@ STATE_NAMES = {0: "starting", 1: "running", 2: "degraded", 3: "fault", 4: "stopp
 class _Graph:
     """The launched processes, their health as heard on the bus, and the restart policy."""
 
-    def __init__(self, node, bus, cmds: dict[str, list[str]], quiet: bool, clock: str, restart: set[str]) -> None:
+    def __init__(self, node, bus, cmds: dict[str, list[str]], quiet: bool, clock: str, restart: set[str],
+                 live: tuple[str, ...] = GRAPH_NODES) -> None:
         from tvsim_msgs.msg import NodeHealth
 
         from tvsim.bus.ros import qos_profile
 
-        self.bus, self.cmds, self.quiet, self.clock = bus, cmds, quiet, clock
+        self.bus, self.cmds, self.quiet, self.clock, self.live = bus, cmds, quiet, clock, live
         self.policy = {n: ("restart" if n in restart else bus.nodes[n].on_exit) for n in GRAPH_NODES}
         self.restarts: dict[str, int] = {n: 0 for n in GRAPH_NODES}
         self.procs: dict[str, subprocess.Popen] = {}
@@ -150,7 +151,7 @@ class _Graph:
                 self._restart_or_stop(name, f"process {name} exited with code {rc}")
         if watch_heartbeats:
             now = time.monotonic()
-            for name in GRAPH_NODES:
+            for name in self.live:
                 limit = self.bus.nodes[name].heartbeat_timeout_s
                 if name not in self.rejoining and now - self.heard.get(name, 0.0) > limit:
                     self._restart_or_stop(name, f"no heartbeat from {name} for {limit:g} s")
@@ -171,15 +172,18 @@ class _Graph:
                 return "restarting"
             return STATE_NAMES.get(self.states.get(n, -1), "silent")
 
-        return " ".join(f"{n.split('_')[0][:5]}:{short(n)}" for n in GRAPH_NODES)
+        return " ".join(f"{n.split('_')[0][:5]}:{short(n)}" for n in GRAPH_NODES if n in self.live) + (
+            f" replayed:{','.join(n for n in GRAPH_NODES if n not in self.live)}" if len(self.live) < len(GRAPH_NODES) else "")
 
 
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
-        controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = ()) -> RunResult:
+        controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
+        replay: Path | None = None, replay_topics: tuple[str, ...] = ()) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
-    names nodes whose policy is restart whatever config/bus.yaml says.
+    names nodes whose policy is restart whatever config/bus.yaml says; ``replay`` and
+    ``replay_topics`` put a bag's messages in place of the nodes publishing those topics.
     """
     import rclpy
     from rosgraph_msgs.msg import Clock
@@ -193,6 +197,10 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     sc = load_scenario(scenario)
     sc_path = _named("scenarios", scenario)
     bus = load_bus()
+    from tvsim.graph.replay import Replay, replaced_nodes
+
+    absent = replaced_nodes(bus, list(replay_topics)) if replay is not None else []
+    live = tuple(n for n in GRAPH_NODES if n not in absent)
     unknown = sorted(set(restart) - set(GRAPH_NODES))
     if unknown:
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
@@ -211,7 +219,7 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     code, reason = 0, "completed"
     base = [sys.executable, "-m", "tvsim"]
     ros = (["--scenario", scenario, "--clock", clock] + (["--controller", controller] if controller else [])
-           + (["--recording"] if record is not None else []))
+           + (["--recording"] if record is not None else []) + (["--absent", ",".join(absent)] if absent else []))
     cmds = {}
     if record is not None:
         import tempfile
@@ -219,8 +227,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
         mf.write_text(json.dumps({**_manifest(sc_path, clock, controller), "duration_s": sim_s}))
         cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)]
-    cmds.update({n: base + ["node", n] + ros for n in GRAPH_NODES})
-    g = _Graph(node, bus, cmds, quiet, clock, set(restart))
+    cmds.update({n: base + ["node", n] + ros for n in live})
+    g = _Graph(node, bus, cmds, quiet, clock, set(restart), live)
     tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
     clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
     answers: dict[int, set] = {}
@@ -234,7 +242,9 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
             last_progress = time.monotonic()
             progress(t_sim, sim_s, wall, g.state_line())
 
+    rp = None
     try:
+        rp = Replay(node, bus, replay, list(replay_topics), clock) if replay is not None else None
         for name in cmds:
             g.launch(name)
         # readiness: every node alive (health) and every data topic matched
@@ -242,9 +252,9 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         while True:
             rclpy.spin_once(node, timeout_sec=0.05)
             g.check(stop_reason)
-            missing = [n for n in GRAPH_NODES if g.states.get(n) != NodeHealth.STATE_RUNNING]
+            missing = [n for n in live if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
-            want_tick = len(GRAPH_NODES) + (1 if record is not None else 0)
+            want_tick = len(live) + (1 if record is not None else 0)
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:
                 break
             if time.monotonic() - t_ready > READY_TIMEOUT_S:
@@ -257,16 +267,18 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
                 t_ns = int(round(k * rates.base_s * 1e9))
                 tick = LockstepTick(tick=k)
                 tick.header.stamp.sec, tick.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
+                if rp is not None:
+                    rp.publish_tick(t_ns)
                 tick_pub.publish(tick)
                 cl = Clock()
                 cl.clock = tick.header.stamp
                 clock_pub.publish(cl)
                 t_ask = time.monotonic()
-                while len(answers.get(k, ())) < len(GRAPH_NODES):
+                while len(answers.get(k, ())) < len(live):
                     rclpy.spin_once(node, timeout_sec=0.01)
                     g.check(stop_reason)
                     if time.monotonic() - t_ask > ANSWER_TIMEOUT_S:
-                        late = sorted(set(GRAPH_NODES) - answers.get(k, set()))
+                        late = sorted(set(live) - answers.get(k, set()))
                         raise _Stop(f"no answer to tick {k} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
                 answers.pop(k, None)
                 report(k * rates.base_s, time.monotonic() - t_run0)
@@ -277,6 +289,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
                 for _ in range(30):  # drain what queued while this process was not scheduled
                     rclpy.spin_once(node, timeout_sec=0)
                 elapsed = time.monotonic() - t_run0
+                if rp is not None:
+                    rp.publish_due(elapsed)
                 g.check(stop_reason, watch_heartbeats=elapsed > 2.0)
                 for _ in g.rejoined():  # a restarted node starts at the current tick
                     tick_pub.publish(LockstepTick(tick=int((time.monotonic() - t_run0) / rates.base_s)))
@@ -298,6 +312,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         sys.stderr.write(f"\ntvsim run: {reason}\n")
     if code == 0 and g.events:
         reason = "completed; " + "; ".join(g.events)
+    if code == 0 and rp is not None:
+        reason = f"{reason}; replayed {rp.count} messages of {', '.join(replay_topics)} from {replay}"
     return RunResult(code, reason, record, sim_s, time.monotonic() - t_wall0)
 
 

@@ -1,0 +1,85 @@
+"""Recorded inputs into a live graph (``./tvsim run ... --replay BAG --replay-topics T``).
+
+The supervisor publishes the bag's messages of the replayed topics in place of the node that
+publishes them live (that node is not started). Lockstep: before announcing tick k, every
+recorded message stamped k x dt (a lockstep bag's stamps are simulated time), raw, so a
+replayed run is as deterministic as a live one. Realtime: at the recorded offset from the
+first replayed message, re-stamped with the wall clock so the new bag's stamps are coherent.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["Replay", "replaced_nodes"]
+
+
+def replaced_nodes(bus, topics: list[str]) -> list[str]:
+    """Nodes whose every output is replayed; ValueError when a topic is unknown or a node only partly replaced."""
+    names = {t.name: t for t in bus.topics}
+    unknown = [t for t in topics if t not in names]
+    if unknown:
+        raise ValueError(f"--replay-topics: {', '.join(unknown)} not in config/bus.yaml")
+    pubs = sorted({names[t].publisher for t in topics})
+    for p in pubs:
+        if p in ("supervisor", "all"):
+            raise ValueError(f"--replay-topics: topics of {p} cannot be replayed")
+        outs = [t.name for t in bus.topics if t.publisher == p]
+        missing = sorted(set(outs) - set(topics))
+        if missing:
+            raise ValueError(f"--replay-topics: replaying {p} needs all its outputs; add {', '.join(missing)}")
+    return pubs
+
+
+class Replay:
+    """The messages to replay and their publishers on the supervisor's node."""
+
+    def __init__(self, node, bus, bag: Path, topics: list[str], clock: str) -> None:
+        from tvsim.bag.player import load_messages
+        from tvsim.bag.reader import read_manifest
+        from tvsim.bag.timing import header_fields
+        from tvsim.bus.ros import message_class, qos_profile
+
+        self.clock = clock
+        channels, msgs = load_messages(bag, topics, 0.0, None)
+        missing = sorted(set(topics) - set(channels))
+        if missing or not msgs:
+            raise ValueError(f"--replay {bag}: no messages on {', '.join(missing or topics)}")
+        rec_clock = read_manifest(bag).get("clock_mode", "")
+        if clock == "lockstep" and rec_clock != "lockstep":
+            raise ValueError(f"--replay {bag}: a lockstep run replays a lockstep bag (this one is {rec_clock or 'unknown'})")
+        self.types = {t: message_class(channels[t][0]) for t in topics}
+        self.pubs = {}
+        for t in topics:
+            qos = qos_profile(bus.qos_of(bus.topic(t)))
+            qos.depth = max(qos.depth, 1000)
+            self.pubs[t] = node.create_publisher(self.types[t], t, qos)
+        self.by_stamp: dict[int, list] = {}
+        for _log, topic, data in msgs:
+            self.by_stamp.setdefault(header_fields(data)[0], []).append((topic, data))
+        t_first = msgs[0][0]
+        self.timed = [((log - t_first) * 1e-9, topic, data) for log, topic, data in msgs]
+        self.next = 0
+        self.count = 0
+
+    def publish_tick(self, stamp_ns: int) -> None:
+        """Lockstep: the recorded messages of this tick."""
+        for topic, data in self.by_stamp.get(stamp_ns, ()):
+            self.pubs[topic].publish(data)
+            self.count += 1
+
+    def publish_due(self, elapsed_s: float) -> None:
+        """Realtime: every message whose recorded offset has come, stamped now."""
+        import time
+
+        from rclpy.serialization import deserialize_message
+
+        from tvsim.bus.convert import set_header
+
+        while self.next < len(self.timed) and self.timed[self.next][0] <= elapsed_s:
+            _off, topic, data = self.timed[self.next]
+            msg = deserialize_message(data, self.types[topic])
+            set_header(msg, time.time_ns(), int(msg.seq))
+            self.pubs[topic].publish(msg)
+            self.next += 1
+            self.count += 1

@@ -21,6 +21,12 @@ NODE_MODULES = {
 }
 
 
+def _str_param(name: str, value) -> str:
+    """A ROS string parameter override (the value is parsed as YAML: quote it, so '' and paths stay strings)."""
+    text = str(value).replace("'", "''")
+    return f"{name}:='{text}'"
+
+
 def _default_bag(scenario: str) -> Path:
     from tvsim.paths import repo_root
 
@@ -58,12 +64,12 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]
 
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
-               replay_topics: tuple[str, ...] = ()):
+               replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False):
     from tvsim.graph.supervisor import run
 
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
-                  replay, replay_topics)
+                  replay, replay_topics, rerun, rerun_serve)
     except ValueError as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
@@ -84,6 +90,8 @@ def run_cmd(
     restart: list[str] = typer.Option([], "--restart", help="Restart this node if it dies (realtime; repeatable; overrides config/bus.yaml on_exit)."),
     replay: Optional[Path] = typer.Option(None, "--replay", help="Bag whose --replay-topics replace their live publisher."),
     replay_topics: list[str] = typer.Option([], "--replay-topics", help="Topics to take from --replay (repeatable), e.g. /fcc/flight_condition."),
+    rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also write the run live into this Rerun .rrd file."),
+    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the run live to a Rerun viewer or a browser (prints the URL)."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
@@ -97,7 +105,7 @@ def run_cmd(
         raise typer.BadParameter(f"{replay}: no such bag", param_hint="--replay")
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
-                     replay_topics=tuple(replay_topics))
+                     replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve)
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)
@@ -142,17 +150,19 @@ def node_cmd(
 
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
-    args = ["tvsim", "--ros-args", "-p", f"scenario:={scenario}", "-p", f"clock:={clock}",
-            "-p", f"recording:={'true' if recording else 'false'}", "-p", f"absent:={absent or 'none'}"]
+    args = ["tvsim", "--ros-args", "-p", _str_param("scenario", scenario), "-p", f"clock:={clock}",
+            "-p", f"recording:={'true' if recording else 'false'}", "-p", _str_param("absent", absent)]
     if controller:
-        args += ["-p", f"controller:={controller}"]
+        args += ["-p", _str_param("controller", controller)]
     raise typer.Exit(importlib.import_module(NODE_MODULES[name]).main(args))
 
 
 def record_cmd(
-    out: Path = typer.Option(..., "--out", help="Bag directory to create."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Bag directory to create (none: no bag, for --rerun alone)."),
     clock: str = typer.Option("lockstep", "--clock", help="lockstep (log time = header stamp) or realtime (receive time)."),
     manifest: Optional[Path] = typer.Option(None, "--manifest", help="JSON file with the run manifest to store in the MCAP."),
+    rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also feed a live Rerun recording into this .rrd file."),
+    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the live Rerun stream (prints the URLs)."),
 ) -> None:
     """Record every topic of the bus table to a rosbag2 MCAP bag until Ctrl-C.
 
@@ -160,9 +170,12 @@ def record_cmd(
     """
     from tvsim.graph.recorder_node import main
 
-    args = ["tvsim", "--ros-args", "-p", f"out:={out}", "-p", f"clock:={clock}"]
+    if out is None and rerun is None and not rerun_serve:
+        raise typer.BadParameter("give --out DIR, --rerun FILE or --rerun-serve", param_hint="--out")
+    args = ["tvsim", "--ros-args", "-p", _str_param("out", out or ""), "-p", f"clock:={clock}",
+            "-p", _str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if rerun_serve else 'false'}"]
     if manifest is not None:
-        args += ["-p", f"manifest:={manifest}"]
+        args += ["-p", _str_param("manifest", manifest)]
     raise typer.Exit(main(args))
 
 

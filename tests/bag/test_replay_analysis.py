@@ -206,3 +206,19 @@ def test_replay_arguments_are_checked(lockstep_bag, realtime_bag, ros_env):
         proc = _tvsim(["run", "cruise_vector_20", "--duration", "0.2", "--no-record", "--quiet", *extra], env)
         assert proc.returncode == 2, (extra, proc.stdout, proc.stderr)
         assert text in proc.stderr and "Traceback" not in proc.stderr, (extra, proc.stderr)
+
+
+def test_live_rerun_recording_of_a_running_graph(tmp_path, ros_env):
+    import rerun as rr
+
+    out = tmp_path / "live.rrd"
+    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--no-record", "--rerun", str(out),
+                   "--quiet"], ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    entities, n = set(), 0
+    for ch in rr.chunk.RrdReader(out).stream().collect().stream():
+        entities.add(ch.entity_path)
+        if ch.entity_path == "/plots/spools/nl_rpm":
+            n += ch.num_rows
+    assert {"/plots/spools/nl_rpm", "/plots/vector/vector_geom_deg", "/nozzle/flaps", "/nozzle/loads"} <= entities
+    assert 20 < n <= 45  # every 10th engine state of 4 s at 100 Hz

@@ -59,7 +59,7 @@ class BusNode(Node):
         self.clock_mode = self.get_parameter("clock").value
         self.controller_mode = self.get_parameter("controller").value or None
         self.recording = bool(self.get_parameter("recording").value)
-        self.absent = {n for n in str(self.get_parameter("absent").value).split(",") if n and n != "none"}
+        self.absent = {n for n in str(self.get_parameter("absent").value).split(",") if n}
         if self.clock_mode not in ("lockstep", "realtime"):
             raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
         self.bus = load_bus()

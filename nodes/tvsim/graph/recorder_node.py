@@ -1,5 +1,8 @@
 """recorder: every topic of the bus table, raw (no deserialisation), into a rosbag2 bag.
 
+It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve``), so a live
+view adds no subscriber to the bus; with ``out`` empty it writes no bag (``--no-record``).
+
 Log time: in lockstep the message's header stamp (simulation time, as rosbag2 records with
 use_sim_time); in realtime the receive wall time (rosbag2's default). Publish time: the
 header stamp. The run manifest goes into the MCAP as a metadata record.
@@ -38,13 +41,24 @@ class RecorderNode(Node):
         self.declare_parameter("out", "")
         self.declare_parameter("clock", "lockstep")
         self.declare_parameter("manifest", "")
-        out = Path(self.get_parameter("out").value)
+        self.declare_parameter("rerun_out", "")
+        self.declare_parameter("rerun_serve", False)
+        out_text = self.get_parameter("out").value
         self.lockstep = self.get_parameter("clock").value == "lockstep"
         bus = load_bus()
         topics = [TopicInfo(t.name, t.type, qos_yaml(bus.qos_of(t)), schema_text(t.type)) for t in bus.topics]
-        self.bag = BagWriter(out, topics).start()
+        self.bag = BagWriter(Path(out_text), topics).start() if out_text else None
+        self.live = None
+        rerun_out, serve = self.get_parameter("rerun_out").value, bool(self.get_parameter("rerun_serve").value)
+        if rerun_out or serve:
+            from tvsim.viz.live import LiveRerun
+
+            self.live = LiveRerun(rerun_out, serve)
+            if self.live.url:
+                print(f"rerun live: connect a viewer with  ./tvsim exec rerun --connect {self.live.url}", flush=True)
+                print("rerun live: or open the web viewer at http://localhost:9090 (it connects itself)", flush=True)
         manifest = self.get_parameter("manifest").value
-        if manifest:
+        if manifest and self.bag is not None:
             import json
 
             self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
@@ -53,34 +67,58 @@ class RecorderNode(Node):
             qos = qos_profile(bus.qos_of(t))
             qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
             self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos, raw=True)
-        self.get_logger().info(f"recorder: {len(topics)} topics -> {out}")
+        self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
 
     def _make_cb(self, topic: str):
         def on_message(data: bytes, info: dict) -> None:
-            stamp = header_stamp_ns(data)
-            if self.lockstep:
-                self.bag.write(topic, data, stamp, stamp)
-            else:  # the middleware's receive and send times (as rosbag2): a busy moment here does not shift them
-                self.bag.write(topic, data, info.get("received_timestamp") or time.time_ns(), info.get("source_timestamp") or stamp)
+            if self.bag is not None:
+                stamp = header_stamp_ns(data)
+                if self.lockstep:
+                    self.bag.write(topic, data, stamp, stamp)
+                else:  # the middleware's receive and send times (as rosbag2): a busy moment here does not shift them
+                    self.bag.write(topic, data, info.get("received_timestamp") or time.time_ns(),
+                                   info.get("source_timestamp") or stamp)
+            if self.live is not None:
+                self.live.feed(topic, data)
             self.received += 1
 
         return on_message
 
 
-def main(args=None) -> int:
-    from rclpy.executors import ExternalShutdownException
+DRAIN_QUIET_S = 0.3  # after the stop signal: record until nothing has arrived for this long
+DRAIN_MAX_S = 3.0
 
-    rclpy.init(args=args)
+
+def main(args=None) -> int:
+    """Record until SIGINT/SIGTERM, then drain what is still in flight, close the bag."""
+    import signal
+
+    stop: list[int] = []
+    try:
+        rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    except Exception as exc:  # noqa: BLE001 - bad --ros-args: one line, not a traceback
+        print(f"recorder error: {type(exc).__name__}: {exc}", flush=True)
+        return 2
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, lambda signum, _f: stop.append(signum))
     node = None
     try:
         node = RecorderNode()
         print("recorder ready", flush=True)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        while not stop and rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.1)
+        t_end = time.monotonic() + DRAIN_MAX_S
+        seen, quiet_since = node.received, time.monotonic()
+        while rclpy.ok() and time.monotonic() < t_end and time.monotonic() - quiet_since < DRAIN_QUIET_S:
+            rclpy.spin_once(node, timeout_sec=0.02)
+            if node.received != seen:
+                seen, quiet_since = node.received, time.monotonic()
     finally:
         if node is not None:
-            node.bag.finish()
+            if node.bag is not None:
+                node.bag.finish()
+            if node.live is not None:
+                node.live.close()
             print(f"recorder wrote {node.received} messages", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()

@@ -50,7 +50,7 @@ def _die_with_parent() -> None:
 
 def _pump(proc: subprocess.Popen, prefix: str, quiet: bool) -> None:
     for line in proc.stdout:
-        if not quiet:
+        if not quiet or line.startswith("rerun live:"):  # where to watch is shown even when quiet
             sys.stderr.write(f"[{prefix}] {line}")
 
 
@@ -146,8 +146,8 @@ class _Graph:
         for name, p in list(self.procs.items()):
             rc = p.poll()
             if rc is not None:
-                if name == "recorder":
-                    raise _Stop(f"process recorder exited with code {rc}")
+                if name in SINKS:
+                    raise _Stop(f"process {name} exited with code {rc}")
                 self._restart_or_stop(name, f"process {name} exited with code {rc}")
         if watch_heartbeats:
             now = time.monotonic()
@@ -178,12 +178,14 @@ class _Graph:
 
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
-        replay: Path | None = None, replay_topics: tuple[str, ...] = ()) -> RunResult:
+        replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
+        rerun_serve: bool = False) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
     names nodes whose policy is restart whatever config/bus.yaml says; ``replay`` and
-    ``replay_topics`` put a bag's messages in place of the nodes publishing those topics.
+    ``replay_topics`` put a bag's messages in place of the nodes publishing those topics;
+    ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both).
     """
     import rclpy
     from rosgraph_msgs.msg import Clock
@@ -221,12 +223,15 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     ros = (["--scenario", scenario, "--clock", clock] + (["--controller", controller] if controller else [])
            + (["--recording"] if record is not None else []) + (["--absent", ",".join(absent)] if absent else []))
     cmds = {}
+    live_args = (["--rerun", str(rerun)] if rerun is not None else []) + (["--rerun-serve"] if rerun_serve else [])
     if record is not None:
         import tempfile
 
         mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
         mf.write_text(json.dumps({**_manifest(sc_path, clock, controller), "duration_s": sim_s}))
-        cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)]
+        cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)] + live_args
+    elif live_args:
+        cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
     cmds.update({n: base + ["node", n] + ros for n in live})
     g = _Graph(node, bus, cmds, quiet, clock, set(restart), live)
     tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
@@ -302,7 +307,7 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         sys.stderr.flush()
     finally:
         tick_pub.publish(LockstepTick(tick=0, stop=True))
-        _stop_all(g.procs, record is not None)
+        _stop_all(g.procs)
         node.destroy_node()
         rclpy.try_shutdown()
         for s, h in old.items():
@@ -317,9 +322,12 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     return RunResult(code, reason, record, sim_s, time.monotonic() - t_wall0)
 
 
-def _stop_all(procs: dict[str, subprocess.Popen], recording: bool, grace_s: float = 4.0) -> None:
-    """Nodes first (stop tick, then SIGINT), the recorder last so it sees everything."""
-    nodes = {n: p for n, p in procs.items() if n != "recorder"}
+SINKS = ("recorder",)  # processes that only listen: stopped last, so they see everything
+
+
+def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0) -> None:
+    """Nodes first (stop tick, then SIGINT), the recorder and the live viewer last."""
+    nodes = {n: p for n, p in procs.items() if n not in SINKS}
     deadline = time.monotonic() + 1.0
     while time.monotonic() < deadline and any(p.poll() is None for p in nodes.values()):
         time.sleep(0.02)
@@ -327,12 +335,13 @@ def _stop_all(procs: dict[str, subprocess.Popen], recording: bool, grace_s: floa
         if p.poll() is None:
             p.send_signal(signal.SIGINT)
     _reap(nodes, grace_s)
-    if recording and "recorder" in procs:
+    sinks = {n: p for n, p in procs.items() if n in SINKS}
+    if sinks:
         time.sleep(0.3)
-        rec = procs["recorder"]
-        if rec.poll() is None:
-            rec.send_signal(signal.SIGINT)
-        _reap({"recorder": rec}, grace_s)
+        for p in sinks.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        _reap(sinks, grace_s)
 
 
 def _reap(procs: dict[str, subprocess.Popen], grace_s: float) -> None:

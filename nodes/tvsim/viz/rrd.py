@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["GROUPS", "VIEW_NAMES", "bag_to_rrd", "blueprint", "signals_to_rrd"]
+__all__ = ["GROUPS", "VIEW_NAMES", "bag_to_rrd", "blueprint", "log_nozzle", "signals_to_rrd"]
 
 # view name -> (entity group, [signal keys])
 GROUPS: dict[str, tuple[str, list[str]]] = {
@@ -45,6 +45,28 @@ def blueprint():
         collapse_panels=True)
 
 
+def log_nozzle(rec, nozzle, row: dict) -> None:
+    """The side section at one row of signals (at the stream's current time): flaps E-D-P per
+    side from the forward kinematics of the sensed strokes, flap resultants as arrows."""
+    import rerun as rr
+
+    pose = nozzle.kin.forward(tuple(float(row[f"stroke_{c}_m"]) for c in ("a8_upper", "a8_lower", "a9_upper", "a9_lower")))
+    h7 = nozzle.kin.g.h7_m
+    e_u, e_l = (0.0, h7 / 2), (0.0, -h7 / 2)
+    rec.log("/nozzle/flaps", rr.LineStrips2D([[e_u, pose.d_upper, pose.p_upper], [e_l, pose.d_lower, pose.p_lower]],
+                                             colors=[[200, 80, 60], [60, 120, 200]], labels=["upper", "lower"]))
+    origins, vectors = [], []
+    for a, b, key in ((e_u, pose.d_upper, "flap_conv_upper_n"), (pose.d_upper, pose.p_upper, "flap_div_upper_n"),
+                      (e_l, pose.d_lower, "flap_conv_lower_n"), (pose.d_lower, pose.p_lower, "flap_div_lower_n")):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        mid, d = 0.5 * (a + b), b - a
+        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
+        outward = n if np.dot(n, mid) > 0 else -n  # away from the axis: gas pressure pushes the flap out
+        origins.append(mid)
+        vectors.append(outward * float(row.get(key, 0.0)) * ARROW_M_PER_N)
+    rec.log("/nozzle/loads", rr.Arrows2D(origins=origins, vectors=vectors, colors=[[240, 170, 40]]))
+
+
 def signals_to_rrd(signals: dict, out: Path, log_times_ns: np.ndarray | None = None, application_id: str = "tvsim",
                    nozzle=None, nozzle_every: int = 5) -> int:
     """Write the recording; returns the number of rows."""
@@ -66,26 +88,11 @@ def signals_to_rrd(signals: dict, out: Path, log_times_ns: np.ndarray | None = N
             if k in signals:
                 rec.log(f"/plots/{grp}/{k}", rr.SeriesLines(names=k), static=True)
                 rec.send_columns(f"/plots/{grp}/{k}", indexes=idx, columns=rr.Scalars.columns(scalars=np.asarray(signals[k], float)))
-    strokes = np.column_stack([signals[f"stroke_{c}_m"] for c in ("a8_upper", "a8_lower", "a9_upper", "a9_lower")])
     for i in range(0, t.size, nozzle_every):
         rec.set_time("sim_time", duration=float(t[i]))
         if log_times_ns is not None:
             rec.set_time("recording_time", timestamp=np.datetime64(int(log_times_ns[i]), "ns"))
-        pose = nozzle.kin.forward(tuple(float(v) for v in strokes[i]))
-        h7 = nozzle.kin.g.h7_m
-        e_u, e_l = (0.0, h7 / 2), (0.0, -h7 / 2)
-        rec.log("/nozzle/flaps", rr.LineStrips2D([[e_u, pose.d_upper, pose.p_upper], [e_l, pose.d_lower, pose.p_lower]],
-                                                 colors=[[200, 80, 60], [60, 120, 200]], labels=["upper", "lower"]))
-        origins, vectors = [], []
-        for a, b, key in ((e_u, pose.d_upper, "flap_conv_upper_n"), (pose.d_upper, pose.p_upper, "flap_div_upper_n"),
-                          (e_l, pose.d_lower, "flap_conv_lower_n"), (pose.d_lower, pose.p_lower, "flap_div_lower_n")):
-            a, b = np.asarray(a, float), np.asarray(b, float)
-            mid, d = 0.5 * (a + b), b - a
-            n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
-            outward = n if np.dot(n, mid) > 0 else -n  # away from the axis: gas pressure pushes the flap out
-            origins.append(mid)
-            vectors.append(outward * float(signals.get(key, np.zeros(t.size))[i]) * ARROW_M_PER_N)
-        rec.log("/nozzle/loads", rr.Arrows2D(origins=origins, vectors=vectors, colors=[[240, 170, 40]]))
+        log_nozzle(rec, nozzle, {k: v[i] for k, v in signals.items()})
     rec.flush()
     del rec
     return int(t.size)

@@ -141,22 +141,31 @@ def _markdown(r: dict) -> str:
 
 
 def _timing_plot(r: dict, path: Path) -> None:
+    """Left: rate error per topic; right: the period-jitter histogram of every periodic topic."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    topics = [(n, t) for n, t in r["topics"].items() if t["configured_hz"]]
-    fig, axes = plt.subplots(1, 2, figsize=(12, 0.35 * len(topics) + 2))
+    from tvsim.bag.timing import JITTER_BINS_MS
+
+    topics = [(n, t) for n, t in r["topics"].items() if t["configured_hz"] and t["count"] > 2 and n != "/tvsim/health"]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 0.35 * len(topics) + 3))
     y = np.arange(len(topics))
     axes[0].barh(y, [t["rate_hz"] / t["configured_hz"] * 100 - 100 for _, t in topics])
     axes[0].set_yticks(y, [n for n, _ in topics], fontsize=7)
     axes[0].set_xlabel("rate error vs configured [%]")
-    axes[1].barh(y - 0.2, [t["jitter_p99_ms"] for _, t in topics], height=0.4, label="period jitter p99")
-    axes[1].barh(y + 0.2, [t["latency_p99_ms"] for _, t in topics], height=0.4, label="latency p99")
-    axes[1].set_yticks(y, [""] * len(topics))
-    axes[1].set_xlabel("[ms]")
-    axes[1].legend(fontsize=7)
+    labels = [f"<{b:g}" if b < 1e8 else ">100" for b in JITTER_BINS_MS[1:]]
+    x = np.arange(len(labels))
+    w = 0.8 / max(len(topics), 1)
+    for i, (n, t) in enumerate(topics):
+        hist = np.array(t["jitter_hist"], dtype=float)
+        axes[1].bar(x + i * w, hist / max(hist.sum(), 1.0) * 100, width=w, label=n)
+    axes[1].set_xticks(x + 0.4, labels, fontsize=7)
+    axes[1].set_xlabel("period jitter |interval - period| [ms]")
+    axes[1].set_ylabel("share of intervals [%]")
+    axes[1].set_yscale("log")
+    axes[1].legend(fontsize=6)
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle("bus timing")

@@ -118,7 +118,9 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
     stop: list[int] = []
     old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    node = rclpy.create_node("tvsim_player")
+    from tvsim.bus.ros import pin_to_executor
+
+    node = pin_to_executor(rclpy.create_node("tvsim_player"))
     res = PlayResult(topics=sorted(channels))
     try:
         pubs = {}

@@ -18,7 +18,9 @@ import numpy as np
 
 from tvsim.bag.reader import iter_raw
 
-__all__ = ["TopicTiming", "header_fields", "topic_timing"]
+__all__ = ["TopicTiming", "header_fields", "topic_timing", "JITTER_BINS_MS"]
+
+JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
 
 def header_fields(cdr: bytes) -> tuple[int, int | None]:
@@ -51,6 +53,7 @@ class TopicTiming:
     latency_p99_ms: float
     latency_max_ms: float
     stamps_monotonic: bool
+    jitter_hist: list[int]  # counts of period jitter in JITTER_BINS_MS
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -102,5 +105,6 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
         lat = (lg - st) * 1e-6
         out[topic] = TopicTiming(int(st.size), float(rate), hz, _pct(jit, 50), _pct(jit, 99), float(jit.max()) if jit.size else 0.0,
                                  gaps, _pct(lat, 50), _pct(lat, 99), float(lat.max()) if lat.size else 0.0,
-                                 bool(np.all(np.diff(st) > 0)) if st.size > 1 else True)
+                                 bool(np.all(np.diff(st) > 0)) if st.size > 1 else True,
+                                 [int(c) for c in np.histogram(jit, bins=JITTER_BINS_MS)[0]])
     return out

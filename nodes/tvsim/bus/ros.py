@@ -62,3 +62,16 @@ def qos_profile(q: QosSpec) -> QoSProfile:
         liveliness=_LIVELINESS[q.liveliness],
         liveliness_lease_duration=_duration(q.liveliness_lease_ms),
     )
+
+
+def pin_to_executor(node: Any) -> Any:
+    """Add ``node`` to rclpy's global executor for good.
+
+    ``rclpy.spin_once(node)`` adds the node to the executor and removes it again on every call
+    unless it is already there; each add/remove rebuilds the wait set. Loops that call it at
+    hundreds of Hz spent a large share of their CPU on that churn.
+    """
+    import rclpy
+
+    rclpy.get_global_executor().add_node(node)
+    return node

@@ -80,6 +80,9 @@ class BusNode(Node):
     # -- wiring (call from the subclass once its stepper exists) -------------------------
     def wire(self, initial: dict[str, Any]) -> None:
         """Create publishers and subscriptions from the bus table; ``initial`` holds t<0 inputs."""
+        from tvsim.bus.ros import pin_to_executor
+
+        pin_to_executor(self)
         self.initial = dict(initial)
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
@@ -224,12 +227,12 @@ class BusNode(Node):
                 continue
             k = self._pending
             stamp = int(round(k * self.rates.base_s * 1e9))
-            if k % self.every == 0:
+            if k % self.every == 0:  # only a node due at tick k steps and answers it
                 if not self._inputs_ready(k):
                     continue
                 self._step(k, k * self.rates.base_s, stamp)
+                self.publish("/tvsim/tick_done", LockstepTick(tick=k, node_name=self.get_name()), stamp)
             self._pending = None
-            self.publish("/tvsim/tick_done", LockstepTick(tick=k, node_name=self.get_name()), stamp)
             if k % health_every == 0:
                 self.health(stamp)
                 last_health = time.monotonic()

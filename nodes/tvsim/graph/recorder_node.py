@@ -103,7 +103,9 @@ def main(args=None) -> int:
         signal.signal(s, lambda signum, _f: stop.append(signum))
     node = None
     try:
-        node = RecorderNode()
+        from tvsim.bus.ros import pin_to_executor
+
+        node = pin_to_executor(RecorderNode())
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
             rclpy.spin_once(node, timeout_sec=0.1)

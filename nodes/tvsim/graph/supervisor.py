@@ -1,7 +1,7 @@
 """The supervisor: launches the nodes and the recorder as processes, drives the clock, watches.
 
 ``run(...)`` returns (exit code, one-line reason). Lockstep: announce tick k on /tvsim/tick,
-wait for every node's answer, advance. Realtime: announce the start, then watch for the
+wait for the answer of every node due at k (the others do not step and do not answer), advance. Realtime: announce the start, then watch for the
 duration. Any child process exit, a node that stops answering, or SIGINT/SIGTERM ends the
 run; everything started is stopped (SIGINT, then SIGKILL after a grace period) and the bag is
 closed by the recorder on its SIGINT.
@@ -10,6 +10,7 @@ closed by the recorder on its SIGINT.
 from __future__ import annotations
 
 import json
+import math
 import os
 import platform
 import signal
@@ -216,7 +217,9 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    node = rclpy.create_node("supervisor")
+    from tvsim.bus.ros import pin_to_executor
+
+    node = pin_to_executor(rclpy.create_node("supervisor"))
     t_wall0 = time.monotonic()
     code, reason = 0, "completed"
     base = [sys.executable, "-m", "tvsim"]
@@ -268,6 +271,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
             report(0.0, 0.0)
         t_run0 = time.monotonic()
         if clock == "lockstep":
+            cycle = math.lcm(*(rates.every(n) for n in live))
+            due_at = [{n for n in live if j % rates.every(n) == 0} for j in range(cycle)]  # who steps (and answers) at tick k
             for k in range(n_ticks):
                 t_ns = int(round(k * rates.base_s * 1e9))
                 tick = LockstepTick(tick=k)
@@ -279,11 +284,12 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
                 cl.clock = tick.header.stamp
                 clock_pub.publish(cl)
                 t_ask = time.monotonic()
-                while len(answers.get(k, ())) < len(live):
+                due = due_at[k % len(due_at)]
+                while not due <= answers.get(k, set()):
                     rclpy.spin_once(node, timeout_sec=0.01)
                     g.check(stop_reason)
                     if time.monotonic() - t_ask > ANSWER_TIMEOUT_S:
-                        late = sorted(set(live) - answers.get(k, set()))
+                        late = sorted(due - answers.get(k, set()))
                         raise _Stop(f"no answer to tick {k} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
                 answers.pop(k, None)
                 report(k * rates.base_s, time.monotonic() - t_run0)

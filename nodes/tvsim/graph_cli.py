@@ -64,12 +64,13 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]
 
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
-               replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False):
+               replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False,
+               external: tuple[str, ...] = (), ready_timeout: float = 90.0):
     from tvsim.graph.supervisor import run
 
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
-                  replay, replay_topics, rerun, rerun_serve)
+                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout)
     except ValueError as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
@@ -92,11 +93,13 @@ def run_cmd(
     replay_topics: list[str] = typer.Option([], "--replay-topics", help="Topics to take from --replay (repeatable), e.g. /fcc/flight_condition."),
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also write the run live into this Rerun .rrd file."),
     rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the run live to a Rerun viewer or a browser (prints the URL)."),
+    external: list[str] = typer.Option([], "--external", help="A node provided by an outside process (a rig) on this domain: not started, waited for, checked (repeatable)."),
+    ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and external one) to be up."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
 
-    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition
+    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators
     """
     _check_run_args(clock, controller, domain)
     if bool(replay) != bool(replay_topics):
@@ -105,7 +108,8 @@ def run_cmd(
         raise typer.BadParameter(f"{replay}: no such bag", param_hint="--replay")
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
-                     replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve)
+                     replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve, external=tuple(external),
+                     ready_timeout=ready_timeout)
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)

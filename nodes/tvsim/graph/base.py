@@ -74,6 +74,7 @@ class BusNode(Node):
         self._pubs: dict[str, Any] = {}
         self._pending: int | None = None
         self.stopped = False
+        self.final_tick: int | None = None
         self.state_code = 0
         self.is_matched = False
 
@@ -125,8 +126,21 @@ class BusNode(Node):
     def _on_tick(self, msg: Any) -> None:
         if msg.stop:
             self.stopped = True
+            self.final_tick = int(msg.tick) or None  # realtime end of run: finish the steps scheduled before it
             return
         self._pending = int(msg.tick)
+
+    def flush(self, timeout_s: float = 2.0) -> None:
+        """Before exiting: wait until every reliable reader has acknowledged what was published
+        (a writer that goes away takes its unacknowledged samples with it)."""
+        from rclpy.duration import Duration
+
+        deadline = time.monotonic() + timeout_s
+        for pub in self._pubs.values():
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            pub.wait_for_all_acked(Duration(seconds=left))
 
     def warm_up(self) -> None:
         """One throw-away step on a copy of the model, before the run: compiled kernels and caches
@@ -246,7 +260,7 @@ class BusNode(Node):
         n = -(-k0 // self.every)
         t0 = time.monotonic() - k0 * self.rates.base_s
         next_health = time.monotonic()
-        while rclpy.ok() and not self.stopped:
+        while rclpy.ok() and not (self.stopped and (self.final_tick is None or n * self.every >= self.final_tick)):
             deadline = t0 + n * self.period_s
             while True:
                 now = time.monotonic()
@@ -290,6 +304,7 @@ def run_node(cls, args=None) -> int:
                 prof.dump_stats(os.path.join(prof_dir, f"{node.get_name()}.prof"))
         else:
             spin()
+        node.flush()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:  # noqa: BLE001 - report one line, exit non-zero for the supervisor

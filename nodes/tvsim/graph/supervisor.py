@@ -78,6 +78,42 @@ class _Stop(Exception):
     pass
 
 
+def _qos_problems(offered, spec) -> list[str]:
+    """Why an offered QoS does not serve subscribers requesting the table's profile (DDS request/offer rules)."""
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    out = []
+    if spec.reliability == "reliable" and offered.reliability != ReliabilityPolicy.RELIABLE:
+        out.append("reliability best_effort offered, reliable required")
+    if spec.durability == "transient_local" and offered.durability != DurabilityPolicy.TRANSIENT_LOCAL:
+        out.append("durability volatile offered, transient_local required")
+    if spec.deadline_ms is not None:
+        got = offered.deadline.nanoseconds * 1e-6
+        if got <= 0 or got > spec.deadline_ms:
+            out.append(f"deadline {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.deadline_ms:g} ms required")
+    if spec.liveliness_lease_ms is not None:
+        got = offered.liveliness_lease_duration.nanoseconds * 1e-6
+        if got <= 0 or got > spec.liveliness_lease_ms:
+            out.append(f"liveliness lease {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.liveliness_lease_ms:g} ms required")
+    return out
+
+
+def check_external(node, bus, name: str) -> None:
+    """Every output topic of ``name`` has a publisher of the table's type with a compatible QoS."""
+    for t in bus.topics:
+        if t.publisher != name:
+            continue
+        infos = [i for i in node.get_publishers_info_by_topic(t.name) if i.node_name != "supervisor"]
+        if not infos:
+            raise _Stop(f"external {name}: no publisher on {t.name}")
+        for i in infos:
+            if i.topic_type != t.type:
+                raise _Stop(f"external {name}: {t.name} has type {i.topic_type}, the ICD says {t.type}")
+            bad = _qos_problems(i.qos_profile, bus.qos_of(t))
+            if bad:
+                raise _Stop(f"external {name}: {t.name} QoS: {'; '.join(bad)}")
+
+
 STATE_NAMES = {0: "starting", 1: "running", 2: "degraded", 3: "fault", 4: "stopped"}
 
 
@@ -85,12 +121,13 @@ class _Graph:
     """The launched processes, their health as heard on the bus, and the restart policy."""
 
     def __init__(self, node, bus, cmds: dict[str, list[str]], quiet: bool, clock: str, restart: set[str],
-                 live: tuple[str, ...] = GRAPH_NODES) -> None:
+                 live: tuple[str, ...] = GRAPH_NODES, external: set[str] | None = None) -> None:
         from tvsim_msgs.msg import NodeHealth
 
         from tvsim.bus.ros import qos_profile
 
         self.bus, self.cmds, self.quiet, self.clock, self.live = bus, cmds, quiet, clock, live
+        self.external = external or set()
         self.policy = {n: ("restart" if n in restart else bus.nodes[n].on_exit) for n in GRAPH_NODES}
         self.restarts: dict[str, int] = {n: 0 for n in GRAPH_NODES}
         self.procs: dict[str, subprocess.Popen] = {}
@@ -113,6 +150,8 @@ class _Graph:
         threading.Thread(target=_pump, args=(p, name, self.quiet), daemon=True).start()
 
     def _restart_or_stop(self, name: str, why: str) -> None:
+        if name in self.external:
+            raise _Stop(f"{why} (external node: no restart)")
         if self.policy.get(name) != "restart":
             raise _Stop(why)
         if self.clock == "lockstep":
@@ -154,6 +193,8 @@ class _Graph:
             now = time.monotonic()
             for name in self.live:
                 limit = self.bus.nodes[name].heartbeat_timeout_s
+                if name in self.external and name not in self.heard:
+                    continue  # an external node without heartbeats is watched through its topics only
                 if name not in self.rejoining and now - self.heard.get(name, 0.0) > limit:
                     self._restart_or_stop(name, f"no heartbeat from {name} for {limit:g} s")
 
@@ -180,13 +221,15 @@ class _Graph:
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
         replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
-        rerun_serve: bool = False) -> RunResult:
+        rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
     names nodes whose policy is restart whatever config/bus.yaml says; ``replay`` and
     ``replay_topics`` put a bag's messages in place of the nodes publishing those topics;
-    ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both).
+    ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both);
+    ``external`` names nodes provided by a process outside this run (a rig): not started, waited
+    for, checked against the bus table (types, QoS) and watched.
     """
     import rclpy
     from rosgraph_msgs.msg import Clock
@@ -203,7 +246,11 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     from tvsim.graph.replay import Replay, replaced_nodes
 
     absent = replaced_nodes(bus, list(replay_topics)) if replay is not None else []
-    live = tuple(n for n in GRAPH_NODES if n not in absent)
+    live = tuple(n for n in GRAPH_NODES if n not in absent)  # on the bus during the run: started here or external
+    bad_ext = sorted(set(external) - set(live))
+    if bad_ext:
+        raise ValueError(f"--external: {', '.join(bad_ext)} is not a node of the graph (or is replayed); nodes: {', '.join(live)}")
+    launched = tuple(n for n in live if n not in external)
     unknown = sorted(set(restart) - set(GRAPH_NODES))
     if unknown:
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
@@ -235,8 +282,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)] + live_args
     elif live_args:
         cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
-    cmds.update({n: base + ["node", n] + ros for n in live})
-    g = _Graph(node, bus, cmds, quiet, clock, set(restart), live)
+    cmds.update({n: base + ["node", n] + ros for n in launched})
+    g = _Graph(node, bus, cmds, quiet, clock, set(restart), live, set(external))
     tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
     clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
     answers: dict[int, set] = {}
@@ -260,14 +307,19 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         while True:
             rclpy.spin_once(node, timeout_sec=0.05)
             g.check(stop_reason)
-            missing = [n for n in live if g.states.get(n) != NodeHealth.STATE_RUNNING]
+            missing = [n for n in launched if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
-            want_tick = len(live) + (1 if record is not None else 0)
+            want_tick = len(launched) + (1 if record is not None else 0)
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:
+                for n in external:
+                    check_external(node, bus, n)  # raises _Stop naming the topic, the type or the QoS that is wrong
                 break
-            if time.monotonic() - t_ready > READY_TIMEOUT_S:
-                raise _Stop(f"not ready after {READY_TIMEOUT_S:g} s: nodes not running {missing or 'none'}, "
-                            f"topics without publisher {sorted(set(unmatched)) or 'none'}")
+            if time.monotonic() - t_ready > ready_timeout_s:
+                ext = [n for n in external if any(t.name in unmatched for t in bus.topics if t.publisher == n)]
+                raise _Stop(f"not ready after {ready_timeout_s:g} s: nodes not running {missing or 'none'}, "
+                            f"topics without publisher {sorted(set(unmatched)) or 'none'}"
+                            + (f"; external {', '.join(ext)} not found on ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}"
+                               " (start it there, e.g. examples/external_actuator.py)" if ext else ""))
             report(0.0, 0.0)
         t_run0 = time.monotonic()
         if clock == "lockstep":
@@ -312,7 +364,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         sys.stderr.write(f"\ntvsim run: {reason}\n")
         sys.stderr.flush()
     finally:
-        tick_pub.publish(LockstepTick(tick=0, stop=True))
+        # a completed realtime run tells the nodes where it ends, so each finishes its scheduled steps
+        tick_pub.publish(LockstepTick(tick=n_ticks if code == 0 and clock == "realtime" else 0, stop=True))
         _stop_all(g.procs)
         node.destroy_node()
         rclpy.try_shutdown()

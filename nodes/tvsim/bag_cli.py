@@ -21,6 +21,7 @@ def analyze_cmd(
     bag: Path = typer.Argument(..., help="Bag directory (or its .mcap)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for report.json, report.md, fig17.png, timing.png (default: BAG/analysis)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON report."),
+    settle: float = typer.Option(0.0, "--settle", min=0.0, max=3600.0, help="Leave each topic's first seconds out of the bus timing."),
 ) -> None:
     """Analyse a run: the paper's figures, bus timing per topic, node health and fault events.
 
@@ -31,7 +32,7 @@ def analyze_cmd(
     if not bag.exists():
         raise _bad(FileNotFoundError(f"{bag}: no such bag"))
     try:
-        report, signals = analyze(bag)
+        report, signals = analyze(bag, settle)
     except BadBag as exc:
         raise _bad(exc) from None
     dest = out or (bag if bag.is_dir() else bag.parent) / "analysis"

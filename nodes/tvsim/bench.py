@@ -35,7 +35,37 @@ def _reference_loop() -> None:
     return None
 
 
-def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
+# headline figure -> (target text, comparison) for the summary table (issue 10's targets)
+TARGETS = {
+    "engine_step_p50_ms": ("<= 1 ms", lambda v, r: v <= 1.0),
+    "engine_step_p99_ms": ("<= 3 ms", lambda v, r: v <= 3.0),
+    "load_model_ms": ("<= 1 ms", lambda v, r: v <= 1.0),
+    "actuator_period_ms": ("<= 0.5 ms per 5 ms period", lambda v, r: v <= 0.5),
+    "inprocess_rtf": (">= 20x", lambda v, r: v >= 20.0),
+    "lockstep_rtf": (">= 3x", lambda v, r: v >= 3.0),
+    "jitter_p99_ms": ("<= 1.5 x floor + 1 ms", lambda v, r: v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0),
+    "deadline_miss_pct": ("< 0.1 %", lambda v, r: v < 0.1),
+    "e2e_latency_p99_ms": ("<= floor + 5 ms", lambda v, r: v <= r["rclpy_floor_latency_p99_ms"] + 5.0),
+    "cpu_cores_total": ("< 1 core", lambda v, r: v < 1.0),
+}
+
+
+def headline(out: dict) -> dict:
+    """The top-level figures of issue 10 from the detailed ones."""
+    g = out.get("graph", {})
+    rt = g.get("realtime", {})
+    return {
+        "engine_step_p50_ms": out["transient_step_p50_s"] * 1e3, "engine_step_p99_ms": out["transient_step_p99_s"] * 1e3,
+        "load_model_ms": out["nozzle_load_eval_s"] * 1e3, "actuator_period_ms": out["actuator_bank_step_s"] * 1e3,
+        "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"], "lockstep_rtf": g.get("lockstep_rtf"),
+        "jitter_p99_ms": rt.get("jitter_p99_ms"), "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
+        "deadline_miss_pct": rt.get("deadline_miss_pct"), "e2e_latency_p99_ms": rt.get("e2e_latency_p99_ms"),
+        "parallel_graphs": None,  # not measured yet
+        "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
+    }
+
+
+def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool = False, graph: bool = True) -> dict:
     """All figures as one dict (times in seconds unless the key says otherwise)."""
     from tvsim.loaders import load_engine
     from tvsim.models.engine.cycle import CycleModel, OperatingInputs
@@ -110,6 +140,11 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None) -> dict:
         res = build_runner("cruise_vector_20", mode).run()
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
+    if graph:
+        from tvsim.bench_graph import graph_figures
+
+        out["graph"] = graph_figures(quick, progress)
+    out.update(headline(out))
     return out
 
 
@@ -122,8 +157,29 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
     js = json.dumps(res, indent=2)
     lines = ["# tvsim benchmarks", "", f"Run {res['when_utc']} (Python {res['python']}, {res['machine']}).",
              "Reference: a fixed 100k-iteration pure-Python loop timed in the same run.", "",
-             "| figure | value |", "|---|---|"]
+             "## Headline figures against their targets (floors measured in the same run)", "",
+             "| figure | value | target | met |", "|---|---|---|---|"]
+    for k, (target, ok) in TARGETS.items():
+        v = res.get(k)
+        try:
+            met = "-" if v is None or v != v else ("yes" if ok(v, res) else "no")
+        except TypeError:  # its reference (a floor) was not measured
+            met = "-"
+        lines.append(f"| {k} | {v if v is None else f'{v:.3g}'} | {target} | {met} |")
+    for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs"):
+        lines.append(f"| {k} | {res.get(k) if res.get(k) is None else f'{res[k]:.3g}'} | (reference) | |")
+    rt = res.get("graph", {}).get("realtime", {})
+    if rt.get("topics"):
+        lines += ["", f"## Realtime graph, {rt['duration_s']:g} s", "",
+                  "| topic | rate [Hz] | configured | jitter p50/p99/max [ms] | latency p50/p99 [ms] |", "|---|---|---|---|---|"]
+        for n, t in rt["topics"].items():
+            lines.append(f"| {n} | {t['rate_hz']:.2f} | {t['configured_hz']:g} | {t['jitter_p50_ms']:.2f} / {t['jitter_p99_ms']:.2f} / "
+                         f"{t['jitter_max_ms']:.2f} | {t['latency_p50_ms']:.2f} / {t['latency_p99_ms']:.2f} |")
+        lines += ["", "CPU per process [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in sorted(rt["cpu_pct_per_process"].items()))]
+    lines += ["", "## Model figures", "", "| figure | value |", "|---|---|"]
     for k, v in res.items():
+        if k in TARGETS or k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs", "graph"):
+            continue
         if isinstance(v, float):
             lines.append(f"| {k} | {v * 1e3:.3f} ms |" if k.endswith("_s") else f"| {k} | {v:.4g} |")
         elif k not in ("when_utc", "python", "machine"):

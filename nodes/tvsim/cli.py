@@ -151,12 +151,18 @@ def bus_probe(
     raise typer.Exit(0 if res.ok else 1)
 
 
-@app.command(epilog="Examples: ./tvsim bench  |  ./tvsim bench --json  |  ./tvsim bench --out /tmp/bench")
+@app.command(epilog="Examples: ./tvsim bench  |  ./tvsim bench --quick  |  ./tvsim bench --json  |  ./tvsim bench --out /tmp/bench")
 def bench(
     as_json: bool = typer.Option(False, "--json", help="Print the figures as JSON too."),
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for the results (default benchmarks/results)."),
+    quick: bool = typer.Option(False, "--quick", help="Short graph runs (about 2 minutes in all)."),
 ) -> None:
-    """Time the models (engine design, cold steady solve, transient step vs dt)."""
+    """Time the models, the in-process runner, the lockstep graph and a realtime graph, beside the machine's floor.
+
+    The realtime part runs cruise_vector_20 through the node graph (60 s, 10 s with --quick) and
+    measures per-topic rate, jitter, deadline misses, latency and CPU per process; the floor is
+    a bare Python loop's wake-up lateness and a bare rclpy pub/sub latency, measured in the same run.
+    """
     from rich.console import Console
 
     from tvsim.bench import run_benchmarks, write_results
@@ -164,7 +170,7 @@ def bench(
 
     con = Console(stderr=True)
     with con.status("benchmarking") as status:
-        res = run_benchmarks(lambda s: status.update(f"benchmarking: {s}"))
+        res = run_benchmarks(lambda s: status.update(f"benchmarking: {s}"), quick=quick)
     js, md = write_results(res, out or repo_root() / "benchmarks" / "results")
     typer.echo(json.dumps(res, indent=2) if as_json else md.read_text())
     con.print(f"wrote {js} and {md}")

@@ -74,8 +74,12 @@ def _pct(x: np.ndarray, q: float) -> float:
     return float(np.percentile(x, q)) if x.size else 0.0
 
 
-def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None) -> dict[str, TopicTiming]:
-    """Figures per topic; the configured rate (bus table) is the reference period where given."""
+def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None, settle_s: float = 0.0) -> dict[str, TopicTiming]:
+    """Figures per topic; the configured rate (bus table) is the reference period where given.
+
+    ``settle_s`` leaves out each topic's first seconds (the start of a realtime run, where the
+    middleware still completes reader/writer matching and repairs the first samples late).
+    """
     stamps: dict[str, list[int]] = {}
     seqs: dict[str, list[int]] = {}
     logs: dict[str, list[int]] = {}
@@ -93,6 +97,12 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
     for topic, st_list in stamps.items():
         st = np.array(st_list, dtype=np.int64)
         lg = np.array(logs[topic], dtype=np.int64)
+        if settle_s > 0 and st.size:
+            keep = st >= st.min() + int(settle_s * 1e9)
+            st, lg = st[keep], lg[keep]
+            seqs[topic] = [q for q, k in zip(seqs.get(topic, []), keep) if k]
+            if st.size == 0:
+                continue
         order = np.argsort(st, kind="stable")
         s_sorted = st[order]
         dt = np.diff(s_sorted) * 1e-9

@@ -1,0 +1,163 @@
+"""Graph figures for ``./tvsim bench``: the lockstep graph's real-time factor, a realtime graph's
+bus timing, deadline misses, latency and CPU, and in the same run the machine's floor (a bare
+loop's wake-up lateness, a bare rclpy publisher -> subscriber latency between two processes).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+SETTLE_S = 1.0  # the first second of a realtime run (endpoint matching, first-sample repair) is not steady state
+
+__all__ = ["bare_loop_lateness", "rclpy_floor_latency", "lockstep_rtf", "realtime_graph", "graph_figures"]
+
+
+def bare_loop_lateness(rate_hz: float = 200.0, seconds: float = 5.0) -> dict:
+    """Wake-up lateness of a plain Python loop sleeping to absolute deadlines [ms]."""
+    period = 1.0 / rate_hz
+    t0 = time.monotonic()
+    late = []
+    for n in range(1, int(seconds * rate_hz)):
+        deadline = t0 + n * period
+        left = deadline - time.monotonic()
+        if left > 0:
+            time.sleep(left)
+        late.append((time.monotonic() - deadline) * 1e3)
+    x = np.array(late)
+    return {"p50_ms": float(np.percentile(x, 50)), "p99_ms": float(np.percentile(x, 99)), "max_ms": float(x.max())}
+
+
+_SUB = r"""
+import sys, time, rclpy
+from std_msgs.msg import Header
+rclpy.init(); n = rclpy.create_node("floor_sub"); lat = []
+def cb(m):
+    lat.append(time.time_ns() - (m.stamp.sec * 1_000_000_000 + m.stamp.nanosec))
+n.create_subscription(Header, "/tvsim_floor", cb, 10)
+print("ready", flush=True)
+t_end = time.monotonic() + float(sys.argv[1])
+while time.monotonic() < t_end:
+    rclpy.spin_once(n, timeout_sec=0.05)
+print(" ".join(str(x) for x in lat), flush=True)
+"""
+
+
+def rclpy_floor_latency(seconds: float = 5.0, rate_hz: float = 100.0) -> dict:
+    """Header stamp -> receive latency of bare rclpy between two processes [ms] (reliable, depth 10)."""
+    import rclpy
+    from std_msgs.msg import Header
+
+    sub = subprocess.Popen([sys.executable, "-c", _SUB, str(seconds + 4.0)], stdout=subprocess.PIPE, text=True)
+    assert sub.stdout is not None
+    sub.stdout.readline()
+    rclpy.init()
+    node = rclpy.create_node("floor_pub")
+    pub = node.create_publisher(Header, "/tvsim_floor", 10)
+    try:
+        t_wait = time.monotonic()
+        while pub.get_subscription_count() < 1 and time.monotonic() - t_wait < 10:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        t0 = time.monotonic()
+        for n in range(int(seconds * rate_hz)):
+            left = t0 + n / rate_hz - time.monotonic()
+            if left > 0:
+                time.sleep(left)
+            h = Header()
+            ns = time.time_ns()
+            h.stamp.sec, h.stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+            pub.publish(h)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    out = sub.communicate(timeout=60)[0].strip().splitlines()
+    lat = np.array([int(v) for v in out[-1].split()], dtype=float) * 1e-6 if out and out[-1].strip() else np.zeros(1)
+    return {"p50_ms": float(np.percentile(lat, 50)), "p99_ms": float(np.percentile(lat, 99)), "count": int(lat.size)}
+
+
+def lockstep_rtf(sim_s: float = 2.0) -> float:
+    """Real-time factor of the lockstep graph on cruise_vector_20, start-up excluded."""
+    from tvsim.graph.supervisor import run
+
+    seen: list[tuple[float, float]] = []
+    res = run("cruise_vector_20", "lockstep", None, sim_s, None, True, lambda t, _tot, wall, _st: seen.append((t, wall)))
+    if res.code != 0 or len(seen) < 2:
+        return float("nan")
+    (t0, w0), (t1, w1) = seen[1], seen[-1]
+    return (t1 - t0) / (w1 - w0) if w1 > w0 else float("nan")
+
+
+def _cpu_sampler(stop: threading.Event, out: dict) -> None:
+    import psutil
+
+    me = psutil.Process(os.getpid())
+    procs: dict[int, psutil.Process] = {}
+    samples: dict[str, list[float]] = {}
+    while not stop.wait(1.0):
+        for c in me.children(recursive=True):
+            if c.pid not in procs:
+                procs[c.pid] = c
+                c.cpu_percent()
+                continue
+            try:
+                cmd = c.cmdline()
+                name = cmd[cmd.index("node") + 1] if "node" in cmd else ("recorder" if "record" in cmd else "other")
+                samples.setdefault(name, []).append(procs[c.pid].cpu_percent())  # the same object: delta since its last call
+            except (psutil.Error, ValueError, IndexError):
+                pass
+    out.update({k: float(np.median(v[1:] or v)) for k, v in samples.items() if v})
+
+
+def realtime_graph(sim_s: float = 20.0) -> dict:
+    """A recorded realtime run of cruise_vector_20: per-topic timing, deadline misses, latency, CPU."""
+    from tvsim.bag.analysis import analyze
+    from tvsim.graph.supervisor import run
+
+    with tempfile.TemporaryDirectory(prefix="tvsim-bench-") as tmp:
+        bag = Path(tmp) / "rt"
+        stop, cpu = threading.Event(), {}
+        th = threading.Thread(target=_cpu_sampler, args=(stop, cpu), daemon=True)
+        th.start()
+        res = run("cruise_vector_20", "realtime", bag, sim_s, None, True, None)
+        stop.set()
+        th.join()
+        if res.code != 0:
+            return {"error": res.reason}
+        rep, _ = analyze(bag, settle_s=SETTLE_S)
+    data = {n: t for n, t in rep["topics"].items() if n.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
+    steps = sum(h.get("step_count", 0) for h in rep["health"].values())
+    overruns = sum(h.get("overruns", 0) for h in rep["health"].values())
+    return {
+        "duration_s": sim_s, "settle_s": SETTLE_S,
+        "topics": {n: {k: t[k] for k in ("count", "rate_hz", "configured_hz", "jitter_p50_ms", "jitter_p99_ms", "jitter_max_ms",
+                                         "latency_p50_ms", "latency_p99_ms", "gaps")} for n, t in data.items()},
+        "worst_rate_error_pct": max(abs(t["rate_hz"] / t["configured_hz"] - 1) * 100 for t in data.values()),
+        "jitter_p99_ms": max(t["jitter_p99_ms"] for t in data.values()),
+        "latency_p99_ms": max(t["latency_p99_ms"] for t in data.values()),
+        "e2e_latency_p99_ms": sum(data[t]["latency_p99_ms"] for t in ("/fadec/nozzle_command", "/nozzle/actuator_command",
+                                                                     "/nozzle/actuator_state", "/nozzle/state", "/engine/state")),
+        "deadline_miss_pct": 100.0 * overruns / steps if steps else float("nan"),
+        "cpu_pct_per_process": cpu,
+        "cpu_cores_total": sum(cpu.values()) / 100.0,
+        "metrics": {k: rep["metrics"].get(k) for k in ("nl_variation_pct", "sm_hpc_variation_pct", "a8_upper_fluctuation_pct")},
+    }
+
+
+def graph_figures(quick: bool, progress=lambda s: None) -> dict:
+    """All graph figures, each beside the machine's floor measured in the same run."""
+    progress("floor: bare loop")
+    floor = bare_loop_lateness(200.0, 3.0 if quick else 10.0)
+    progress("floor: bare rclpy pub/sub")
+    rfloor = rclpy_floor_latency(3.0 if quick else 10.0)
+    progress("lockstep graph")
+    ls = lockstep_rtf(1.5 if quick else 4.0)
+    progress("realtime graph")
+    rt = realtime_graph(10.0 if quick else 60.0)
+    return {"floor_loop": floor, "floor_rclpy": rfloor, "lockstep_rtf": ls, "realtime": rt}

@@ -1,0 +1,46 @@
+"""The benchmark report's format (no timing is asserted: figures go to ./tvsim bench)."""
+
+from __future__ import annotations
+
+import json
+
+from tvsim.bench import TARGETS, headline, write_results
+
+
+def _fake() -> dict:
+    res = {"when_utc": "2026-12-14T00:00:00+00:00", "python": "3.11", "machine": "x86_64",
+           "transient_step_p50_s": 0.0007, "transient_step_p99_s": 0.0017, "nozzle_load_eval_s": 0.00045,
+           "actuator_bank_step_s": 0.000075, "runner_cruise_vector_20_baseline_real_time_factor": 5.0,
+           "graph": {"lockstep_rtf": 0.6, "floor_loop": {"p99_ms": 6.0}, "floor_rclpy": {"p99_ms": 4.0},
+                     "realtime": {"duration_s": 10.0, "jitter_p99_ms": 30.0, "deadline_miss_pct": 20.0,
+                                  "e2e_latency_p99_ms": 40.0, "cpu_cores_total": 1.6,
+                                  "cpu_pct_per_process": {"engine": 33.0},
+                                  "topics": {"/engine/state": {"rate_hz": 99.9, "configured_hz": 100.0, "jitter_p50_ms": 1.0,
+                                                               "jitter_p99_ms": 30.0, "jitter_max_ms": 50.0,
+                                                               "latency_p50_ms": 2.0, "latency_p99_ms": 20.0}}}}}
+    res.update(headline(res))
+    return res
+
+
+def test_report_has_the_issue_keys_and_judges_each_target(tmp_path):
+    res = _fake()
+    js, md = write_results(res, tmp_path)
+    data = json.loads(js.read_text())
+    for key in ("engine_step_p50_ms", "engine_step_p99_ms", "load_model_ms", "actuator_period_ms", "inprocess_rtf",
+                "lockstep_rtf", "jitter_p99_ms", "floor_jitter_p99_ms", "deadline_miss_pct", "e2e_latency_p99_ms",
+                "parallel_graphs", "rclpy_floor_latency_p99_ms", "cpu_cores_total"):
+        assert key in data, key
+    text = md.read_text()
+    assert "| engine_step_p50_ms | 0.7 | <= 1 ms | yes |" in text
+    assert "| inprocess_rtf | 5 | >= 20x | no |" in text
+    assert "| jitter_p99_ms | 30 | <= 1.5 x floor + 1 ms | no |" in text
+    assert "/engine/state" in text and "engine 33" in text
+    assert set(TARGETS) <= set(data)
+
+
+def test_report_without_graph_figures_marks_them_unmeasured(tmp_path):
+    res = _fake()
+    del res["graph"]
+    res.update(headline(res))
+    _, md = write_results(res, tmp_path)
+    assert "| lockstep_rtf | None | >= 3x | - |" in md.read_text()

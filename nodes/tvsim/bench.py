@@ -140,6 +140,15 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool
         res = build_runner("cruise_vector_20", mode).run()
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
+    progress("batch sweep, 2 workers")
+    import tempfile
+
+    from tvsim.sweep import SweepSpec, run_sweep
+
+    spec = SweepSpec.model_validate({"name": "bench", "scenario": "cruise_vector_20",
+                                     "matrix": {"controller": ["baseline", "compensated"], "duration_s": [3.0 if quick else 9.0]}})
+    with tempfile.TemporaryDirectory(prefix="tvsim-sweep-") as d:
+        out["sweep_scenario_seconds_per_wall_second"] = run_sweep(spec, Path(d), 2)["scenario_s_per_wall_s"]
     if graph:
         from tvsim.bench_graph import graph_figures
 

@@ -178,24 +178,17 @@ def bench(
 
 from tvsim import actuator_cli, bag_cli, engine_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
 
-app.command("engine-design")(engine_cli.engine_design)
-app.command("steady")(engine_cli.steady)
-app.command("engine-transient")(engine_cli.engine_transient)
-app.command("loads")(nozzle_cli.loads)
-app.command("kinematics")(nozzle_cli.kinematics)
+COMMANDS = {  # name -> function; the order is the order of --help
+    "engine-design": engine_cli.engine_design, "steady": engine_cli.steady, "engine-transient": engine_cli.engine_transient,
+    "loads": nozzle_cli.loads, "kinematics": nozzle_cli.kinematics,
+    "sim": sim_cli.sim, "paper": sim_cli.paper, "sweep": sim_cli.sweep,
+    "run": graph_cli.run_cmd, "node": graph_cli.node_cmd, "record": graph_cli.record_cmd, "demo": graph_cli.demo_cmd,
+    "graph": graph_cli.graph_cmd,
+    "analyze": bag_cli.analyze_cmd, "compare": bag_cli.compare_cmd, "play": bag_cli.play_cmd, "rrd": bag_cli.rrd_cmd,
+}
+for _name, _fn in COMMANDS.items():
+    app.command(_name)(_fn)
 app.add_typer(actuator_cli.app, name="actuator")
-app.command("sim")(sim_cli.sim)
-app.command("paper")(sim_cli.paper)
-app.command("sweep")(sim_cli.sweep)
-app.command("run")(graph_cli.run_cmd)
-app.command("node")(graph_cli.node_cmd)
-app.command("record")(graph_cli.record_cmd)
-app.command("demo")(graph_cli.demo_cmd)
-app.command("graph")(graph_cli.graph_cmd)
-app.command("analyze")(bag_cli.analyze_cmd)
-app.command("compare")(bag_cli.compare_cmd)
-app.command("play")(bag_cli.play_cmd)
-app.command("rrd")(bag_cli.rrd_cmd)
 
 
 def main() -> None:

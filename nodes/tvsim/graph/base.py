@@ -30,7 +30,7 @@ from tvsim.sim.runner import Rates
 __all__ = ["BusNode", "run_node"]
 
 HEALTH_PERIOD_S = 0.1
-WRITER_DEPTH = 500  # samples a data writer keeps for slow reliable readers
+WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 
 
 def _finite(obj: Any) -> bool:
@@ -94,10 +94,12 @@ class BusNode(Node):
         for key, topic in self.outputs.items():
             spec = self.bus.topic(topic)
             qos = qos_profile(self.bus.qos_of(spec))
-            # A reliable keep-last writer drops its oldest unacknowledged sample when its history is full: a
-            # recorder that stalls for a moment (chunk compression) then misses one. The writer-side depth is
-            # not part of QoS matching, so it is deepened here; readers keep the table's depth.
-            qos.depth = max(qos.depth, WRITER_DEPTH)
+            # A reliable keep-last writer drops its oldest unacknowledged sample when its history is full: in
+            # lockstep a recorder that stalls for a moment (chunk compression) then misses one, so there the
+            # writer-side depth (not part of QoS matching) is deepened. In realtime the table's depth stands:
+            # latest-value semantics, and no backlog bursts on a loaded machine.
+            if self.clock_mode == "lockstep":
+                qos.depth = max(qos.depth, WRITER_DEPTH)
             self._pubs[key] = self.create_publisher(message_class(spec.type), topic, qos)
         for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done"):
             spec = self.bus.topic(topic)

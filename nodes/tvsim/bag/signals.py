@@ -16,12 +16,10 @@ import yaml
 
 from tvsim.bag.reader import read_manifest, read_messages
 from tvsim.bus.convert import from_msg, stamp_of
+from tvsim.sim.runner import TOPIC_OF as _KEYS  # bus key -> topic, the runner's own table
 
 __all__ = ["BagRun", "bag_signals", "bag_summary"]
 
-_KEYS = {"flight": "/fcc/flight_condition", "fadec": "/fadec/command", "nozzle_cmd": "/fadec/nozzle_command",
-         "strokes": "/nozzle/actuator_command", "actuators": "/nozzle/actuator_state", "nozzle_state": "/nozzle/state",
-         "loads": "/nozzle/loads", "engine": "/engine/state"}
 
 
 @dataclass

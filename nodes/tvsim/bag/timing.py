@@ -18,22 +18,22 @@ import numpy as np
 
 from tvsim.bag.reader import iter_raw
 
-__all__ = ["TopicTiming", "header_fields", "topic_timing", "JITTER_BINS_MS"]
+__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "JITTER_BINS_MS"]
 
 JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
 
 def header_fields(cdr: bytes) -> tuple[int, int | None]:
     """(header stamp [ns], seq or None) from CDR bytes of a message starting with Header, seq."""
-    sec, nsec = struct.unpack_from("<iI", cdr, 4)
     (n,) = struct.unpack_from("<I", cdr, 12)
     pos = 16 + n
     pos = 4 + -(-(pos - 4) // 8) * 8  # uint64 aligned to 8 from the end of the encapsulation header
     seq = struct.unpack_from("<Q", cdr, pos)[0] if pos + 8 <= len(cdr) else None
-    return sec * 1_000_000_000 + nsec, seq
+    return header_stamp_ns(cdr), seq
 
 
-def _clock_ns(cdr: bytes) -> int:
+def header_stamp_ns(cdr: bytes) -> int:
+    """Stamp of the leading std_msgs/Header (or Clock) in CDR bytes: int32 sec, uint32 nanosec."""
     sec, nsec = struct.unpack_from("<iI", cdr, 4)
     return sec * 1_000_000_000 + nsec
 
@@ -85,7 +85,7 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
     logs: dict[str, list[int]] = {}
     for topic, typ, log_t, _pub, data in iter_raw(bag):
         try:
-            st, seq = header_fields(data) if typ != "rosgraph_msgs/msg/Clock" else (_clock_ns(data), None)
+            st, seq = header_fields(data) if typ != "rosgraph_msgs/msg/Clock" else (header_stamp_ns(data), None)
         except struct.error:
             continue
         stamps.setdefault(topic, []).append(st)

@@ -10,7 +10,6 @@ header stamp. The run manifest goes into the MCAP as a metadata record.
 
 from __future__ import annotations
 
-import struct
 import time
 from pathlib import Path
 
@@ -18,6 +17,7 @@ import rclpy
 from rclpy.node import Node
 
 from tvsim.bag.schema import schema_text
+from tvsim.bag.timing import header_stamp_ns
 from tvsim.bag.writer import BagWriter, TopicInfo, qos_yaml
 from tvsim.bus.ros import message_class, qos_profile
 from tvsim.bus.topics import load_bus
@@ -26,11 +26,6 @@ __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
 READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
 
-
-def header_stamp_ns(cdr: bytes) -> int:
-    """Stamp of the leading std_msgs/Header (or Clock) in CDR bytes: int32 sec, uint32 nanosec."""
-    sec, nsec = struct.unpack_from("<iI", cdr, 4)
-    return sec * 1_000_000_000 + nsec
 
 
 class RecorderNode(Node):

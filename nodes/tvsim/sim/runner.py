@@ -151,7 +151,7 @@ class Runner:
                 nxt.engine = st["engine"].step(bus.fadec, bus.nozzle_state, bus.loads)
             if trace is not None:
                 stamp = int(round(t * 1e9))
-                for key, topic in _TOPIC_OF.items():
+                for key, topic in TOPIC_OF.items():
                     if getattr(nxt, key) is not getattr(bus, key):
                         trace.setdefault(topic, []).append((stamp, getattr(nxt, key)))
             if k % ev["engine"] == 0:
@@ -165,7 +165,7 @@ class Runner:
         return res
 
 
-_TOPIC_OF = {"flight": "/fcc/flight_condition", "fadec": "/fadec/command", "nozzle_cmd": "/fadec/nozzle_command",
+TOPIC_OF = {"flight": "/fcc/flight_condition", "fadec": "/fadec/command", "nozzle_cmd": "/fadec/nozzle_command",
              "strokes": "/nozzle/actuator_command", "actuators": "/nozzle/actuator_state", "nozzle_state": "/nozzle/state",
              "loads": "/nozzle/loads", "engine": "/engine/state"}
 

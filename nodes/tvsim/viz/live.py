@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from tvsim.sim.runner import TOPIC_OF
+
 __all__ = ["LiveRerun", "DATA_KEYS"]
 
-DATA_KEYS = {"/fcc/flight_condition": "flight", "/fadec/command": "fadec", "/fadec/nozzle_command": "nozzle_cmd",
-             "/nozzle/actuator_command": "strokes", "/nozzle/actuator_state": "actuators", "/nozzle/state": "nozzle_state",
-             "/nozzle/loads": "loads", "/engine/state": "engine"}
+DATA_KEYS = {topic: key for key, topic in TOPIC_OF.items()}  # topic -> the runner's bus key
 
 
 class LiveRerun:

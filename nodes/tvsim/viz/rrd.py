@@ -103,7 +103,7 @@ def bag_to_rrd(bag: Path, out: Path) -> int:
     from tvsim.bag.analysis import BadBag, bag_state
     from tvsim.bag.reader import iter_raw
     from tvsim.bag.signals import bag_signals
-    from tvsim.graph.recorder_node import header_stamp_ns
+    from tvsim.bag.timing import header_stamp_ns
 
     bag_state(bag)
     try:

@@ -113,7 +113,9 @@ class Runner:
             "flight_conditions": FlightStepper(sc),
             "controller": ControllerStepper(self.fadec, self.noz, sc, ini.fadec_state, r.periods["controller"]),
             "nozzle_kinematics": KinematicsStepper(self.noz, sc),
-            "actuators": ActuatorStepper(self.bank, sc, ini.bank_state, r.periods["actuators"]),
+            # compensated mode: the actuator loops get the command-rate feed-forward (docs/CONTROL.md)
+            "actuators": ActuatorStepper(self.bank, sc, ini.bank_state, r.periods["actuators"],
+                                         r.periods["nozzle_kinematics"] if self.mode == "compensated" else None),
             "load_estimator": LoadStepper(self.noz, sc.load_model),
             "engine": EngineStepper(self.engine, sc, ini.engine_state),
         }

@@ -132,11 +132,33 @@ def actuator_out(st: BankState, channels: tuple[int, ...], cmd, loads) -> Actuat
 
 
 class ActuatorStepper:
-    """actuators: the four servo channels, substepped inside."""
+    """actuators: the four servo channels, substepped inside.
 
-    def __init__(self, bank: ActuatorBank, sc: Scenario, state: BankState, dt: float) -> None:
+    With ``cmd_period`` (the stroke-command period, s) the command-rate feed-forward is on: the
+    rate is the last change of the held command over its period, kept until the next sample is
+    due (1.5 periods) and zero after, as a servo controller derives it from its setpoint stream.
+    """
+
+    def __init__(self, bank: ActuatorBank, sc: Scenario, state: BankState, dt: float,
+                 cmd_period: float | None = None) -> None:
         self.bank, self.sc, self.state, self.dt = bank, sc, state, dt
         self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
+        self.cmd_period = cmd_period
+        self._last_cmd: np.ndarray | None = None
+        self._t_change = -math.inf
+        self._rate = np.zeros(len(bank.channels))
+
+    def _command_rate(self, t: float, c: np.ndarray) -> np.ndarray | None:
+        if self.cmd_period is None:
+            return None
+        if self._last_cmd is None:
+            self._last_cmd = c.copy()
+        elif np.any(c != self._last_cmd):
+            self._rate = (c - self._last_cmd) / self.cmd_period
+            self._last_cmd, self._t_change = c.copy(), t
+        elif t - self._t_change > 1.5 * self.cmd_period - 1e-9:
+            self._rate = np.zeros_like(c)
+        return self._rate
 
     def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
         sel = list(self.bank.channels)
@@ -144,7 +166,7 @@ class ActuatorStepper:
         if self._test_ch >= 0:
             f[self._test_ch] = self.sc.actuator_test.load_n
         c = np.array(cmd.strokes_m, dtype=float)[sel]
-        self.state = self.bank.step(self.state, self.dt, c, f[sel])
+        self.state = self.bank.step(self.state, self.dt, c, f[sel], command_rates_m_s=self._command_rate(t, c))
         return actuator_out(self.state, self.bank.channels, c, f[sel])
 
 

@@ -152,3 +152,25 @@ def test_single_channel_matches_the_bank(cfg):
         a = full.step(a, 0.005, np.full(4, 0.03), np.full(4, 1e4))
         b = single.step(b, 0.005, [0.03], [1e4])
     assert np.array_equal(a.y[2], b.y[0])
+
+
+@pytest.mark.parametrize("load_n", [0.0, -50e3])
+def test_command_rate_feedforward_cuts_the_ramp_transients(cfg, load_n):
+    """A 0.05 m/s ramp and its stop under load: the loop alone lags at the start and overshoots
+    at the end; with the command-rate feed-forward both shrink. The error is taken against the
+    ramp itself (the held command sits half a step ahead of it: cmd - v dt / 2)."""
+    rate, dt = 0.05, 0.005
+    worst = {}
+    for ff in (False, True):
+        bank = ActuatorBank(cfg)
+        st = bank.initial_state(np.zeros(4), np.full(4, load_n))
+        err = []
+        for k in range(120):  # 0.6 s: ramp to 0.4 s, then hold
+            t = (k + 1) * dt
+            v = rate if t <= 0.4 + 1e-12 else 0.0
+            cmd = np.full(4, rate * min(t, 0.4))
+            st = bank.step(st, dt, cmd, np.full(4, load_n), command_rates_m_s=np.full(4, v) if ff else None)
+            err.append(float(np.max(np.abs(st.position_m[:2] - (cmd[:2] + 0.5 * v * dt)))))  # the A8 pair
+        worst[ff] = max(err)
+        assert abs(st.position_m[0] - 0.02) < 2e-4  # both settle on the end of the ramp
+    assert worst[True] < 0.5 * worst[False], worst

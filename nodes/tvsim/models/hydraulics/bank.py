@@ -99,8 +99,26 @@ def _rates(y, i, f_load, prm, ps, stuck, out):
 
 
 @njit(cache=True)
+def feedforward_current(v, aa, ab, ps, pr, k_or, i_rated):
+    """Valve current [A] that gives velocity ``v`` with no load (module docstring).
+
+    No load: pa Aa = pb Ab; the flow in through the supply land and out through the return
+    land are in the ratio of the areas, which fixes the chamber pressures and so the drop
+    across the supply land.
+    """
+    r = ab / aa
+    if v > 0.0:  # extending: supply -> A, B -> return
+        pb = (r * r * ps + pr) / (1.0 + r ** 3)
+        drop, area = ps - r * pb, aa
+    else:  # retracting: supply -> B, A -> return
+        pb = (ps + r * r * pr) / (1.0 + r ** 3)
+        drop, area = ps - pb, ab
+    return i_rated * v * area / (k_or * math.sqrt(max(drop, 1.0)))
+
+
+@njit(cache=True)
 def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, load, n_sub, h,
-            supply_loss, stuck, bias, freeze, open_wire, noise):
+            supply_loss, stuck, bias, freeze, open_wire, noise, rate):
     k1 = np.empty(NX)
     k2 = np.empty(NX)
     k3 = np.empty(NX)
@@ -112,10 +130,13 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
         yc = y[ch]
         sat_any = False
         stop_any = False
+        i_ff = 0.0
+        if rate[ch] != 0.0:
+            i_ff = feedforward_current(rate[ch], prm[AA], prm[AB], ps, prm[PR], prm[KOR], prm[IR])
         for k in range(n_sub):
             meas = reading(yc[6], noise[k, ch], bias[ch], freeze[ch], held[ch], open_wire[ch])
             i, integ[ch], dfilt[ch], sat = pid(cmd[ch], meas, integ[ch], dfilt[ch], h, prm[KP], prm[KI],
-                                               prm[KD], prm[WD], prm[IBAND], prm[IR])
+                                               prm[KD], prm[WD], prm[IBAND], prm[IR], i_ff)
             sat_any = sat_any or sat
             _rates(yc, i, load[ch], prm, ps, stuck[ch], k1)
             for j in range(NX):
@@ -207,6 +228,13 @@ class ActuatorBank:
         self._noise_std = cfg.sensor.noise_std_m
         self._no_fault_arrays = None
         self._zero_noise: np.ndarray | None = None
+        self._zeros: dict[int, np.ndarray] = {}
+
+    def _zero_rates(self, n: int) -> np.ndarray:
+        z = self._zeros.get(n)
+        if z is None:
+            z = self._zeros[n] = np.zeros(n)
+        return z
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
@@ -238,8 +266,12 @@ class ActuatorBank:
             self._no_fault_arrays = arrays
         return arrays
 
-    def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS) -> BankState:
-        """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state."""
+    def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS,
+             command_rates_m_s=None) -> BankState:
+        """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state.
+
+        ``command_rates_m_s`` (per channel, optional) switches on the command-rate feed-forward.
+        """
         n_sub = max(1, int(round(dt_s / self.h)))
         n = len(self.channels)
         y = state.y.copy()
@@ -254,7 +286,8 @@ class ActuatorBank:
             noise = self._zero_noise
         _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
                 np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float), n_sub, self.h,
-                *self._fault_arrays(faults), noise)
+                *self._fault_arrays(faults), noise,
+                self._zero_rates(n) if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
         return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,
                        current_a=cur, sensor_m=sens, status=status, max_pressure_pa=pmax, stop_substeps=stops,
                        steps=state.steps + 1)

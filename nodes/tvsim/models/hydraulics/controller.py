@@ -1,8 +1,9 @@
 """Position controller: PID with a filtered derivative and conditional-integration anti-windup.
 
-i = Kp e + Ki I + Kd D, saturated at +-rated current; I integrates e only while |e| is inside
+i = i_ff + Kp e + Ki I + Kd D, saturated at +-rated current; I integrates e only while |e| is inside
 the integration band and the output is not pushing further into saturation; D is the first-
 order filtered derivative of the measured position (no derivative kick on command steps).
+i_ff is an optional feed-forward current (the command-rate feed-forward of the bank).
 """
 
 from __future__ import annotations
@@ -13,13 +14,13 @@ __all__ = ["pid"]
 
 
 @njit(cache=True)
-def pid(cmd, meas, integ, dfilt, dt, kp, ki, kd, wd, band, i_max):
+def pid(cmd, meas, integ, dfilt, dt, kp, ki, kd, wd, band, i_max, i_ff=0.0):
     """(current [A], new integrator, new derivative-filter state, saturated)."""
     e = cmd - meas
     # filtered derivative of -meas: dfilt tracks meas through a first-order lag
     d = -wd * (meas - dfilt)
     dfilt_new = dfilt + dt * wd * (meas - dfilt)
-    u = kp * e + ki * integ + kd * d
+    u = i_ff + kp * e + ki * integ + kd * d
     sat = False
     if u > i_max:
         u, sat = i_max, True

@@ -65,12 +65,12 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
                replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False,
-               external: tuple[str, ...] = (), ready_timeout: float = 90.0):
+               external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = ()):
     from tvsim.graph.supervisor import run
 
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
-                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout)
+                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults)
     except ValueError as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
@@ -95,11 +95,12 @@ def run_cmd(
     rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the run live to a Rerun viewer or a browser (prints the URL)."),
     external: list[str] = typer.Option([], "--external", help="A node provided by an outside process (a rig) on this domain: not started, waited for, checked (repeatable)."),
     ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and external one) to be up."),
+    fault: list[str] = typer.Option([], "--fault", help="Inject KIND:TARGET@T[,param=value] (repeatable; docs/FAULTS.md), e.g. drop:/engine/state@2,probability=0.5,duration=1 or kill:engine@3 or stuck_spool:a8_upper@2."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
 
-    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators
+    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators  |  ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1
     """
     _check_run_args(clock, controller, domain)
     if bool(replay) != bool(replay_topics):
@@ -109,7 +110,7 @@ def run_cmd(
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
                      replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve, external=tuple(external),
-                     ready_timeout=ready_timeout)
+                     ready_timeout=ready_timeout, faults=tuple(fault))
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)
@@ -145,6 +146,7 @@ def node_cmd(
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated."),
     recording: bool = typer.Option(False, "--recording", help="A recorder runs: wait for it to subscribe too."),
     absent: str = typer.Option("", "--absent", help="Comma list of nodes that do not run (replayed or external)."),
+    faults: str = typer.Option("", "--faults", help="';'-separated --fault specs to inject (docs/FAULTS.md)."),
 ) -> None:
     """Run one node of the graph (normally started by ./tvsim run).
 
@@ -156,6 +158,15 @@ def node_cmd(
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
     args = ["tvsim", "--ros-args", "-p", _str_param("scenario", scenario), "-p", f"clock:={clock}",
             "-p", f"recording:={'true' if recording else 'false'}", "-p", _str_param("absent", absent)]
+    if faults:
+        from tvsim.sim.faults import parse_fault
+
+        for spec in faults.split(";"):
+            try:
+                parse_fault(spec)
+            except ValueError as exc:
+                raise typer.BadParameter(str(exc), param_hint="--faults") from None
+        args += ["-p", _str_param("faults", faults)]
     if controller:
         args += ["-p", _str_param("controller", controller)]
     raise typer.Exit(importlib.import_module(NODE_MODULES[name]).main(args))

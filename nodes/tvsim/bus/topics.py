@@ -43,6 +43,7 @@ class NodeSpec(StrictModel):
     max_restarts: int = Field(default=3, ge=0, le=100)
     restart_backoff_s: float = Field(default=1.0, ge=0.0, le=60.0)  # doubled at each restart
     heartbeat_timeout_s: float = Field(default=1.0, ge=0.2, le=60.0)  # silent this long (realtime): failed
+    safe_after_s: float = Field(default=0.5, ge=0.05, le=60.0)  # an input stale this long (realtime): safe mode
 
 
 class TopicSpec(StrictModel):

@@ -7,10 +7,10 @@ from typing import Any
 __all__ = ["stepper_for"]
 
 
-def stepper_for(node_name: str, scenario: str, controller: str | None) -> tuple[Any, Any, Any]:
+def stepper_for(node_name: str, scenario: str, controller: str | None, faults: tuple = ()) -> tuple[Any, Any, Any]:
     """(stepper of this node, Initial, Runner), built exactly as the in-process runner does."""
     from tvsim.sim_cli import build_runner
 
-    runner = build_runner(scenario, controller)
+    runner = build_runner(scenario, controller, faults)
     ini = runner.initial()
     return runner.steppers(ini)[node_name], ini, runner

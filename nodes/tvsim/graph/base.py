@@ -9,6 +9,15 @@ until it holds, for every input topic, the message its publisher produced at the
 j < k it was due (exactly what the in-process runner hands over), steps, publishes with
 stamp t_k, then answers on ``/tvsim/tick_done``. Realtime: a loop to absolute deadlines at
 the node's period, stepping on the latest inputs, stamping with wall time.
+
+Faults (realtime; docs/FAULTS.md): the node injects the scenario's and the command line's
+faults on the topics it publishes (drop, delay, freeze, bias, noise, NaN) and on itself (kill,
+hang), each announced as a FaultEvent from "injector". As a consumer it rejects non-finite,
+malformed and late samples (source stamp older than the topic's QoS deadline: a frozen or
+delayed value), counts them in NodeHealth, holds the last valid value, reports the input stale
+when nothing valid came within the deadline, and after ``safe_after_s`` of the node's table
+entry goes to its safe mode for that input (``safe`` set, handed to the stepper) until a valid
+sample returns. Events are sent once per episode, not once per sample.
 """
 
 from __future__ import annotations
@@ -16,6 +25,7 @@ from __future__ import annotations
 import math
 import os
 import time
+import zlib
 from dataclasses import fields, is_dataclass
 from typing import Any
 
@@ -25,12 +35,15 @@ from rclpy.node import Node
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
 from tvsim.bus.ros import message_class, qos_profile
 from tvsim.bus.topics import load_bus
+from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_fault
 from tvsim.sim.runner import Rates
+from tvsim.loaders import load_scenario
 
 __all__ = ["BusNode", "run_node"]
 
 HEALTH_PERIOD_S = 0.1
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
+STARTUP_GRACE_S = 1.0  # realtime: no late-sample rejection while the endpoints settle (first-second latencies)
 
 
 def _finite(obj: Any) -> bool:
@@ -56,11 +69,13 @@ class BusNode(Node):
         self.declare_parameter("controller", "")
         self.declare_parameter("recording", False)
         self.declare_parameter("absent", "")  # comma list of nodes not running (replaced by a bag replay or external)
+        self.declare_parameter("faults", "")  # ';'-separated --fault specs (validated by the supervisor)
         self.scenario_name = self.get_parameter("scenario").value
         self.clock_mode = self.get_parameter("clock").value
         self.controller_mode = self.get_parameter("controller").value or None
         self.recording = bool(self.get_parameter("recording").value)
         self.absent = {n for n in str(self.get_parameter("absent").value).split(",") if n}
+        self.extra_faults = tuple(parse_fault(x) for x in str(self.get_parameter("faults").value).split(";") if x.strip())
         if self.clock_mode not in ("lockstep", "realtime"):
             raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
         self.bus = load_bus()
@@ -78,6 +93,18 @@ class BusNode(Node):
         self.final_tick: int | None = None
         self.state_code = 0
         self.is_matched = False
+        faults = tuple(load_scenario(self.scenario_name).faults) + self.extra_faults
+        self.topic_faults = TopicFaults(faults, set(self.outputs.values()), zlib.crc32(name.encode()))
+        self.node_faults = [f for f in faults if f.kind in NODE_KINDS and f.target == name]
+        self._delayed: list[tuple[float, str, Any, int]] = []  # (release monotonic, key, obj, stamp)
+        self._frozen_stamp: dict[str, int] = {}
+        self._rx: dict[str, float] = {}  # input key -> monotonic time of the last valid sample
+        self._stale: set[str] = set()
+        self._reported: set[tuple[str, str]] = set()  # (input key, kind) reported in the current episode
+        self.safe: set[str] = set()  # inputs in safe mode
+        self.safe_after_s = self.bus.nodes[name].safe_after_s
+        self._first_t: float | None = None
+        self._first_wall: float | None = None
 
     # -- wiring (call from the subclass once its stepper exists) -------------------------
     def wire(self, initial: dict[str, Any]) -> None:
@@ -86,8 +113,11 @@ class BusNode(Node):
 
         pin_to_executor(self)
         self.initial = dict(initial)
+        self._deadline_s = {}
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
+            dl = self.bus.qos_of(spec).deadline_ms
+            self._deadline_s[key] = (dl if dl is not None else 1000.0) / 1000.0
             self.latest[key] = initial[key]
             self.history[key] = {}
             self.create_subscription(message_class(spec.type), topic, self._make_input(key), qos_profile(self.bus.qos_of(spec)))
@@ -109,19 +139,29 @@ class BusNode(Node):
         self.get_logger().info(f"{self.get_name()}: {self.clock_mode}, every {self.every} ticks ({1 / self.period_s:g} Hz), "
                                f"inputs {list(self.inputs.values())}, outputs {list(self.outputs.values())}")
 
+    def _reject(self, key: str, kind: str, detail: str) -> None:
+        self.rejected += 1
+        if (key, kind) not in self._reported:  # once per episode: the count is in NodeHealth
+            self._reported.add((key, kind))
+            self.fault(kind, f"{self.inputs[key]}: {detail}")
+
     def _make_input(self, key: str):
         def on_input(msg: Any) -> None:
             try:
                 obj = from_msg(msg)
             except (ValueError, TypeError) as exc:
-                self.rejected += 1
-                self.fault("rejected_input", f"{key}: {exc}")
+                self._reject(key, "rejected_input", str(exc))
                 return
             if not _finite(obj):
-                self.rejected += 1
-                self.fault("nan_input", f"{key}: non-finite value rejected")
+                self._reject(key, "nan_input", "non-finite value rejected")
                 return
             st = stamp_of(msg)
+            if self.clock_mode == "realtime" and self._first_wall is not None and time.monotonic() - self._first_wall > STARTUP_GRACE_S:
+                age_s = (time.time_ns() - st) / 1e9
+                if age_s > self._deadline_s[key]:
+                    self._reject(key, "late_input", f"sample {age_s * 1e3:.0f} ms old (deadline {self._deadline_s[key] * 1e3:.0f} ms) rejected")
+                    return
+            self._rx[key] = time.monotonic()
             hist = self.history[key]
             hist[st] = obj
             if len(hist) > 64:
@@ -172,10 +212,10 @@ class BusNode(Node):
             set_header(msg, stamp_ns, n)
         self._pubs[key_or_topic].publish(msg)
 
-    def fault(self, kind: str, detail: str, severity: int = 1) -> None:
+    def fault(self, kind: str, detail: str, severity: int = 1, source: str | None = None) -> None:
         from tvsim_msgs.msg import FaultEvent
 
-        ev = FaultEvent(source=self.get_name(), kind=kind, severity=severity, detail=detail)
+        ev = FaultEvent(source=source or self.get_name(), kind=kind, severity=severity, detail=detail)
         self.publish("/tvsim/faults", ev, time.time_ns())
 
     def unmatched(self) -> list[str]:
@@ -224,11 +264,80 @@ class BusNode(Node):
             self.latest[key] = obj
         return True
 
+    # -- faults: injection on what this node sends, accommodation of what it receives ---------
+    def _inject_node_faults(self, t_s: float) -> None:
+        for f in self.node_faults:  # only in the process that was running before T (not after a restart)
+            if f.active(t_s) and self._first_t is not None and self._first_t <= f.at_s:
+                self.fault(f"inject_{f.kind}", f"{f.label} ({self.get_name()})", 2, source="injector")
+                self.flush(0.3)
+                if f.kind == "kill":
+                    os._exit(KILL_EXIT_CODE)
+                while True:  # hang: no steps, no heartbeats, no spinning
+                    time.sleep(3600)
+
+    def _send(self, key: str, obj: Any, stamp_ns: int, t_s: float) -> None:
+        """Publish one output through the topic faults (realtime only)."""
+        tf = self.topic_faults
+        if not tf.specs or self.clock_mode != "realtime":
+            self.publish(key, obj, stamp_ns)
+            return
+        topic = self.outputs[key]
+        for f in tf.onsets(t_s):
+            self.fault(f"inject_{f.kind}", f"{f.label} ({self.get_name()})", 1, source="injector")
+        out, delay_s, stale = tf.apply(topic, obj, t_s)
+        if out is None:  # dropped: the sequence number shows the gap
+            self.seq[key] = self.seq.get(key, 0) + 1
+            return
+        if stale:
+            stamp_ns = self._frozen_stamp.setdefault(key, stamp_ns)
+        else:
+            self._frozen_stamp.pop(key, None)
+        if delay_s > 0.0:
+            self._delayed.append((time.monotonic() + delay_s, key, out, stamp_ns))
+        else:
+            self.publish(key, out, stamp_ns)
+
+    def _release_delayed(self) -> None:
+        now = time.monotonic()
+        while self._delayed and self._delayed[0][0] <= now:
+            _, key, obj, stamp = self._delayed.pop(0)
+            self.publish(key, obj, stamp)
+
+    def _watch_inputs(self) -> None:
+        """Stale detection and safe mode (realtime): once per step, before the model."""
+        now = time.monotonic()
+        for key, topic in self.inputs.items():
+            last = self._rx.get(key)
+            if last is None:  # nothing valid yet: the trimmed start holds until the first sample
+                continue
+            age = now - last
+            if age > self._deadline_s[key] and key not in self._stale:
+                self._stale.add(key)
+                self.fault("stale_input", f"{topic}: no valid sample for {age * 1e3:.0f} ms; holding the last valid value")
+            if age > self.safe_after_s and key not in self.safe:
+                self.safe.add(key)
+                self.fault("safe_mode", f"{topic}: lost for {age:.2f} s; {self.name_of_safe_action(key)}", 2)
+            if age <= self._deadline_s[key] and key in self._stale:
+                self._stale.discard(key)
+                self.safe.discard(key)
+                self._reported = {r for r in self._reported if r[0] != key}
+                self.fault("input_recovered", f"{topic}: valid samples again", 0)
+        self.state_code = 1 if self._stale else 0
+
+    def name_of_safe_action(self, key: str) -> str:
+        """What this node does in safe mode for input ``key`` (subclasses say more)."""
+        return "holding the last valid value"
+
     def _step(self, tick: int, t_s: float, stamp_ns: int) -> None:
+        if self._first_t is None:
+            self._first_t, self._first_wall = t_s, time.monotonic()
+        self._inject_node_faults(t_s)
+        if self.clock_mode == "realtime":
+            self._watch_inputs()
         t0 = time.perf_counter()
         outs = self.compute(tick, t_s)
         for key, obj in outs.items():
-            self.publish(key, obj, stamp_ns)
+            self._send(key, obj, stamp_ns, t_s)
         dt = time.perf_counter() - t0
         self.step_count += 1
         self.last_step_s, self.max_step_s = dt, max(self.max_step_s, dt)
@@ -274,7 +383,9 @@ class BusNode(Node):
                 now = time.monotonic()
                 if now >= deadline:
                     break
-                rclpy.spin_once(self, timeout_sec=deadline - now)  # wakes on a message or at the deadline
+                wake = deadline if not self._delayed else min(deadline, self._delayed[0][0])
+                rclpy.spin_once(self, timeout_sec=max(wake - now, 0.0))  # wakes on a message or at the deadline
+                self._release_delayed()
             if now - deadline > self.period_s:
                 self.overruns += 1
             self._step(n * self.every, n * self.period_s, time.time_ns())

@@ -16,14 +16,20 @@ class ControllerNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("controller")
-        self.stepper, ini, _ = stepper_for("controller", self.scenario_name, self.controller_mode)
+        self.stepper, ini, _ = stepper_for("controller", self.scenario_name, self.controller_mode, self.extra_faults)
         self.prev_cmd = ini.nozzle_cmd
         self.wire({"engine": ini.engine, "flight": ini.flight})
 
     def compute(self, tick: int, t_s: float) -> dict:
-        fadec, cmd = self.stepper.step(t_s, self.latest["engine"], self.latest["flight"], self.prev_cmd)
+        fadec, cmd = self.stepper.step(t_s, self.latest["engine"], self.latest["flight"], self.prev_cmd, frozenset(self.safe))
         self.prev_cmd = cmd
         return {"fadec": fadec, "nozzle_cmd": cmd}
+
+
+    def name_of_safe_action(self, key: str) -> str:
+        if key == "flight":
+            return "safe mode: vector demand to neutral at the rate limit, PLA held"
+        return "safe mode: fuel and A8 held at the last command, vector to neutral at the rate limit"
 
 
 def main(args=None) -> int:

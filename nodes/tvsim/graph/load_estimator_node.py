@@ -16,7 +16,7 @@ class LoadEstimatorNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("load_estimator")
-        self.stepper, ini, _ = stepper_for("load_estimator", self.scenario_name, self.controller_mode)
+        self.stepper, ini, _ = stepper_for("load_estimator", self.scenario_name, self.controller_mode, self.extra_faults)
         self.wire({"engine": ini.engine, "nozzle_state": ini.nozzle_state, "flight": ini.flight})
 
     def compute(self, tick: int, t_s: float) -> dict:

@@ -16,7 +16,7 @@ class NozzleKinematicsNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("nozzle_kinematics")
-        self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode)
+        self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode, self.extra_faults)
         self.wire({"nozzle_cmd": ini.nozzle_cmd, "actuators": ini.actuators, "loads": ini.loads})
 
     def compute(self, tick: int, t_s: float) -> dict:

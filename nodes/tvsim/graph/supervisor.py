@@ -218,10 +218,23 @@ class _Graph:
             f" replayed:{','.join(n for n in GRAPH_NODES if n not in self.live)}" if len(self.live) < len(GRAPH_NODES) else "")
 
 
+def _check_faults(sc, cli: tuple[str, ...], bus, launched: tuple[str, ...], clock: str) -> list:
+    """The scenario's and the command line's faults, checked against the bus (ValueError)."""
+    from tvsim.bus.convert import MESSAGE_OF
+    from tvsim.sim.faults import check_faults, parse_fault
+
+    specs = list(sc.faults) + [parse_fault(x) for x in cli]
+    wire_of = {name: cls for cls, name in MESSAGE_OF.items()}
+    topics = {t.name: (t.publisher, wire_of.get(t.type.rsplit("/", 1)[-1])) for t in bus.topics}
+    check_faults(specs, topics, set(launched), clock)
+    return specs
+
+
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
         replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
-        rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S) -> RunResult:
+        rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S,
+        faults: tuple[str, ...] = ()) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
@@ -229,7 +242,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     ``replay_topics`` put a bag's messages in place of the nodes publishing those topics;
     ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both);
     ``external`` names nodes provided by a process outside this run (a rig): not started, waited
-    for, checked against the bus table (types, QoS) and watched.
+    for, checked against the bus table (types, QoS) and watched. ``faults`` are --fault specs
+    (tvsim/sim/faults.py), added to the scenario's own ``faults:``.
     """
     import rclpy
     from rosgraph_msgs.msg import Clock
@@ -254,6 +268,7 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     unknown = sorted(set(restart) - set(GRAPH_NODES))
     if unknown:
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
+    _check_faults(sc, faults, bus, launched, clock)
     rates = Rates.from_bus(bus)
     sim_s = duration or sc.duration_s
     n_ticks = int(round(sim_s / rates.base_s))
@@ -271,7 +286,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     code, reason = 0, "completed"
     base = [sys.executable, "-m", "tvsim"]
     ros = (["--scenario", scenario, "--clock", clock] + (["--controller", controller] if controller else [])
-           + (["--recording"] if record is not None else []) + (["--absent", ",".join(absent)] if absent else []))
+           + (["--recording"] if record is not None else []) + (["--absent", ",".join(absent)] if absent else [])
+           + (["--faults", ";".join(faults)] if faults else []))
     cmds = {}
     live_args = (["--rerun", str(rerun)] if rerun is not None else []) + (["--rerun-serve"] if rerun_serve else [])
     if record is not None:

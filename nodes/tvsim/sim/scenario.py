@@ -8,6 +8,7 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from tvsim.configio import StrictModel
+from tvsim.sim.faults import FaultSpec
 
 __all__ = ["Scenario", "ActuatorTest", "profile_value"]
 
@@ -59,6 +60,7 @@ class Scenario(StrictModel):
     controller: Literal["baseline", "compensated"] = "baseline"
     load_model: bool = True
     seed: int = 1
+    faults: tuple[FaultSpec, ...] = ()  # injected faults (tvsim/sim/faults.py), also --fault on the command line
 
     @field_validator("pla_deg", "vector_deg", "open_loop_fuel_kg_s")
     @classmethod

@@ -19,8 +19,9 @@ from tvsim.models.engine.steady import PowerSetting, solve_steady
 from tvsim.models.engine.transient import Engine, EngineInputs, EngineState
 from tvsim.models.fadec.control_law import Fadec, FadecOutput, FadecState, Sensed
 from tvsim.models.gas import GAS
-from tvsim.models.hydraulics.bank import ActuatorBank, BankState
+from tvsim.models.hydraulics.bank import NO_FAULTS, ActuatorBank, BankState
 from tvsim.models.hydraulics.params import CHANNELS
+from tvsim.sim.faults import actuator_faults_at
 from tvsim.models.nozzle.aero import NozzleInlet
 from tvsim.models.nozzle.estimator import Nozzle, a9_for_npr
 from tvsim.models.nozzle.kinematics import SideAngles
@@ -86,16 +87,31 @@ class ControllerStepper:
 
     def __init__(self, fadec: Fadec, nozzle: Nozzle, sc: Scenario, state: FadecState, dt: float) -> None:
         self.fadec, self.nozzle, self.sc, self.state, self.dt = fadec, nozzle, sc, state, dt
+        self._last_out: FadecOutput | None = None
 
     def a9(self, a8: float, npr: float) -> float:
         return a9_for_npr(a8, npr, 1.33, self.nozzle.kin.g.envelope.a9_over_a8)
 
-    def step(self, t: float, eng: EngineOut, fl: FlightOut, prev_cmd: NozzleCmdOut) -> tuple[FadecOutput, NozzleCmdOut]:
+    def step(self, t: float, eng: EngineOut, fl: FlightOut, prev_cmd: NozzleCmdOut,
+             safe: frozenset[str] = frozenset()) -> tuple[FadecOutput, NozzleCmdOut]:
+        """One FADEC step. ``safe`` names inputs lost for longer than their hold time (realtime
+        accommodation, docs/FAULTS.md): "flight" -> vector demand to neutral (PLA held at its last
+        value); "engine" -> fuel held at the last command (never raised) and A8 at the last demand."""
+        if "flight" in safe:
+            fl = replace(fl, vector_cmd_deg=0.0)
+        if "engine" in safe and self._last_out is not None:
+            last = self._last_out
+            dv = self.fadec.cfg.limits.vector_rate_deg_s * self.dt  # vector to neutral at the rate limit
+            out = replace(last, vector_cmd_deg=last.vector_cmd_deg - min(max(last.vector_cmd_deg, -dv), dv))
+            self._last_out = out
+            self.state = replace(self.state, vector_deg=out.vector_cmd_deg)  # bumpless return to the FADEC
+            return out, NozzleCmdOut(prev_cmd.a8_m2, prev_cmd.a9_m2, out.vector_cmd_deg)
         sensed = Sensed(eng.nl_rpm, eng.nh_rpm, eng.t41_k, eng.station("3")[1], eng.sm_hpc_pct, eng.station("2")[0],
                         fl.pla_deg, fl.vector_cmd_deg, eng.npr)
         self.state, out = self.fadec.step(self.state, sensed, self.dt)
         if self.sc.open_loop_fuel_kg_s is not None:
             out = replace(out, wf_kg_s=profile_value(self.sc.open_loop_fuel_kg_s, t), a8_cmd_m2=prev_cmd.a8_m2)
+        self._last_out = out
         return out, NozzleCmdOut(out.a8_cmd_m2, self.a9(out.a8_cmd_m2, eng.npr), out.vector_cmd_deg)
 
 
@@ -166,7 +182,9 @@ class ActuatorStepper:
         if self._test_ch >= 0:
             f[self._test_ch] = self.sc.actuator_test.load_n
         c = np.array(cmd.strokes_m, dtype=float)[sel]
-        self.state = self.bank.step(self.state, self.dt, c, f[sel], command_rates_m_s=self._command_rate(t, c))
+        faults = actuator_faults_at(self.sc.faults, t) if self.sc.faults else None
+        self.state = self.bank.step(self.state, self.dt, c, f[sel], faults or NO_FAULTS,
+                                    command_rates_m_s=self._command_rate(t, c))
         return actuator_out(self.state, self.bank.channels, c, f[sel])
 
 

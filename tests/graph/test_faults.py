@@ -1,0 +1,143 @@
+"""Fault injection and accommodation on the real bus: each kind shows in the bag, is detected
+within its deadline, and the consumer reaches its documented safe state; nothing crashes."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+
+from tvsim.bag.reader import read_messages
+from tvsim.sim.faults import parse_fault
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.ros
+
+DEADLINE_S = 0.1  # the control QoS deadline of config/bus.yaml
+SAFE_AFTER_S = 0.5  # the nodes' safe_after_s default
+SLACK_S = 0.15  # scheduling on this shared 2-core machine (a few node periods)
+
+FAULTS = (
+    "drop:/fadec/nozzle_command@1.5,duration=1",
+    "delay:/nozzle/loads@1.5,delay_ms=300,duration=1",
+    "bias:/nozzle/state@1.5,field=a8_m2,value=0.001,duration=1",
+    "nan:/engine/state@2,field=nl_rpm,duration=1.2",
+    "freeze:/fcc/flight_condition@2,duration=1.5",
+    "sensor_freeze:a9_lower@2",
+)
+
+
+def _t(msg) -> float:
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+@pytest.fixture(scope="module")
+def faulted(tmp_path_factory, ros_env):
+    bag = tmp_path_factory.mktemp("faults") / "bag"
+    args = [sys.executable, "-m", "tvsim", "run", "cruise_vector_20", "--clock", "realtime", "--duration", "5",
+            "--record", str(bag), "--quiet"] + [a for f in FAULTS for a in ("--fault", f)]
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=ROOT, env=ros_env())
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]  # nothing crashed, the run completed
+    msgs = read_messages(bag)
+    events = defaultdict(list)  # kind -> [(t, source, detail)]
+    for _, m in msgs["/tvsim/faults"]:
+        events[m.kind].append((_t(m), m.source, m.detail))
+    return msgs, events
+
+
+def _injected(events, kind: str, target: str) -> float:
+    hits = [t for t, src, d in events[f"inject_{kind}"] if src == "injector" and target in d]
+    assert hits, f"no inject_{kind} event for {target}"
+    return hits[0]
+
+
+def _detected(events, kind: str, source: str, topic: str, after: float) -> float:
+    hits = [t for t, src, d in events[kind] if src == source and topic in d and t >= after - 0.02]
+    assert hits, f"no {kind} from {source} on {topic}: {dict(events)}"
+    return hits[0]
+
+
+def test_drop_is_detected_then_safe_then_recovered(faulted):
+    _, ev = faulted
+    t0 = _injected(ev, "drop", "/fadec/nozzle_command")
+    assert _detected(ev, "stale_input", "nozzle_kinematics", "/fadec/nozzle_command", t0) - t0 < DEADLINE_S + SLACK_S
+    assert _detected(ev, "safe_mode", "nozzle_kinematics", "/fadec/nozzle_command", t0) - t0 < SAFE_AFTER_S + SLACK_S
+    assert _detected(ev, "input_recovered", "nozzle_kinematics", "/fadec/nozzle_command", t0 + 1.0) - t0 < 1.0 + SLACK_S
+
+
+def test_delay_beyond_the_deadline_is_rejected_as_late(faulted):
+    _, ev = faulted
+    t0 = _injected(ev, "delay", "/nozzle/loads")
+    first = []
+    for node in ("actuators", "engine", "nozzle_kinematics"):
+        # detected by every consumer: stale within the deadline, or already degraded by a late
+        # sample of the loaded machine just before (an episode is reported once)
+        seen = sorted(t for kind in ("stale_input", "late_input") for t, src, d in ev[kind]
+                      if src == node and "/nozzle/loads" in d and t0 - 1.0 < t < t0 + 0.3 + SLACK_S)
+        assert seen, f"{node} did not detect the delayed /nozzle/loads"
+        post = [t for t in seen if t >= t0 - 0.02]
+        first.append(post[0] if post else None)
+    after = [t for t in first if t is not None]
+    assert after and min(after) - t0 < DEADLINE_S + SLACK_S
+
+
+def test_nan_is_rejected_counted_and_the_fadec_holds_fuel(faulted):
+    msgs, ev = faulted
+    t0 = _injected(ev, "nan", "/engine/state")
+    assert _detected(ev, "nan_input", "controller", "/engine/state", t0) - t0 < SLACK_S
+    t_safe = _detected(ev, "safe_mode", "controller", "/engine/state", t0)
+    assert t_safe - t0 < SAFE_AFTER_S + SLACK_S
+    t_back = _detected(ev, "input_recovered", "controller", "/engine/state", t0 + 1.2)
+    rejected = max(m.rejected_inputs for _, m in msgs["/tvsim/health"] if m.node_name == "controller")
+    assert rejected >= 50  # 100 Hz for 1.2 s, every sample counted
+    wf = [m.wf_main_cmd_kg_s for _, m in msgs["/fadec/command"] if t_safe + 0.05 < _t(m) < t_back - 0.05]
+    assert len(wf) > 10 and max(wf) == min(wf)  # safe state: fuel held at the last command
+    nl = [m.nl_rpm for _, m in msgs["/engine/state"]]
+    assert all(x == x for x in nl[:5]) and any(x != x for x in nl)  # the NaN is in the bag as injected
+
+
+def test_frozen_flight_condition_sends_the_vector_to_neutral(faulted):
+    msgs, ev = faulted
+    t0 = _injected(ev, "freeze", "/fcc/flight_condition")
+    assert _detected(ev, "late_input", "controller", "/fcc/flight_condition", t0) - t0 < DEADLINE_S + SLACK_S
+    t_safe = _detected(ev, "safe_mode", "controller", "/fcc/flight_condition", t0)
+    assert t_safe - t0 < SAFE_AFTER_S + 2 * SLACK_S
+    vec = [(_t(m), m.vector_deg) for _, m in msgs["/fadec/nozzle_command"]]
+    demand = [m.vector_cmd_deg for log_ns, m in msgs["/fcc/flight_condition"] if t_safe < log_ns * 1e-9 < t0 + 1.45]
+    after = [v for t, v in vec if t_safe + 0.45 < t < t0 + 1.45]  # 20 deg at 60 deg/s: 0.33 s
+    assert demand and min(demand) > 19.0  # the flight side (frozen) still asks for 20 deg
+    assert after and max(abs(v) for v in after) < 0.5
+
+
+def test_bias_and_sensor_freeze_show_in_the_bag(faulted):
+    msgs, ev = faulted
+    _injected(ev, "bias", "/nozzle/state")
+    t0 = _injected(ev, "sensor_freeze", "a9_lower")
+    assert _detected(ev, "actuator_fault", "actuators", "a9_lower", t0) - t0 < SLACK_S
+    status = [m.channels[3].status for _, m in msgs["/nozzle/actuator_state"] if _t(m) > t0 + 0.1]
+    assert status and all(s == 4 for s in status)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("drop/engine/state@2", "expected KIND:TARGET@T"),
+    ("melt:/engine/state@2", "kind"),
+    ("drop:/engine/state@-1", "at_s"),
+    ("bias:/engine/state@1", "field"),
+    ("stuck_spool:a8_middle@1", "actuator channel"),
+    ("drop:/engine/state@1,speed=3", "parameter"),
+])
+def test_bad_fault_specs_are_named(text, words):
+    with pytest.raises(ValueError, match=words):
+        parse_fault(text)
+
+
+def test_bad_fault_on_the_command_line_is_a_clear_error(run_cli, ros_env):
+    proc = run_cli("run", "cruise_vector_20", "--no-record", "--duration", "1", "--fault", "nan:/engine/state@1,field=speed",
+                   check_rc=2, env=ros_env())
+    assert "topic faults need --clock realtime" in proc.stderr
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--no-record", "--duration", "1",
+                   "--fault", "nan:/engine/state@1,field=speed", check_rc=2, env=ros_env())
+    assert "has no field 'speed'" in proc.stderr and "Traceback" not in proc.stderr

@@ -20,14 +20,10 @@ class ActuatorsNode(BusNode):
         super().__init__("actuators")
         self.stepper, ini, _ = stepper_for("actuators", self.scenario_name, self.controller_mode, self.extra_faults)
         self._faulted: set[str] = set()
-        self._announced: set[int] = set()
+        self.applied_faults += [f for f in self.faults if f.kind in ACTUATOR_KINDS]  # act inside the hydraulics model
         self.wire({"strokes": ini.strokes, "loads": ini.loads})
 
     def compute(self, tick: int, t_s: float) -> dict:
-        for i, f in enumerate(self.stepper.sc.faults):  # hydraulic faults act inside the model: announce them
-            if f.kind in ACTUATOR_KINDS and f.active(t_s) and i not in self._announced:
-                self._announced.add(i)
-                self.fault(f"inject_{f.kind}", f"{f.label} (actuators)", 1, source="injector")
         out = self.stepper.step(t_s, self.latest["strokes"], self.latest["loads"])
         for ch, (name, status) in enumerate(zip(self.stepper.bank.names, out.status)):
             if status == STATUS["fault"] and name not in self._faulted:  # the channel's built-in test

@@ -35,9 +35,9 @@ from rclpy.node import Node
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
 from tvsim.bus.ros import message_class, qos_profile
 from tvsim.bus.topics import load_bus
+from tvsim.loaders import load_scenario
 from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_fault
 from tvsim.sim.runner import Rates
-from tvsim.loaders import load_scenario
 
 __all__ = ["BusNode", "run_node"]
 
@@ -93,9 +93,11 @@ class BusNode(Node):
         self.final_tick: int | None = None
         self.state_code = 0
         self.is_matched = False
-        faults = tuple(load_scenario(self.scenario_name).faults) + self.extra_faults
-        self.topic_faults = TopicFaults(faults, set(self.outputs.values()), zlib.crc32(name.encode()))
-        self.node_faults = [f for f in faults if f.kind in NODE_KINDS and f.target == name]
+        self.faults = tuple(load_scenario(self.scenario_name).faults) + self.extra_faults
+        self.topic_faults = TopicFaults(self.faults, set(self.outputs.values()), zlib.crc32(name.encode()))
+        self.node_faults = [f for f in self.faults if f.kind in NODE_KINDS and f.target == name]
+        self.applied_faults = list(self.topic_faults.specs)  # announced at their onset (subclasses add theirs)
+        self._announced: set[int] = set()
         self._delayed: list[tuple[float, str, Any, int]] = []  # (release monotonic, key, obj, stamp)
         self._frozen_stamp: dict[str, int] = {}
         self._rx: dict[str, float] = {}  # input key -> monotonic time of the last valid sample
@@ -265,10 +267,19 @@ class BusNode(Node):
         return True
 
     # -- faults: injection on what this node sends, accommodation of what it receives ---------
+    def _announce(self, f, severity: int) -> None:
+        self.fault(f"inject_{f.kind}", f"{f.label} ({self.get_name()})", severity, source="injector")
+
+    def _announce_onsets(self, t_s: float) -> None:
+        for i, f in enumerate(self.applied_faults):
+            if i not in self._announced and f.active(t_s):
+                self._announced.add(i)
+                self._announce(f, 1)
+
     def _inject_node_faults(self, t_s: float) -> None:
         for f in self.node_faults:  # only in the process that was running before T (not after a restart)
             if f.active(t_s) and self._first_t is not None and self._first_t <= f.at_s:
-                self.fault(f"inject_{f.kind}", f"{f.label} ({self.get_name()})", 2, source="injector")
+                self._announce(f, 2)
                 self.flush(0.3)
                 if f.kind == "kill":
                     os._exit(KILL_EXIT_CODE)
@@ -281,10 +292,7 @@ class BusNode(Node):
         if not tf.specs or self.clock_mode != "realtime":
             self.publish(key, obj, stamp_ns)
             return
-        topic = self.outputs[key]
-        for f in tf.onsets(t_s):
-            self.fault(f"inject_{f.kind}", f"{f.label} ({self.get_name()})", 1, source="injector")
-        out, delay_s, stale = tf.apply(topic, obj, t_s)
+        out, delay_s, stale = tf.apply(self.outputs[key], obj, t_s)
         if out is None:  # dropped: the sequence number shows the gap
             self.seq[key] = self.seq.get(key, 0) + 1
             return
@@ -332,6 +340,7 @@ class BusNode(Node):
         if self._first_t is None:
             self._first_t, self._first_wall = t_s, time.monotonic()
         self._inject_node_faults(t_s)
+        self._announce_onsets(t_s)
         if self.clock_mode == "realtime":
             self._watch_inputs()
         t0 = time.perf_counter()

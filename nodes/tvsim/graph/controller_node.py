@@ -25,7 +25,6 @@ class ControllerNode(BusNode):
         self.prev_cmd = cmd
         return {"fadec": fadec, "nozzle_cmd": cmd}
 
-
     def name_of_safe_action(self, key: str) -> str:
         if key == "flight":
             return "safe mode: vector demand to neutral at the rate limit, PLA held"

@@ -161,16 +161,6 @@ class TopicFaults:
         self.specs = [f for f in specs if f.kind in TOPIC_KINDS and f.target in topics]
         self.rng = np.random.default_rng(seed)
         self.frozen: dict[str, Any] = {}
-        self.started: set[int] = set()
-
-    def onsets(self, t_s: float) -> list[FaultSpec]:
-        """Faults that start acting at ``t_s`` (each reported once)."""
-        out = []
-        for i, f in enumerate(self.specs):
-            if i not in self.started and f.active(t_s):
-                self.started.add(i)
-                out.append(f)
-        return out
 
     def apply(self, topic: str, obj: Any, t_s: float) -> tuple[Any, float, bool]:
         delay, stale = 0.0, False

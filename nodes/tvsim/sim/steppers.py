@@ -21,10 +21,10 @@ from tvsim.models.fadec.control_law import Fadec, FadecOutput, FadecState, Sense
 from tvsim.models.gas import GAS
 from tvsim.models.hydraulics.bank import NO_FAULTS, ActuatorBank, BankState
 from tvsim.models.hydraulics.params import CHANNELS
-from tvsim.sim.faults import actuator_faults_at
 from tvsim.models.nozzle.aero import NozzleInlet
 from tvsim.models.nozzle.estimator import Nozzle, a9_for_npr
 from tvsim.models.nozzle.kinematics import SideAngles
+from tvsim.sim.faults import actuator_faults_at
 from tvsim.sim.scenario import Scenario, profile_value
 from tvsim.sim.wire import (
     STATIONS, ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut,
@@ -100,9 +100,7 @@ class ControllerStepper:
         if "flight" in safe:
             fl = replace(fl, vector_cmd_deg=0.0)
         if "engine" in safe and self._last_out is not None:
-            last = self._last_out
-            dv = self.fadec.cfg.limits.vector_rate_deg_s * self.dt  # vector to neutral at the rate limit
-            out = replace(last, vector_cmd_deg=last.vector_cmd_deg - min(max(last.vector_cmd_deg, -dv), dv))
+            out = replace(self._last_out, vector_cmd_deg=self.fadec.vector_step(self.state.vector_deg, 0.0, self.dt))
             self._last_out = out
             self.state = replace(self.state, vector_deg=out.vector_cmd_deg)  # bumpless return to the FADEC
             return out, NozzleCmdOut(prev_cmd.a8_m2, prev_cmd.a9_m2, out.vector_cmd_deg)

@@ -126,6 +126,13 @@ class Fadec:
         return (nh_d - s.nh_rpm, lim.nh_max_rpm - s.nh_rpm, lim.nl_max_rpm - s.nl_rpm,
                 lim.t41_max_k - s.t41_k, s.sm_hpc_pct - lim.sm_hpc_min_pct, nl_d - s.nl_rpm)
 
+    def vector_step(self, current_deg: float, demand_deg: float, dt: float) -> float:
+        """The vector-angle command after one step of ``dt`` toward the demand: range, then rate."""
+        lim = self.cfg.limits
+        target = min(max(demand_deg, -lim.vector_range_deg), lim.vector_range_deg)
+        dv = lim.vector_rate_deg_s * dt
+        return current_deg + min(max(target - current_deg, -dv), dv)
+
     def step(self, state: FadecState, s: Sensed, dt: float) -> tuple[FadecState, FadecOutput]:
         """One control step of ``dt`` seconds."""
         cfg, lim, g = self.cfg, self.cfg.limits, self.cfg.gains
@@ -160,8 +167,7 @@ class Fadec:
         a8_state = self.a8_scheduled(wf_ab, s.p3_pa) * (1.0 + trim)
         # vector angle: range then rate
         v_target = min(max(s.vector_demand_deg, -lim.vector_range_deg), lim.vector_range_deg)
-        dv = lim.vector_rate_deg_s * dt
-        vec = state.vector_deg + min(max(v_target - state.vector_deg, -dv), dv)
+        vec = self.vector_step(state.vector_deg, s.vector_demand_deg, dt)
         if abs(v_target - vec) > 1e-9:
             flags |= LIMIT_BITS["vector_rate"]
         a8_geom = a8_state

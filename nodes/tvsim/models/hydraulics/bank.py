@@ -228,13 +228,7 @@ class ActuatorBank:
         self._noise_std = cfg.sensor.noise_std_m
         self._no_fault_arrays = None
         self._zero_noise: np.ndarray | None = None
-        self._zeros: dict[int, np.ndarray] = {}
-
-    def _zero_rates(self, n: int) -> np.ndarray:
-        z = self._zeros.get(n)
-        if z is None:
-            z = self._zeros[n] = np.zeros(n)
-        return z
+        self._no_rates = np.zeros(len(self.channels))  # command-rate feed-forward off
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
@@ -287,7 +281,7 @@ class ActuatorBank:
         _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
                 np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float), n_sub, self.h,
                 *self._fault_arrays(faults), noise,
-                self._zero_rates(n) if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
+                self._no_rates if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
         return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,
                        current_a=cur, sensor_m=sens, status=status, max_pressure_pa=pmax, stop_substeps=stops,
                        steps=state.steps + 1)

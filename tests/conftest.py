@@ -59,9 +59,9 @@ def ros_env():
     return _env
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def run_cli():
-    """Run ``python -m tvsim ARGS`` in a real process; returns the CompletedProcess."""
+    """Run ``python -m tvsim ARGS`` in a real process; returns the CompletedProcess (stateless: one per session)."""
 
     def _run(*args: str, timeout: float = 120.0, check_rc: int | None = None, env: dict | None = None) -> subprocess.CompletedProcess:
         proc = subprocess.run(

@@ -18,32 +18,28 @@ from tvsim.bag.signals import bag_signals
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.ros
+RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
 DURATION = "1.5"
 
 
-def _tvsim(args: list[str], env: dict | None = None, timeout: float = 240.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tvsim", *args], capture_output=True, text=True, cwd=ROOT, env=env,
-                          timeout=timeout)
-
-
 @pytest.fixture(scope="module")
-def lockstep_bag(tmp_path_factory, ros_env) -> Path:
+def lockstep_bag(tmp_path_factory, ros_env, run_cli) -> Path:
     bag = tmp_path_factory.mktemp("bags") / "ls"
-    proc = _tvsim(["run", "cruise_vector_20", "--duration", DURATION, "--record", str(bag), "--quiet"], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--duration", DURATION, "--record", str(bag), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     return bag
 
 
 @pytest.fixture(scope="module")
-def realtime_bag(tmp_path_factory, ros_env) -> Path:
+def realtime_bag(tmp_path_factory, ros_env, run_cli) -> Path:
     bag = tmp_path_factory.mktemp("bags") / "rt"
-    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--record", str(bag), "--quiet"], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--record", str(bag), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     return bag
 
 
 @pytest.mark.flaky(reruns=1)  # timing on a shared 2-core VM: one stall of a few tens of ms can take 1 % of the messages
-def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env):
+def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env, run_cli):
     env = ros_env()
     again = tmp_path / "again"
     rec = subprocess.Popen([sys.executable, "-m", "tvsim", "record", "--out", str(again), "--clock", "realtime"],
@@ -52,7 +48,7 @@ def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_
         for line in rec.stdout:
             if "recorder ready" in line:
                 break
-        play = _tvsim(["play", str(realtime_bag), "--quiet"], env)
+        play = run_cli("play", str(realtime_bag), "--quiet", env=env, timeout=RUN_TIMEOUT_S)
         assert play.returncode == 0, play.stderr
     finally:
         rec.send_signal(signal.SIGINT)
@@ -76,10 +72,10 @@ def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_
     assert np.percentile(e, 50) < 1.0 and np.percentile(e, 99) < 5.0, (np.percentile(e, 50), np.percentile(e, 99), e.max())
 
 
-def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path):
+def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path, run_cli):
     from tvsim.sim_cli import build_runner
 
-    proc = _tvsim(["analyze", str(lockstep_bag), "--out", str(tmp_path / "a"), "--json"])
+    proc = run_cli("analyze", str(lockstep_bag), "--out", str(tmp_path / "a"), "--json", timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr
     rep = json.loads(proc.stdout)
     runner = build_runner("cruise_vector_20", None)
@@ -98,21 +94,21 @@ def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp
         assert (tmp_path / "a" / f).stat().st_size > 500
 
 
-def test_compare_a_run_with_itself_shows_zero_differences(lockstep_bag, tmp_path):
-    proc = _tvsim(["compare", str(lockstep_bag), str(lockstep_bag), "--out", str(tmp_path / "c"), "--json"])
+def test_compare_a_run_with_itself_shows_zero_differences(lockstep_bag, tmp_path, run_cli):
+    proc = run_cli("compare", str(lockstep_bag), str(lockstep_bag), "--out", str(tmp_path / "c"), "--json", timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr
     cmp = json.loads(proc.stdout)
     assert cmp["metrics"]["nl_variation_pct"]["diff"] == 0.0
     assert (tmp_path / "c" / "overlay.png").stat().st_size > 10_000
 
 
-def test_rrd_holds_the_entities_values_and_a_blueprint_naming_every_view(lockstep_bag, tmp_path):
+def test_rrd_holds_the_entities_values_and_a_blueprint_naming_every_view(lockstep_bag, tmp_path, run_cli):
     import rerun as rr
 
     from tvsim.viz.rrd import GROUPS, VIEW_NAMES
 
     out = tmp_path / "run.rrd"
-    proc = _tvsim(["rrd", str(lockstep_bag), str(out)])
+    proc = run_cli("rrd", str(lockstep_bag), str(out), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr
     reader = rr.chunk.RrdReader(out)
     store = reader.stream().collect()
@@ -139,13 +135,13 @@ def test_rrd_holds_the_entities_values_and_a_blueprint_naming_every_view(lockste
     assert names == set(VIEW_NAMES)
 
 
-def test_a_cut_bag_still_analyses_its_readable_part(lockstep_bag, tmp_path):
+def test_a_cut_bag_still_analyses_its_readable_part(lockstep_bag, tmp_path, run_cli):
     src = next(lockstep_bag.glob("*.mcap"))
     cut = tmp_path / "cut"
     cut.mkdir()
     data = src.read_bytes()
     (cut / "cut_0.mcap").write_bytes(data[: len(data) // 2])
-    proc = _tvsim(["analyze", str(cut), "--json"])
+    proc = run_cli("analyze", str(cut), "--json", timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr
     rep = json.loads(proc.stdout)
     full = sum(1 for _ in iter_raw(lockstep_bag))
@@ -154,27 +150,27 @@ def test_a_cut_bag_still_analyses_its_readable_part(lockstep_bag, tmp_path):
     assert rep["metrics"]["nl_variation_pct"] > 0  # the first part of the run is there
 
 
-def test_bad_bags_get_a_clear_message(tmp_path):
+def test_bad_bags_get_a_clear_message(tmp_path, run_cli):
     notmcap = tmp_path / "x"
     notmcap.mkdir()
     (notmcap / "x.mcap").write_text("hello, not a bag")
     for args, text in ((["analyze", str(notmcap)], "not an MCAP file"), (["analyze", str(tmp_path / "nope")], "no such bag"),
                        (["rrd", str(notmcap), str(tmp_path / "o.rrd")], "not an MCAP file"),
                        (["play", str(notmcap)], "not an MCAP file"), (["analyze", str(tmp_path)], "no .mcap file")):
-        proc = _tvsim(args)
+        proc = run_cli(*args, timeout=RUN_TIMEOUT_S)
         assert proc.returncode == 2, (args, proc.stdout, proc.stderr)
         assert text in proc.stderr and "Traceback" not in proc.stderr, (args, proc.stderr)
     empty = tmp_path / "empty"
     empty.mkdir()
     shutil.copy(ROOT / "README.md", empty / "README.md")
-    proc = _tvsim(["play", str(empty), "--rate", "0"])
+    proc = run_cli("play", str(empty), "--rate", "0", timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
 
 
-def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag, tmp_path, ros_env):
+def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag, tmp_path, ros_env, run_cli):
     out = tmp_path / "replayed"
-    proc = _tvsim(["run", "cruise_vector_20", "--duration", DURATION, "--record", str(out), "--replay", str(lockstep_bag),
-                   "--replay-topics", "/fcc/flight_condition", "--quiet"], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--duration", DURATION, "--record", str(out), "--replay", str(lockstep_bag),
+                   "--replay-topics", "/fcc/flight_condition", "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "replayed 75 messages of /fcc/flight_condition" in proc.stdout
     a, b = bag_signals(lockstep_bag).signals, bag_signals(out).signals
@@ -182,38 +178,37 @@ def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag,
         assert list(a[k]) == list(b[k]), k
 
 
-def test_realtime_replay_drives_a_changed_controller(realtime_bag, tmp_path, ros_env):
+def test_realtime_replay_drives_a_changed_controller(realtime_bag, tmp_path, ros_env, run_cli):
     out = tmp_path / "comp"
-    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--controller", "compensated",
-                   "--record", str(out), "--replay", str(realtime_bag), "--replay-topics", "/fcc/flight_condition", "--quiet"],
-                  ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--controller", "compensated",
+                   "--record", str(out), "--replay", str(realtime_bag), "--replay-topics", "/fcc/flight_condition", "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     n_rec = sum(1 for _ in iter_raw(realtime_bag, ["/fcc/flight_condition"]))
     n_new = sum(1 for _ in iter_raw(out, ["/fcc/flight_condition"]))
     assert n_new >= n_rec - 5  # the recorded inputs, at their recorded pace, within the run's 4 s
-    rep = json.loads(_tvsim(["analyze", str(out), "--json"]).stdout)
+    rep = json.loads(run_cli("analyze", str(out), "--json", timeout=RUN_TIMEOUT_S).stdout)
     assert rep["topics"]["/fcc/flight_condition"]["rate_hz"] == pytest.approx(50.0, rel=0.05)
     assert rep["metrics"]["controller"] == "compensated"
 
 
-def test_replay_arguments_are_checked(lockstep_bag, realtime_bag, ros_env):
+def test_replay_arguments_are_checked(lockstep_bag, realtime_bag, ros_env, run_cli):
     env = ros_env()
     bad = [(["--replay", str(lockstep_bag), "--replay-topics", "/fadec/command"], "add /fadec/nozzle_command"),
            (["--replay", str(realtime_bag), "--replay-topics", "/fcc/flight_condition"], "a lockstep run replays a lockstep bag"),
            (["--replay", str(lockstep_bag), "--replay-topics", "/no/such"], "not in config/bus.yaml"),
            (["--replay", str(lockstep_bag)], "go together")]
     for extra, text in bad:
-        proc = _tvsim(["run", "cruise_vector_20", "--duration", "0.2", "--no-record", "--quiet", *extra], env)
+        proc = run_cli("run", "cruise_vector_20", "--duration", "0.2", "--no-record", "--quiet", *extra, env=env, timeout=RUN_TIMEOUT_S)
         assert proc.returncode == 2, (extra, proc.stdout, proc.stderr)
         assert text in proc.stderr and "Traceback" not in proc.stderr, (extra, proc.stderr)
 
 
-def test_live_rerun_recording_of_a_running_graph(tmp_path, ros_env):
+def test_live_rerun_recording_of_a_running_graph(tmp_path, ros_env, run_cli):
     import rerun as rr
 
     out = tmp_path / "live.rrd"
-    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--no-record", "--rerun", str(out),
-                   "--quiet"], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--no-record", "--rerun", str(out),
+                   "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     entities, n = set(), 0
     for ch in rr.chunk.RrdReader(out).stream().collect().stream():

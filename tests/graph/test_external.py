@@ -14,11 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "external_actuator.py"
 pytestmark = pytest.mark.ros
-
-
-def _tvsim(args: list[str], env: dict, timeout: float = 240.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tvsim", *args], capture_output=True, text=True, cwd=ROOT, env=env,
-                          timeout=timeout)
+RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
 
 
 def _example(env: dict, *args: str) -> subprocess.Popen:
@@ -26,29 +22,29 @@ def _example(env: dict, *args: str) -> subprocess.Popen:
                             stderr=subprocess.STDOUT, text=True, cwd=ROOT, env=env)
 
 
-def test_the_example_external_actuator_runs_in_place_of_ours(tmp_path, ros_env):
+def test_the_example_external_actuator_runs_in_place_of_ours(tmp_path, ros_env, run_cli):
     env = ros_env()
     ext = _example(env)
     try:
         bag = tmp_path / "ext"
-        proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--external", "actuators",
-                       "--record", str(bag), "--quiet"], env)
+        proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--external", "actuators",
+                       "--record", str(bag), "--quiet", env=env, timeout=RUN_TIMEOUT_S)
         assert proc.returncode == 0, proc.stderr[-2000:]
     finally:
         ext.terminate()
         ext.communicate(timeout=20)
-    rep = json.loads(_tvsim(["analyze", str(bag), "--json"], env).stdout)
+    rep = json.loads(run_cli("analyze", str(bag), "--json", env=env, timeout=RUN_TIMEOUT_S).stdout)
     assert rep["topics"]["/nozzle/actuator_state"]["rate_hz"] == pytest.approx(200.0, rel=0.05)
     assert rep["health"]["actuators"]["step_count"] > 500  # its heartbeats, on the bus as the ICD says
     assert rep["metrics"]["a8_upper_fluctuation_pct"] > 0  # the loop closed through the outside process
 
 
-def test_an_external_node_with_the_wrong_qos_is_refused_by_name(ros_env):
+def test_an_external_node_with_the_wrong_qos_is_refused_by_name(ros_env, run_cli):
     env = ros_env()
     ext = _example(env, "--reliability", "best_effort")
     try:
-        proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "2", "--external", "actuators",
-                       "--no-record", "--quiet"], env)
+        proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "2", "--external", "actuators",
+                       "--no-record", "--quiet", env=env, timeout=RUN_TIMEOUT_S)
     finally:
         ext.terminate()
         ext.communicate(timeout=20)
@@ -56,10 +52,10 @@ def test_an_external_node_with_the_wrong_qos_is_refused_by_name(ros_env):
     assert "external actuators: /nozzle/actuator_state QoS: reliability best_effort offered, reliable required" in proc.stderr
 
 
-def test_a_missing_external_node_times_out_with_a_message(ros_env):
-    proc = _tvsim(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "2", "--external", "actuators",
-                   "--no-record", "--quiet", "--ready-timeout", "8"], ros_env())
+def test_a_missing_external_node_times_out_with_a_message(ros_env, run_cli):
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "2", "--external", "actuators",
+                   "--no-record", "--quiet", "--ready-timeout", "8", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 1
     assert "external actuators not found on ROS domain" in proc.stderr and "examples/external_actuator.py" in proc.stderr
-    bad = _tvsim(["run", "cruise_vector_20", "--external", "nosuch", "--no-record", "--quiet"], ros_env())
+    bad = run_cli("run", "cruise_vector_20", "--external", "nosuch", "--no-record", "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert bad.returncode == 2 and "is not a node of the graph" in bad.stderr

@@ -3,17 +3,13 @@ within its deadline, and the consumer reaches its documented safe state; nothing
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from collections import defaultdict
-from pathlib import Path
 
 import pytest
 
 from tvsim.bag.reader import read_messages
 from tvsim.sim.faults import parse_fault
 
-ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.ros
 
 DEADLINE_S = 0.1  # the control QoS deadline of config/bus.yaml
@@ -35,11 +31,10 @@ def _t(msg) -> float:
 
 
 @pytest.fixture(scope="module")
-def faulted(tmp_path_factory, ros_env):
+def faulted(tmp_path_factory, ros_env, run_cli):
     bag = tmp_path_factory.mktemp("faults") / "bag"
-    args = [sys.executable, "-m", "tvsim", "run", "cruise_vector_20", "--clock", "realtime", "--duration", "5",
-            "--record", str(bag), "--quiet"] + [a for f in FAULTS for a in ("--fault", f)]
-    proc = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=ROOT, env=ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "5", "--record", str(bag), "--quiet",
+                   *[a for f in FAULTS for a in ("--fault", f)], timeout=300, env=ros_env())
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]  # nothing crashed, the run completed
     msgs = read_messages(bag)
     events = defaultdict(list)  # kind -> [(t, source, detail)]

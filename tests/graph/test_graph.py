@@ -3,7 +3,6 @@ a killed node, SIGINT, and domain isolation. Each test gets its own ROS domain."
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
@@ -21,18 +20,14 @@ from tvsim.bus.topics import load_bus
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.ros
+RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
 
 
-def _run(args: list[str], env: dict, timeout: float = 240.0) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tvsim", "run", *args, "--quiet"], capture_output=True, text=True,
-                          timeout=timeout, cwd=ROOT, env=env)
-
-
-def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env):
+def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env, run_cli):
     from tvsim.sim_cli import build_runner
 
     bag = tmp_path / "bag"
-    proc = _run(["cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", "--record", str(bag)], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", "--record", str(bag), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     runner = build_runner("cruise_vector_20", None)
     runner.sc = runner.sc.model_copy(update={"duration_s": 1.5})
@@ -55,9 +50,9 @@ def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env):
     assert worst <= 1e-9, worst
 
 
-def test_realtime_rates_sequences_and_stamps(tmp_path, ros_env):
+def test_realtime_rates_sequences_and_stamps(tmp_path, ros_env, run_cli):
     bag = tmp_path / "rt"
-    proc = _run(["cruise_vector_20", "--clock", "realtime", "--duration", "20", "--record", str(bag)], ros_env())
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "20", "--record", str(bag), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     bus = load_bus()
     msgs = read_messages(bag)

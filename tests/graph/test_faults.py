@@ -85,7 +85,7 @@ def test_nan_is_rejected_counted_and_the_fadec_holds_fuel(faulted):
     assert _detected(ev, "nan_input", "controller", "/engine/state", t0) - t0 < SLACK_S
     t_safe = _detected(ev, "safe_mode", "controller", "/engine/state", t0)
     assert t_safe - t0 < SAFE_AFTER_S + SLACK_S
-    t_back = _detected(ev, "input_recovered", "controller", "/engine/state", t0 + 1.2)
+    t_back = _detected(ev, "input_recovered", "controller", "/engine/state", t_safe)  # the recovery that ends this safe mode
     rejected = max(m.rejected_inputs for _, m in msgs["/tvsim/health"] if m.node_name == "controller")
     assert rejected >= 50  # 100 Hz for 1.2 s, every sample counted
     wf = [m.wf_main_cmd_kg_s for _, m in msgs["/fadec/command"] if t_safe + 0.05 < _t(m) < t_back - 0.05]

@@ -1,6 +1,8 @@
 # The FADEC bus: every topic, its message type, publisher, subscribers, rate and QoS.
 # The one topic table: nodes, supervisor, recorder and the ICD (docs/ICD.md) read it.
 # Rates are publication rates in Hz (null = event-driven). QoS durations in ms (null = infinite).
+# valid: plausibility range per message field [field unit]; a consumer rejects (counts, holds the last
+# valid value) a sample outside it (tvsim/bus/validity.py).
 # Validated at load: ./tvsim icd fails with FILE: KEY: allowed (got VALUE) on a bad entry.
 version: 1
 
@@ -70,6 +72,7 @@ topics:
     subscribers: [controller, load_estimator, recorder]
     rate_hz: 50
     qos: control
+    valid: {altitude_m: [-1000, 25000], mach: [0, 2.5], pla_deg: [0, 130], t_amb_k: [150, 350], p_amb_pa: [1000, 120000], dt_isa_k: [-60, 60], vector_cmd_deg: [-30, 30]}
     description: flight condition, PLA and pitch vector-angle demand
   - name: /fadec/command
     type: tvsim_msgs/msg/FadecCommand
@@ -77,6 +80,7 @@ topics:
     subscribers: [engine, recorder]
     rate_hz: 100
     qos: control
+    valid: {wf_main_cmd_kg_s: [0, 10], wf_ab_cmd_kg_s: [0, 20], a8_cmd_m2: [0.05, 1.0], vector_cmd_deg: [-30, 30], nh_demand_rpm: [0, 30000], nl_demand_rpm: [0, 30000]}
     description: fuel-flow and nozzle demands with the active limiter
   - name: /fadec/nozzle_command
     type: tvsim_msgs/msg/NozzleCommand
@@ -84,6 +88,7 @@ topics:
     subscribers: [nozzle_kinematics, recorder]
     rate_hz: 100
     qos: control
+    valid: {a8_m2: [0.05, 1.0], a9_m2: [-1, 2.5], vector_deg: [-30, 30]}
     description: A8, A9 and vector-angle demand to the nozzle kinematics
   - name: /nozzle/actuator_command
     type: tvsim_msgs/msg/ActuatorCommand
@@ -91,6 +96,7 @@ topics:
     subscribers: [actuators, recorder]
     rate_hz: 100
     qos: control
+    valid: {a8_upper_m: [-0.3, 0.3], a8_lower_m: [-0.3, 0.3], a9_upper_m: [-0.3, 0.3], a9_lower_m: [-0.3, 0.3]}
     description: four actuator stroke commands from the inverse kinematics
   - name: /nozzle/actuator_state
     type: tvsim_msgs/msg/ActuatorState
@@ -98,6 +104,7 @@ topics:
     subscribers: [nozzle_kinematics, recorder]
     rate_hz: 200
     qos: control
+    valid: {channels.position_m: [-0.3, 0.3], channels.sensor_m: [-0.3, 0.3], channels.command_m: [-0.3, 0.3], channels.velocity_m_s: [-5, 5], channels.p_a_pa: [0, 1.0e8], channels.p_b_pa: [0, 1.0e8], channels.load_force_n: [-5.0e6, 5.0e6]}
     description: sensed actuator positions, pressures and loads
   - name: /nozzle/state
     type: tvsim_msgs/msg/NozzleState
@@ -105,6 +112,7 @@ topics:
     subscribers: [engine, load_estimator, recorder]
     rate_hz: 100
     qos: control
+    valid: {a8_m2: [0.05, 1.0], a9_m2: [0.05, 2.5], h8_m: [0.01, 2], h9_m: [0.01, 3], vector_geom_deg: [-40, 40], vector_eff_deg: [-40, 40], c_a8e: [0.3, 1.5], c_thr: [0.3, 1.5]}
     description: real A8, A9, flap angles and vector angle from the sensed strokes, C_A8e and C_thR
   - name: /nozzle/loads
     type: tvsim_msgs/msg/ActuatorLoads
@@ -112,6 +120,7 @@ topics:
     subscribers: [actuators, nozzle_kinematics, engine, recorder]
     rate_hz: 50
     qos: control
+    valid: {npr: [0.5, 60], conv_force_upper_n: [-5.0e6, 5.0e6], conv_force_lower_n: [-5.0e6, 5.0e6], div_force_upper_n: [-5.0e6, 5.0e6], div_force_lower_n: [-5.0e6, 5.0e6], f_a8_upper_n: [-5.0e6, 5.0e6], f_a8_lower_n: [-5.0e6, 5.0e6], f_a9_upper_n: [-5.0e6, 5.0e6], f_a9_lower_n: [-5.0e6, 5.0e6], c_thr: [0.3, 1.5], vector_eff_rad: [-0.7, 0.7]}
     description: flap resultant forces and centres, the actuator forces they need, C_thR and the effective vector angle
   - name: /tvsim/tick
     type: tvsim_msgs/msg/LockstepTick
@@ -133,6 +142,7 @@ topics:
     subscribers: [controller, load_estimator, recorder]
     rate_hz: 100
     qos: control
+    valid: {nl_rpm: [0, 30000], nh_rpm: [0, 30000], wf_main_kg_s: [0, 10], wf_ab_kg_s: [0, 20], tt_k: [150, 3000], pt_pa: [1000, 1.0e7], airflow_kg_s: [0, 500], sm_hpc_pct: [-100, 100], t41_k: [150, 3000], npr: [0.5, 60], a8_eff_m2: [0.05, 1.0]}
     description: spool speeds, station totals, thrust, margins and solver health
   - name: /tvsim/health
     type: tvsim_msgs/msg/NodeHealth

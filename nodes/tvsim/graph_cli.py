@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-__all__ = ["run_cmd", "node_cmd", "record_cmd", "demo_cmd", "graph_cmd"]
+__all__ = ["run_cmd", "node_cmd", "record_cmd", "demo_cmd", "graph_cmd", "rehearse_cmd"]
 
 NODE_MODULES = {
     "flight_conditions": "tvsim.graph.flight_conditions_node",
@@ -217,4 +217,47 @@ def graph_cmd(
     else:
         render(g)
     if not g["nodes"]:
+        raise typer.Exit(1)
+
+
+def rehearse_cmd(
+    name: str = typer.Argument(..., help="Node to rehearse: " + ", ".join(NODE_MODULES)),
+    duration: float = typer.Option(12.0, "--duration", min=8.0, max=600.0, help="Seconds of rehearsal after discovery (phases in config/rehearsal.yaml)."),
+    external: bool = typer.Option(False, "--external", help="The node is provided by an outside process on this domain (a rig); do not start ours."),
+    domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID to rehearse on."),
+    as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+) -> None:
+    """Interface rehearsal of one node against the ICD: the tool plays the rest of the bus to it.
+
+    Checks every output topic's type and QoS, the inputs it subscribes, each output's rate and
+    jitter, the answer to a scripted stimulus and its latency, stale, NaN and out-of-range
+    inputs (reported, rejected, counted; outputs continue and stay finite). Prints a pass/fail
+    table; exit code 0 only if every check passes (docs/REHEARSAL.md).
+
+    Examples: ./tvsim rehearse actuators  |  ./tvsim rehearse engine --json  |  ./tvsim exec python examples/external_actuator.py & ./tvsim rehearse actuators --external
+    """
+    import os
+
+    from tvsim.graph.rehearsal import rehearse, render
+
+    if name not in NODE_MODULES:
+        raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
+    if domain is not None:
+        os.environ["ROS_DOMAIN_ID"] = str(domain)
+    from rich.progress import Progress
+
+    with Progress(transient=True, disable=as_json or not sys.stderr.isatty()) as bar:
+        task = bar.add_task(f"rehearsing {name}", total=None)
+        try:
+            rep = rehearse(name, duration, external, progress=lambda t, total: bar.update(task, completed=t, total=total))
+        except ValueError as exc:
+            typer.echo(f"tvsim rehearse: {exc}", err=True)
+            raise typer.Exit(2) from None
+    if as_json:
+        from tvsim.jsonio import dumps
+
+        typer.echo(dumps(rep.as_dict()))
+    else:
+        render(rep)
+    if not rep.passed:
         raise typer.Exit(1)

@@ -59,8 +59,12 @@ def test_drop_is_detected_then_safe_then_recovered(faulted):
     _, ev = faulted
     t0 = _injected(ev, "drop", "/fadec/nozzle_command")
     assert _detected(ev, "stale_input", "nozzle_kinematics", "/fadec/nozzle_command", t0) - t0 < DEADLINE_S + SLACK_S
-    assert _detected(ev, "safe_mode", "nozzle_kinematics", "/fadec/nozzle_command", t0) - t0 < SAFE_AFTER_S + SLACK_S
-    assert _detected(ev, "input_recovered", "nozzle_kinematics", "/fadec/nozzle_command", t0 + 1.0) - t0 < 1.0 + SLACK_S
+    t_safe = _detected(ev, "safe_mode", "nozzle_kinematics", "/fadec/nozzle_command", t0)
+    assert t_safe - t0 < SAFE_AFTER_S + SLACK_S
+    # the onset is announced up to a scheduling slack late (the publisher's step runs late on a loaded
+    # machine, its drop window is in run time): the recovery is looked for after the safe mode
+    t_back = _detected(ev, "input_recovered", "nozzle_kinematics", "/fadec/nozzle_command", t_safe)
+    assert 1.0 - SLACK_S < t_back - t0 < 1.0 + SLACK_S
 
 
 def test_delay_beyond_the_deadline_is_rejected_as_late(faulted):

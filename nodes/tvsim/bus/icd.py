@@ -110,6 +110,9 @@ def render_icd(bus: BusConfig, source: str = "config/bus.yaml") -> str:
             "",
         ]
         lines += _qos_table([_qos_row(t.qos if isinstance(t.qos, str) else "inline", q)])
+        if t.valid:
+            lines += ["", "Valid ranges (a consumer rejects, counts and holds the last valid value outside them): "
+                      + ", ".join(f"`{p}` [{lo:g}, {hi:g}]" for p, (lo, hi) in t.valid.items()) + "."]
         lines += [""] + _field_table(t.type) + _constants(md)
         for _, f in expand_fields(t.type):
             if f.nested_type.startswith("tvsim_msgs/"):

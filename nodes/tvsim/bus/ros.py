@@ -20,7 +20,7 @@ from rclpy.qos import (
 from tvsim.bus.topics import QosSpec
 from tvsim.errors import BusError
 
-__all__ = ["message_class", "qos_profile"]
+__all__ = ["message_class", "qos_profile", "qos_problems"]
 
 _RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
 _DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
@@ -75,3 +75,21 @@ def pin_to_executor(node: Any) -> Any:
 
     rclpy.get_global_executor().add_node(node)
     return node
+
+
+def qos_problems(offered: QoSProfile, spec: QosSpec) -> list[str]:
+    """Why an offered QoS does not serve subscribers requesting the table's profile (DDS request/offer rules)."""
+    out = []
+    if spec.reliability == "reliable" and offered.reliability != ReliabilityPolicy.RELIABLE:
+        out.append("reliability best_effort offered, reliable required")
+    if spec.durability == "transient_local" and offered.durability != DurabilityPolicy.TRANSIENT_LOCAL:
+        out.append("durability volatile offered, transient_local required")
+    if spec.deadline_ms is not None:
+        got = offered.deadline.nanoseconds * 1e-6
+        if got <= 0 or got > spec.deadline_ms:
+            out.append(f"deadline {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.deadline_ms:g} ms required")
+    if spec.liveliness_lease_ms is not None:
+        got = offered.liveliness_lease_duration.nanoseconds * 1e-6
+        if got <= 0 or got > spec.liveliness_lease_ms:
+            out.append(f"liveliness lease {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.liveliness_lease_ms:g} ms required")
+    return out

@@ -12,7 +12,8 @@ from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from tvsim.bus.msgdefs import known_types
+from tvsim.bus.msgdefs import known_types, load_message_defs
+from tvsim.bus.validity import field_paths
 from tvsim.configio import StrictModel, load_model
 from tvsim.paths import config_dir
 
@@ -55,7 +56,16 @@ class TopicSpec(StrictModel):
     subscribers: tuple[str, ...] = ()
     rate_hz: float | None = Field(default=None, gt=0, le=10000)
     qos: str | QosSpec
+    valid: dict[str, tuple[float, float]] = {}  # field path -> plausible [low, high] in the field's unit
     description: str
+
+    @field_validator("valid")
+    @classmethod
+    def _ordered(cls, value: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+        for path, (lo, hi) in value.items():
+            if not lo < hi:
+                raise ValueError(f"{path}: must be [low, high] with low < high (got [{lo:g}, {hi:g}])")
+        return value
 
     @field_validator("type")
     @classmethod
@@ -93,6 +103,12 @@ class BusConfig(StrictModel):
             for s in t.subscribers:
                 if s not in self.nodes:
                     raise ValueError(f"{where}.subscribers: must be among {allowed} (got {s!r})")
+            if t.valid:
+                paths = field_paths(load_message_defs(), t.type)
+                for path in t.valid:
+                    if path not in paths:
+                        raise ValueError(f"{where}.valid.{path}: must be a numeric field of {t.type} "
+                                         f"({', '.join(sorted(paths))})")
         return self
 
     def qos_of(self, topic: TopicSpec) -> QosSpec:

@@ -13,7 +13,7 @@ the node's period, stepping on the latest inputs, stamping with wall time.
 Faults (realtime; docs/FAULTS.md): the node injects the scenario's and the command line's
 faults on the topics it publishes (drop, delay, freeze, bias, noise, NaN) and on itself (kill,
 hang), each announced as a FaultEvent from "injector". As a consumer it rejects non-finite,
-malformed and late samples (source stamp older than the topic's QoS deadline: a frozen or
+out-of-range (``valid:`` of the topic table), malformed and late samples (source stamp older than the topic's QoS deadline: a frozen or
 delayed value), counts them in NodeHealth, holds the last valid value, reports the input stale
 when nothing valid came within the deadline, and after ``safe_after_s`` of the node's table
 entry goes to its safe mode for that input (``safe`` set, handed to the stepper) until a valid
@@ -34,6 +34,7 @@ from rclpy.node import Node
 
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
 from tvsim.bus.ros import message_class, qos_profile
+from tvsim.bus.validity import range_problem
 from tvsim.bus.topics import load_bus
 from tvsim.loaders import load_scenario
 from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_fault
@@ -116,8 +117,10 @@ class BusNode(Node):
         pin_to_executor(self)
         self.initial = dict(initial)
         self._deadline_s = {}
+        self._valid = {}
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
+            self._valid[key] = spec.valid
             dl = self.bus.qos_of(spec).deadline_ms
             self._deadline_s[key] = (dl if dl is not None else 1000.0) / 1000.0
             self.latest[key] = initial[key]
@@ -156,6 +159,10 @@ class BusNode(Node):
                 return
             if not _finite(obj):
                 self._reject(key, "nan_input", "non-finite value rejected")
+                return
+            bad = range_problem(msg, self._valid[key])
+            if bad is not None:
+                self._reject(key, "range_input", f"{bad} rejected (config/bus.yaml valid)")
                 return
             st = stamp_of(msg)
             if self.clock_mode == "realtime" and self._first_wall is not None and time.monotonic() - self._first_wall > STARTUP_GRACE_S:
@@ -390,18 +397,18 @@ class BusNode(Node):
             deadline = t0 + n * self.period_s
             while True:
                 now = time.monotonic()
+                if now >= next_health:  # the heartbeat keeps its own 10 Hz, not the step grid of a slow node
+                    self.health(time.time_ns())
+                    next_health += HEALTH_PERIOD_S
                 if now >= deadline:
                     break
-                wake = deadline if not self._delayed else min(deadline, self._delayed[0][0])
-                rclpy.spin_once(self, timeout_sec=max(wake - now, 0.0))  # wakes on a message or at the deadline
+                wake = min(deadline, next_health, self._delayed[0][0] if self._delayed else deadline)
+                rclpy.spin_once(self, timeout_sec=max(wake - now, 0.0))  # wakes on a message, a heartbeat or the deadline
                 self._release_delayed()
             if now - deadline > self.period_s:
                 self.overruns += 1
             self._step(n * self.every, n * self.period_s, time.time_ns())
             n += 1
-            if now >= next_health:
-                self.health(time.time_ns())
-                next_health += HEALTH_PERIOD_S
             rclpy.spin_once(self, timeout_sec=0)
 
 

@@ -78,28 +78,10 @@ class _Stop(Exception):
     pass
 
 
-def _qos_problems(offered, spec) -> list[str]:
-    """Why an offered QoS does not serve subscribers requesting the table's profile (DDS request/offer rules)."""
-    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
-
-    out = []
-    if spec.reliability == "reliable" and offered.reliability != ReliabilityPolicy.RELIABLE:
-        out.append("reliability best_effort offered, reliable required")
-    if spec.durability == "transient_local" and offered.durability != DurabilityPolicy.TRANSIENT_LOCAL:
-        out.append("durability volatile offered, transient_local required")
-    if spec.deadline_ms is not None:
-        got = offered.deadline.nanoseconds * 1e-6
-        if got <= 0 or got > spec.deadline_ms:
-            out.append(f"deadline {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.deadline_ms:g} ms required")
-    if spec.liveliness_lease_ms is not None:
-        got = offered.liveliness_lease_duration.nanoseconds * 1e-6
-        if got <= 0 or got > spec.liveliness_lease_ms:
-            out.append(f"liveliness lease {'infinite' if got <= 0 else f'{got:g} ms'} offered, at most {spec.liveliness_lease_ms:g} ms required")
-    return out
-
-
 def check_external(node, bus, name: str) -> None:
     """Every output topic of ``name`` has a publisher of the table's type with a compatible QoS."""
+    from tvsim.bus.ros import qos_problems
+
     for t in bus.topics:
         if t.publisher != name:
             continue
@@ -109,7 +91,7 @@ def check_external(node, bus, name: str) -> None:
         for i in infos:
             if i.topic_type != t.type:
                 raise _Stop(f"external {name}: {t.name} has type {i.topic_type}, the ICD says {t.type}")
-            bad = _qos_problems(i.qos_profile, bus.qos_of(t))
+            bad = qos_problems(i.qos_profile, bus.qos_of(t))
             if bad:
                 raise _Stop(f"external {name}: {t.name} QoS: {'; '.join(bad)}")
 

@@ -21,6 +21,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from tvsim.sim.faults import KILL_EXIT_CODE
+
 __all__ = ["GRAPH_NODES", "RunResult", "run"]
 
 GRAPH_NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
@@ -119,6 +121,26 @@ class _Graph:
         self.due: dict[str, float] = {}  # node -> when to launch it again (back-off)
         self.events: list[str] = []
         node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
+        from tvsim_msgs.msg import FaultEvent
+
+        self.fault_pub = node.create_publisher(FaultEvent, "/tvsim/faults", qos_profile(bus.qos_of(bus.topic("/tvsim/faults"))))
+        self._fault_seq = 0
+
+    def fault(self, kind: str, detail: str, severity: int) -> None:
+        """A FaultEvent from the supervisor (a node lost, restarted, rejoined; the run aborted): it is in the bag."""
+        from tvsim_msgs.msg import FaultEvent
+
+        from tvsim.bus.convert import set_header
+
+        ev = set_header(FaultEvent(source="supervisor", kind=kind, severity=severity, detail=detail), time.time_ns(), self._fault_seq)
+        self._fault_seq += 1
+        self.fault_pub.publish(ev)
+
+    def flush_faults(self, timeout_s: float = 1.0) -> None:
+        """Until the recorder has acknowledged the events (it is stopped right after)."""
+        from rclpy.duration import Duration
+
+        self.fault_pub.wait_for_all_acked(Duration(seconds=timeout_s))
 
     def _on_health(self, m) -> None:
         self.heard[m.node_name] = time.monotonic()
@@ -132,6 +154,7 @@ class _Graph:
         threading.Thread(target=_pump, args=(p, name, self.quiet), daemon=True).start()
 
     def _restart_or_stop(self, name: str, why: str) -> None:
+        self.fault("node_exit" if "exited" in why else "node_silent", why, 2)
         if name in self.external:
             raise _Stop(f"{why} (external node: no restart)")
         if self.policy.get(name) != "restart":
@@ -144,6 +167,7 @@ class _Graph:
         back = spec.restart_backoff_s * 2 ** self.restarts[name]
         self.restarts[name] += 1
         self.events.append(f"{why}: restart {self.restarts[name]}/{spec.max_restarts} after {back:g} s")
+        self.fault("node_restart", f"{name}: {self.events[-1]}", 1)
         sys.stderr.write(f"\n[supervisor] {self.events[-1]}\n")
         old = self.procs.pop(name)
         if old.poll() is None:
@@ -170,7 +194,8 @@ class _Graph:
             if rc is not None:
                 if name in SINKS:
                     raise _Stop(f"process {name} exited with code {rc}")
-                self._restart_or_stop(name, f"process {name} exited with code {rc}")
+                self._restart_or_stop(name, f"process {name} exited with code {rc}"
+                                      + (" (the injected kill)" if rc == KILL_EXIT_CODE else ""))
         if watch_heartbeats:
             now = time.monotonic()
             for name in self.live:
@@ -187,6 +212,7 @@ class _Graph:
         for n in back:
             del self.rejoining[n]
             self.events.append(f"{n} rejoined")
+            self.fault("node_rejoined", f"{n} rejoined the run", 0)
             sys.stderr.write(f"\n[supervisor] {n} rejoined the run\n")
         return back
 
@@ -359,6 +385,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     except _Stop as exc:
         reason = str(exc)
         code = 130 if reason.startswith("stopped by") else 1
+        g.fault("run_aborted", reason, 3)
+        g.flush_faults()
         sys.stderr.write(f"\ntvsim run: {reason}\n")
         sys.stderr.flush()
     finally:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 from pathlib import Path
@@ -51,6 +52,20 @@ class _Progress:
         sys.stderr.flush()
 
 
+_PEER = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-:]*$")
+
+
+def _set_peers(peers: list[str]) -> None:
+    """The rig-network option: discovery stays off the network except for these hosts (ROS_STATIC_PEERS)."""
+    import os
+
+    for p in peers:
+        if not _PEER.match(p):
+            raise typer.BadParameter(f"{p!r}: expected an IP address or host name, e.g. 10.0.0.2", param_hint="--peer")
+    if peers:
+        os.environ["ROS_STATIC_PEERS"] = ";".join(peers)
+
+
 def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]) -> None:
     import os
 
@@ -96,6 +111,7 @@ def run_cmd(
     external: list[str] = typer.Option([], "--external", help="A node provided by an outside process (a rig) on this domain: not started, waited for, checked (repeatable)."),
     ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and external one) to be up."),
     fault: list[str] = typer.Option([], "--fault", help="Inject KIND:TARGET@T[,param=value] (repeatable; docs/FAULTS.md), e.g. drop:/engine/state@2,probability=0.5,duration=1 or kill:engine@3 or stuck_spool:a8_upper@2."),
+    peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, docs/GRAPH.md)."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
@@ -103,6 +119,7 @@ def run_cmd(
     Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators  |  ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1
     """
     _check_run_args(clock, controller, domain)
+    _set_peers(peer)
     if bool(replay) != bool(replay_topics):
         raise typer.BadParameter("--replay and --replay-topics go together", param_hint="--replay")
     if replay is not None and not replay.exists():
@@ -147,15 +164,17 @@ def node_cmd(
     recording: bool = typer.Option(False, "--recording", help="A recorder runs: wait for it to subscribe too."),
     absent: str = typer.Option("", "--absent", help="Comma list of nodes that do not run (replayed or external)."),
     faults: str = typer.Option("", "--faults", help="';'-separated --fault specs to inject (docs/FAULTS.md)."),
+    peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, docs/GRAPH.md)."),
 ) -> None:
     """Run one node of the graph (normally started by ./tvsim run).
 
-    Example: ./tvsim node engine --scenario cruise_vector_20 --clock realtime
+    Examples: ./tvsim node engine --scenario cruise_vector_20 --clock realtime  |  ./tvsim node actuators --recording --peer 10.0.0.1  (on a second host of a rig network)
     """
     import importlib
 
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
+    _set_peers(peer)
     args = ["tvsim", "--ros-args", "-p", _str_param("scenario", scenario), "-p", f"clock:={clock}",
             "-p", f"recording:={'true' if recording else 'false'}", "-p", _str_param("absent", absent)]
     if faults:

@@ -333,7 +333,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
             g.check(stop_reason)
             missing = [n for n in launched if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
-            want_tick = len(launched) + (1 if record is not None else 0)
+            # in lockstep an external node steps on the ticks too: it must be subscribed before tick 0
+            want_tick = len(launched) + (len(external) if clock == "lockstep" else 0) + (1 if record is not None else 0)
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:
                 for n in external:
                     check_external(node, bus, n)  # raises _Stop naming the topic, the type or the QoS that is wrong

@@ -6,7 +6,6 @@ for the whole session) and keeps discovery on localhost, so runs never cross.
 
 from __future__ import annotations
 
-import fcntl
 import os
 import subprocess
 import sys
@@ -15,30 +14,22 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-_DOMAIN_DIR = Path("/tmp/tvsim-ros-domains")
 _held: list = []
 
 
 def _claim_domain() -> int:
-    _DOMAIN_DIR.mkdir(parents=True, exist_ok=True)
-    start = os.getpid() % 100
-    for k in range(100):
-        domain = 1 + (start + k) % 100
-        fh = open(_DOMAIN_DIR / f"{domain}.lock", "w")
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            fh.close()
-            continue
-        _held.append(fh)
-        return domain
-    raise RuntimeError("no free ROS domain id in 1..100")
+    from tvsim.domains import claim_free
+
+    c = claim_free(1 + os.getpid() % 100)
+    _held.append(c)  # held for the whole session
+    return c.domain
 
 
 def pytest_configure(config: pytest.Config) -> None:
     if "TVSIM_TEST_DOMAIN" not in os.environ:
         os.environ["TVSIM_TEST_DOMAIN"] = str(_claim_domain())
     os.environ["ROS_DOMAIN_ID"] = os.environ["TVSIM_TEST_DOMAIN"]
+    os.environ["TVSIM_DOMAIN_HELD"] = os.environ["TVSIM_TEST_DOMAIN"]  # the CLI processes run under this claim
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("TVSIM_ROOT", str(ROOT))
 
@@ -53,7 +44,7 @@ def ros_env():
 
     def _env() -> dict:
         env = os.environ.copy()
-        env["ROS_DOMAIN_ID"] = str(_claim_domain())
+        env["ROS_DOMAIN_ID"] = env["TVSIM_DOMAIN_HELD"] = str(_claim_domain())
         return env
 
     return _env

@@ -66,15 +66,34 @@ def _set_peers(peers: list[str]) -> None:
         os.environ["ROS_STATIC_PEERS"] = ";".join(peers)
 
 
-def _check_run_args(clock: str, controller: Optional[str], domain: Optional[int]) -> None:
+def _set_domain(domain: Optional[str]):
+    """``--domain N`` or ``--domain auto`` (the first free one, held for this process); the claim or None."""
     import os
 
+    from tvsim.domains import HELD_ENV, DomainInUse, claim_free
+
+    if domain is None:
+        return None
+    if domain == "auto":
+        try:
+            c = claim_free()
+        except DomainInUse as exc:
+            raise typer.BadParameter(str(exc), param_hint="--domain") from None
+        os.environ["ROS_DOMAIN_ID"] = os.environ[HELD_ENV] = str(c.domain)
+        typer.echo(f"ROS domain {c.domain}", err=True)
+        return c
+    if not domain.isdigit() or int(domain) > 232:
+        raise typer.BadParameter(f"must be a ROS domain id 0..232 or auto (got {domain!r})", param_hint="--domain")
+    os.environ["ROS_DOMAIN_ID"] = domain
+    return None
+
+
+def _check_run_args(clock: str, controller: Optional[str], domain: Optional[str]):
     if clock not in ("lockstep", "realtime"):
         raise typer.BadParameter("must be lockstep or realtime", param_hint="--clock")
     if controller not in (None, "baseline", "compensated"):
         raise typer.BadParameter("must be baseline or compensated", param_hint="--controller")
-    if domain is not None:
-        os.environ["ROS_DOMAIN_ID"] = str(domain)
+    return _set_domain(domain)
 
 
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
@@ -83,10 +102,12 @@ def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optiona
                external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = ()):
     from tvsim.graph.supervisor import run
 
+    from tvsim.domains import DomainInUse
+
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
                   replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults)
-    except ValueError as exc:
+    except (ValueError, DomainInUse) as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
     sys.stderr.write("\n")
@@ -101,7 +122,7 @@ def run_cmd(
     record: Optional[Path] = typer.Option(None, "--record", help="Bag directory to write (default: a new dated one under bags/)."),
     no_record: bool = typer.Option(False, "--no-record", help="Run without the recorder."),
     duration: Optional[float] = typer.Option(None, "--duration", min=0.01, help="Simulated seconds (default: the scenario's)."),
-    domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID for this run."),
+    domain: Optional[str] = typer.Option(None, "--domain", help="ROS_DOMAIN_ID for this run (0..232), or auto: a free one (a domain in use by another run is refused)."),
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated (default: the scenario's)."),
     restart: list[str] = typer.Option([], "--restart", help="Restart this node if it dies (realtime; repeatable; overrides config/bus.yaml on_exit)."),
     replay: Optional[Path] = typer.Option(None, "--replay", help="Bag whose --replay-topics replace their live publisher."),
@@ -118,7 +139,7 @@ def run_cmd(
 
     Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators  |  ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1
     """
-    _check_run_args(clock, controller, domain)
+    held = _check_run_args(clock, controller, domain)  # noqa: F841 - a --domain auto claim, held until the run ends
     _set_peers(peer)
     if bool(replay) != bool(replay_topics):
         raise typer.BadParameter("--replay and --replay-topics go together", param_hint="--replay")
@@ -243,7 +264,7 @@ def rehearse_cmd(
     name: str = typer.Argument(..., help="Node to rehearse: " + ", ".join(NODE_MODULES)),
     duration: float = typer.Option(12.0, "--duration", min=8.0, max=600.0, help="Seconds of rehearsal after discovery (phases in config/rehearsal.yaml)."),
     external: bool = typer.Option(False, "--external", help="The node is provided by an outside process on this domain (a rig); do not start ours."),
-    domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID to rehearse on."),
+    domain: Optional[str] = typer.Option(None, "--domain", help="ROS_DOMAIN_ID to rehearse on (0..232), or auto."),
     as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),
 ) -> None:
     """Interface rehearsal of one node against the ICD: the tool plays the rest of the bus to it.
@@ -261,8 +282,14 @@ def rehearse_cmd(
 
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
-    if domain is not None:
-        os.environ["ROS_DOMAIN_ID"] = str(domain)
+    from tvsim.domains import DomainInUse, claim as claim_domain
+
+    held = [_set_domain(domain)]  # the tool plays the rest of the bus: it holds the domain like a run
+    try:
+        held.append(claim_domain(int(os.environ.get("ROS_DOMAIN_ID", "0"))))
+    except DomainInUse as exc:
+        typer.echo(f"tvsim rehearse: {exc}", err=True)
+        raise typer.Exit(2) from None
     from rich.progress import Progress
 
     with Progress(transient=True, disable=as_json or not sys.stderr.isatty()) as bar:

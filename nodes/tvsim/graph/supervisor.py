@@ -20,6 +20,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from tvsim.sim.faults import KILL_EXIT_CODE
 
@@ -251,21 +252,16 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both);
     ``external`` names nodes provided by a process outside this run (a rig): not started, waited
     for, checked against the bus table (types, QoS) and watched. ``faults`` are --fault specs
-    (tvsim/sim/faults.py), added to the scenario's own ``faults:``.
+    (tvsim/sim/faults.py), added to the scenario's own ``faults:``. The run holds its ROS domain
+    (tvsim/domains.py): a second run on the same domain is refused (DomainInUse).
     """
-    import rclpy
-    from rosgraph_msgs.msg import Clock
-    from tvsim_msgs.msg import LockstepTick, NodeHealth
-
-    from tvsim.bus.ros import qos_profile
     from tvsim.bus.topics import load_bus
     from tvsim.loaders import _named, load_scenario
-    from tvsim.sim.runner import Rates
 
     sc = load_scenario(scenario)
     sc_path = _named("scenarios", scenario)
     bus = load_bus()
-    from tvsim.graph.replay import Replay, replaced_nodes
+    from tvsim.graph.replay import replaced_nodes
 
     absent = replaced_nodes(bus, list(replay_topics)) if replay is not None else []
     live = tuple(n for n in GRAPH_NODES if n not in absent)  # on the bus during the run: started here or external
@@ -277,8 +273,59 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     if unknown:
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
     _check_faults(sc, faults, bus, launched, clock)
+    from tvsim.domains import HELD_ENV, claim
+
+    plan = _Plan(scenario, sc, sc_path, bus, clock, record, duration or sc.duration_s, controller, quiet, tuple(restart),
+                 replay, tuple(replay_topics), rerun, rerun_serve, tuple(external), ready_timeout_s, tuple(faults),
+                 tuple(absent), live, launched)
+    domain = claim(int(os.environ.get("ROS_DOMAIN_ID", "0")))  # DomainInUse: another run is on this domain
+    os.environ[HELD_ENV] = str(domain.domain)
+    try:
+        return _run(plan, progress)
+    finally:
+        domain.release()
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """A validated run: what it starts, on which clock, for how long."""
+
+    scenario: str
+    sc: Any
+    sc_path: Path
+    bus: Any
+    clock: str
+    record: Path | None
+    sim_s: float
+    controller: str | None
+    quiet: bool
+    restart: tuple[str, ...]
+    replay: Path | None
+    replay_topics: tuple[str, ...]
+    rerun: Path | None
+    rerun_serve: bool
+    external: tuple[str, ...]
+    ready_timeout_s: float
+    faults: tuple[str, ...]
+    absent: tuple[str, ...]
+    live: tuple[str, ...]
+    launched: tuple[str, ...]
+
+
+def _run(plan: _Plan, progress) -> RunResult:
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+    from tvsim_msgs.msg import LockstepTick, NodeHealth
+
+    from tvsim.bus.ros import qos_profile
+    from tvsim.graph.replay import Replay
+    from tvsim.sim.runner import Rates
+
+    scenario, sc_path, bus, clock, record, sim_s = plan.scenario, plan.sc_path, plan.bus, plan.clock, plan.record, plan.sim_s
+    controller, quiet, restart, replay, replay_topics = plan.controller, plan.quiet, plan.restart, plan.replay, plan.replay_topics
+    rerun, rerun_serve, external, faults, absent = plan.rerun, plan.rerun_serve, plan.external, plan.faults, plan.absent
+    live, launched, ready_timeout_s = plan.live, plan.launched, plan.ready_timeout_s
     rates = Rates.from_bus(bus)
-    sim_s = duration or sc.duration_s
     n_ticks = int(round(sim_s / rates.base_s))
     stop_reason: list[str] = []
 

@@ -22,6 +22,7 @@ FAULTS = (
     "bias:/nozzle/state@1.5,field=a8_m2,value=0.001,duration=1",
     "nan:/engine/state@2,field=nl_rpm,duration=1.2",
     "freeze:/fcc/flight_condition@2,duration=1.5",
+    "noise:/nozzle/loads@1.5,field=npr,std=0.05,duration=1",
     "sensor_freeze:a9_lower@2",
 )
 
@@ -140,3 +141,52 @@ def test_bad_fault_on_the_command_line_is_a_clear_error(run_cli, ros_env):
     proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--no-record", "--duration", "1",
                    "--fault", "nan:/engine/state@1,field=speed", check_rc=2, env=ros_env())
     assert "has no field 'speed'" in proc.stderr and "Traceback" not in proc.stderr
+
+
+HYDRAULIC = ("supply_loss:a8_upper@1", "stuck_spool:a8_lower@1", "sensor_bias:a9_upper@1,value=0.004", "open_wire:a9_lower@1")
+
+
+@pytest.fixture(scope="module")
+def hydraulic(tmp_path_factory, ros_env, run_cli):
+    """The four hydraulic faults, one per channel, in a lockstep graph run (deterministic)."""
+    bag = tmp_path_factory.mktemp("hydraulic") / "bag"
+    proc = run_cli("run", "cruise_vector_20", "--duration", "2", "--record", str(bag), "--quiet",
+                   *[a for f in HYDRAULIC for a in ("--fault", f)], timeout=300, env=ros_env())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    msgs = read_messages(bag)
+    events = defaultdict(list)
+    for _, m in msgs["/tvsim/faults"]:
+        events[m.kind].append((_t(m), m.source, m.detail))
+    return msgs, events
+
+
+@pytest.mark.parametrize("ch, spec", list(enumerate(HYDRAULIC)))
+def test_each_hydraulic_fault_is_flagged_in_its_step_and_acts_physically(hydraulic, ch, spec):
+    msgs, ev = hydraulic
+    kind, target = spec.split("@")[0].split(":")
+    t0 = _injected(ev, kind, target)
+    assert t0 == pytest.approx(1.0, abs=1e-9)  # lockstep: stamps are simulation time
+    assert _detected(ev, "actuator_fault", "actuators", target, t0) == pytest.approx(t0, abs=0.0051)  # the same step
+    states = [(_t(m), m.channels[ch]) for _, m in msgs["/nozzle/actuator_state"]]
+    before = [c for t, c in states if t < t0]
+    after = [c for t, c in states if t > t0 + 0.005]
+    assert all(c.status != 4 for c in before) and after and all(c.status == 4 for c in after)
+    x0 = before[-1]
+    if kind == "supply_loss":  # no pressure to hold the load: the piston is pushed back
+        assert abs(after[-1].position_m - x0.position_m) > 1e-3
+    elif kind == "stuck_spool":  # the spool does not move any more
+        assert max(abs(c.spool_m - after[0].spool_m) for c in after) < 1e-12
+    elif kind == "sensor_bias":  # the loop holds the biased reading on the command: the piston is off by the bias
+        assert after[-1].sensor_m - after[-1].position_m == pytest.approx(0.004, abs=1e-4)
+    elif kind == "open_wire":  # the reading at the electrical zero
+        assert abs(after[-1].sensor_m) < abs(x0.sensor_m) / 10
+
+
+def test_noise_shows_in_the_bag_as_injected(faulted):
+    msgs, ev = faulted
+    t0 = _injected(ev, "noise", "/nozzle/loads")
+    npr = [(_t(m), m.npr) for _, m in msgs["/nozzle/loads"]]
+    quiet = [v for t, v in npr if t0 - 1.0 < t < t0 - 0.05]
+    noisy = [v for t, v in npr if t0 + 0.05 < t < t0 + 0.95]
+    spread = lambda v: max(v) - min(v)  # noqa: E731
+    assert len(noisy) > 20 and spread(noisy) > 0.1 and spread(noisy) > 20 * spread(quiet)  # std 0.05 on a slow signal

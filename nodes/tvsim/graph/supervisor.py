@@ -137,12 +137,6 @@ class _Graph:
         self._fault_seq += 1
         self.fault_pub.publish(ev)
 
-    def flush_faults(self, timeout_s: float = 1.0) -> None:
-        """Until the recorder has acknowledged the events (it is stopped right after)."""
-        from rclpy.duration import Duration
-
-        self.fault_pub.wait_for_all_acked(Duration(seconds=timeout_s))
-
     def _on_health(self, m) -> None:
         self.heard[m.node_name] = time.monotonic()
         self.states[m.node_name] = m.state
@@ -433,8 +427,7 @@ def _run(plan: _Plan, progress) -> RunResult:
     except _Stop as exc:
         reason = str(exc)
         code = 130 if reason.startswith("stopped by") else 1
-        g.fault("run_aborted", reason, 3)
-        g.flush_faults()
+        g.fault("run_aborted", reason, 3)  # the recorder is stopped last: it still gets this
         sys.stderr.write(f"\ntvsim run: {reason}\n")
         sys.stderr.flush()
     finally:

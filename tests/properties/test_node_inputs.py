@@ -1,0 +1,103 @@
+"""Property tests of every node's input handling (hypothesis): random, extreme and non-finite
+values on each input topic. The real node objects (rclpy, the bus table's subscriptions; no DDS
+traffic needed) receive the message through their subscription callback and then step:
+nothing raises, no output is NaN, and a sample outside the topic's valid ranges (or not finite)
+is rejected, counted in NodeHealth's counter and the last valid value held."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import fields, is_dataclass
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from tvsim.bus.convert import to_msg
+from tvsim.bus.validity import field_paths, range_problem
+from tvsim.graph.rehearsal_spec import get_path, set_path
+
+pytestmark = pytest.mark.ros
+NODES = ("controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
+EXAMPLES = 60
+
+
+def _finite(obj) -> bool:
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    if isinstance(obj, tuple):
+        return all(_finite(v) for v in obj)
+    if is_dataclass(obj):
+        return all(_finite(getattr(obj, f.name)) for f in fields(obj))
+    return True
+
+
+@pytest.fixture(scope="module")
+def nodes():
+    import importlib
+
+    import rclpy
+
+    from tvsim.graph_cli import NODE_MODULES
+
+    rclpy.init(args=["--ros-args", "--disable-external-lib-logs", "-p", "clock:=realtime"])
+    made = {}
+    for n in NODES:
+        mod = importlib.import_module(NODE_MODULES[n])
+        cls = next(v for k, v in vars(mod).items() if k.endswith("Node") and k != "BusNode" and isinstance(v, type))
+        made[n] = cls()
+    yield made
+    for node in made.values():
+        node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def _cases():
+    """(node, input key, topic, field path) for every numeric field of every input."""
+    from tvsim.bus.msgdefs import load_message_defs
+    from tvsim.bus.topics import load_bus
+    from tvsim.graph.supervisor import GRAPH_NODES  # noqa: F401 - the graph's node names
+    from tvsim.graph_cli import NODE_MODULES
+    import importlib
+
+    bus = load_bus()
+    defs = load_message_defs()
+    out = []
+    for n in NODES:
+        mod = importlib.import_module(NODE_MODULES[n])
+        cls = next(v for k, v in vars(mod).items() if k.endswith("Node") and k != "BusNode" and isinstance(v, type))
+        for key, topic in cls.inputs.items():
+            t = bus.topic(topic)
+            for path, typ in field_paths(defs, t.type).items():
+                if typ.startswith("float") and "." not in path:  # nested sequences: their own case below
+                    out.append((n, key, topic, path))
+            if topic == "/nozzle/actuator_state":
+                out += [(n, key, topic, f"channels[0].{p}") for p in ("position_m", "sensor_m", "velocity_m_s", "p_a_pa")]
+    return out
+
+
+CASES = _cases()
+values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-1e3, 1e3),
+                   st.sampled_from([0.0, -0.0, 1e-300, -1e-300, 1e308, -1e308, math.nan, math.inf, -math.inf]))
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{n}:{p}" for n, _, _, p in CASES])
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(value=values)
+def test_any_value_on_any_input_field_is_handled(nodes, case, value):
+    name, key, topic, path = case
+    node = nodes[name]
+    msg = to_msg(node.initial[key], 0, 0)
+    if path.endswith(("tt_k", "pt_pa", "w_kg_s", "far")):  # an array: corrupt one element
+        path = f"{path}[5]"
+    set_path(msg, path, value)
+    held = node.latest[key]
+    before = node.rejected
+    node._make_input(key)(msg)  # the subscription's callback, as rclpy calls it
+    bad = range_problem(msg, node.bus.topic(topic).valid) is not None or not math.isfinite(get_path(msg, path))
+    if bad:
+        assert node.rejected == before + 1 and node.latest[key] is held  # rejected, counted, last valid held
+    out = node.compute(0, 0.0)
+    for obj in out.values():
+        assert _finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
+    node.latest[key] = node.initial[key]  # the next example starts from the trimmed input

@@ -1,6 +1,6 @@
 """Exception types of tvsim. Each derives from :class:`TvsimError` and a builtin."""
 
-__all__ = ["TvsimError", "ConfigError", "BusError"]
+__all__ = ["TvsimError", "ConfigError", "BusError", "DomainError"]
 
 
 class TvsimError(Exception):
@@ -22,3 +22,10 @@ class BusError(TvsimError, RuntimeError):
     """A bus-level failure: a message type that cannot be imported, a DDS timeout."""
 
     exit_code = 3
+
+
+class DomainError(TvsimError, ValueError):
+    """A model cannot be evaluated at these inputs: they lie outside its physical domain (a pose the
+    linkage cannot reach, for example). A node rejects and counts the step and holds its outputs."""
+
+    exit_code = 2

@@ -7,6 +7,7 @@ is rejected, counted in NodeHealth's counter and the last valid value held."""
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import fields, is_dataclass
 
 import pytest
@@ -77,19 +78,26 @@ def _cases():
 
 
 CASES = _cases()
-values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-1e3, 1e3),
-                   st.sampled_from([0.0, -0.0, 1e-300, -1e-300, 1e308, -1e308, math.nan, math.inf, -math.inf]))
+SPECIAL = [0.0, -0.0, 1e-300, -1e-300, 1e308, -1e308, math.nan, math.inf, -math.inf]
+
+
+def _values(node, topic: str, path: str):
+    """Inside the field's valid range (what the model must take), anything, and the special values."""
+    base = path.split("[")[0] if "." not in path else "channels." + path.split(".", 1)[1]
+    lo, hi = node.bus.topic(topic).valid.get(base, (-1e6, 1e6))
+    return st.one_of(st.floats(lo, hi), st.floats(allow_nan=True, allow_infinity=True), st.sampled_from(SPECIAL))
 
 
 @pytest.mark.parametrize("case", CASES, ids=[f"{n}:{p}" for n, _, _, p in CASES])
 @settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(value=values)
-def test_any_value_on_any_input_field_is_handled(nodes, case, value):
+@given(data=st.data())
+def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     name, key, topic, path = case
     node = nodes[name]
-    msg = to_msg(node.initial[key], 0, 0)
-    if path.endswith(("tt_k", "pt_pa", "w_kg_s", "far")):  # an array: corrupt one element
+    if path in ("tt_k", "pt_pa", "w_kg_s", "far"):  # an array: corrupt one element
         path = f"{path}[5]"
+    value = data.draw(_values(node, topic, path), label=path)
+    msg = to_msg(node.initial[key], time.time_ns(), 0)  # fresh: a realtime node rejects late samples
     set_path(msg, path, value)
     held = node.latest[key]
     before = node.rejected
@@ -97,7 +105,9 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, value):
     bad = range_problem(msg, node.bus.topic(topic).valid) is not None or not math.isfinite(get_path(msg, path))
     if bad:
         assert node.rejected == before + 1 and node.latest[key] is held  # rejected, counted, last valid held
-    out = node.compute(0, 0.0)
-    for obj in out.values():
+    else:
+        assert node.latest[key] is not held  # taken
+    node._step(0, 0.0, 0)  # the node's step (publishes on the real publishers; a domain error is counted, outputs held)
+    for obj in node._last_outs.values():
         assert _finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
     node.latest[key] = node.initial[key]  # the next example starts from the trimmed input

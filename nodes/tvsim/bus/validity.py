@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Mapping
 
-__all__ = ["range_problem", "field_paths", "values_at"]
+__all__ = ["range_problem", "field_paths", "float_paths", "nonfinite_field", "values_at"]
 
 
 def values_at(msg: Any, path: str) -> list[float]:
@@ -54,3 +54,17 @@ def field_paths(defs: Mapping[str, Any], type_name: str, prefix: str = "") -> di
         elif f.is_primitive and not f.type_str.startswith(("string", "wstring")):
             out[path] = f.type_str
     return out
+
+
+def float_paths(defs: Mapping[str, Any], type_name: str) -> list[str]:
+    """The floating-point field paths of a message type (what must be finite)."""
+    return [p for p, t in field_paths(defs, type_name).items() if t.startswith("float")]
+
+
+def nonfinite_field(msg: Any, paths: Iterable[str]) -> str | None:
+    """The first float field (of ``paths``) holding a NaN or an infinity; None if every one is finite."""
+    for path in paths:
+        for v in values_at(msg, path):
+            if not math.isfinite(v):
+                return f"{path} = {v}"
+    return None

@@ -22,11 +22,9 @@ sample returns. Events are sent once per episode, not once per sample.
 
 from __future__ import annotations
 
-import math
 import os
 import time
 import zlib
-from dataclasses import fields, is_dataclass
 from typing import Any
 
 import rclpy
@@ -34,8 +32,10 @@ from rclpy.node import Node
 
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
 from tvsim.bus.ros import message_class, qos_profile
-from tvsim.bus.validity import range_problem
+from tvsim.bus.msgdefs import load_message_defs
+from tvsim.bus.validity import float_paths, nonfinite_field, range_problem
 from tvsim.bus.topics import load_bus
+from tvsim.errors import DomainError
 from tvsim.loaders import load_scenario
 from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_fault
 from tvsim.sim.runner import Rates
@@ -45,16 +45,6 @@ __all__ = ["BusNode", "run_node"]
 HEALTH_PERIOD_S = 0.1
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 STARTUP_GRACE_S = 1.0  # realtime: no late-sample rejection while the endpoints settle (first-second latencies)
-
-
-def _finite(obj: Any) -> bool:
-    if isinstance(obj, float):
-        return math.isfinite(obj)
-    if isinstance(obj, tuple):
-        return all(_finite(v) for v in obj)
-    if is_dataclass(obj):
-        return all(_finite(getattr(obj, f.name)) for f in fields(obj))
-    return True
 
 
 class BusNode(Node):
@@ -108,6 +98,7 @@ class BusNode(Node):
         self.safe_after_s = self.bus.nodes[name].safe_after_s
         self._first_t: float | None = None
         self._first_wall: float | None = None
+        self._last_outs: dict[str, Any] = {}  # held when a step's inputs lie outside the model's domain
 
     # -- wiring (call from the subclass once its stepper exists) -------------------------
     def wire(self, initial: dict[str, Any]) -> None:
@@ -117,10 +108,12 @@ class BusNode(Node):
         pin_to_executor(self)
         self.initial = dict(initial)
         self._deadline_s = {}
-        self._valid = {}
+        self._valid, self._float_paths = {}, {}
+        defs = load_message_defs()
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
             self._valid[key] = spec.valid
+            self._float_paths[key] = float_paths(defs, spec.type)  # every float of the message, used or not
             dl = self.bus.qos_of(spec).deadline_ms
             self._deadline_s[key] = (dl if dl is not None else 1000.0) / 1000.0
             self.latest[key] = initial[key]
@@ -157,8 +150,9 @@ class BusNode(Node):
             except (ValueError, TypeError) as exc:
                 self._reject(key, "rejected_input", str(exc))
                 return
-            if not _finite(obj):
-                self._reject(key, "nan_input", "non-finite value rejected")
+            nonfinite = nonfinite_field(msg, self._float_paths[key])
+            if nonfinite is not None:
+                self._reject(key, "nan_input", f"non-finite value rejected ({nonfinite})")
                 return
             bad = range_problem(msg, self._valid[key])
             if bad is not None:
@@ -351,7 +345,17 @@ class BusNode(Node):
         if self.clock_mode == "realtime":
             self._watch_inputs()
         t0 = time.perf_counter()
-        outs = self.compute(tick, t_s)
+        try:
+            outs = self.compute(tick, t_s)
+            self._last_outs = outs
+            if ("model", "rejected_input") in self._reported:
+                self._reported.discard(("model", "rejected_input"))
+        except DomainError as exc:  # the held inputs lie outside the model's domain: count, report, hold the outputs
+            self.rejected += 1
+            if ("model", "rejected_input") not in self._reported:
+                self._reported.add(("model", "rejected_input"))
+                self.fault("rejected_input", f"inputs outside the model's domain ({exc}); holding the last outputs")
+            outs = self._last_outs
         for key, obj in outs.items():
             self._send(key, obj, stamp_ns, t_s)
         dt = time.perf_counter() - t0

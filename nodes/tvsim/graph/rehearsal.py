@@ -104,9 +104,9 @@ class _Timeline:
 
 def _finite_paths(type_name: str) -> list[str]:
     from tvsim.bus.msgdefs import load_message_defs
-    from tvsim.bus.validity import field_paths
+    from tvsim.bus.validity import float_paths
 
-    return [p for p, t in field_paths(load_message_defs(), type_name).items() if t.startswith("float")]
+    return float_paths(load_message_defs(), type_name)
 
 
 class _Harness:

@@ -121,7 +121,8 @@ class KinematicsStepper:
         self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
 
     def strokes(self, t: float, cmd: NozzleCmdOut) -> StrokesOut:
-        s = list(self.nozzle.kin.inverse(cmd.a8_m2, cmd.a9_m2, cmd.vector_deg).strokes_m)
+        a8, a9, vec, _ = self.nozzle.kin.clamp_demand(cmd.a8_m2, cmd.a9_m2, cmd.vector_deg)  # saturate to the envelope
+        s = list(self.nozzle.kin.inverse(a8, a9, vec).strokes_m)
         if self._test_ch >= 0:
             s[self._test_ch] = profile_value(self.sc.actuator_test.stroke_m, t)
         return StrokesOut(tuple(float(x) for x in s))

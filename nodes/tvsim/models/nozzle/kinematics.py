@@ -25,12 +25,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tvsim.errors import DomainError
 from tvsim.models.nozzle.geometry import NozzleGeometry
 
 __all__ = ["SideAngles", "NozzlePose", "Kinematics", "KinematicsError"]
 
 
-class KinematicsError(ValueError):
+class KinematicsError(DomainError):
     """A linkage that cannot close (out of reach) at the requested pose."""
 
 
@@ -306,6 +307,14 @@ class Kinematics:
             df = (exit_height(beta + 1e-8) - exit_height(beta - 1e-8)) / 2e-8
             beta -= f / df
         return SideAngles(eu, beta - delta), SideAngles(el, beta + delta)
+
+    def clamp_demand(self, a8_m2: float, a9_m2: float, vector_deg: float) -> tuple[float, float, float, bool]:
+        """The demand saturated to the envelope (A8, A9/A8, vector angle), and whether it was clipped."""
+        env = self.g.envelope
+        a8 = min(max(a8_m2, env.a8_m2[0]), env.a8_m2[1])
+        a9 = min(max(a9_m2, a8 * env.a9_over_a8[0]), a8 * env.a9_over_a8[1])
+        vec = min(max(vector_deg, env.vector_deg[0]), env.vector_deg[1])
+        return a8, a9, vec, (a8, a9, vec) != (a8_m2, a9_m2, vector_deg)
 
     def inverse(self, a8_m2: float, a9_m2: float, vector_deg: float) -> NozzlePose:
         """Demands -> pose (including the four strokes)."""

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numba import njit
 
+from tvsim.errors import DomainError
 from tvsim.models.hydraulics.controller import pid
 from tvsim.models.hydraulics.cylinder import chamber_rates, end_stop, piston_accel
 from tvsim.models.hydraulics.params import (
@@ -266,6 +267,10 @@ class ActuatorBank:
 
         ``command_rates_m_s`` (per channel, optional) switches on the command-rate feed-forward.
         """
+        cmd, load = np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float)
+        if not (math.isfinite(dt_s) and dt_s > 0.0 and np.all(np.isfinite(cmd)) and np.all(np.isfinite(load))):
+            raise DomainError(f"actuator bank step: dt {dt_s!r} s, commands {cmd.tolist()} m and loads {load.tolist()} N "
+                              "must be finite (dt > 0)")
         n_sub = max(1, int(round(dt_s / self.h)))
         n = len(self.channels)
         y = state.y.copy()
@@ -279,7 +284,7 @@ class ActuatorBank:
                 self._zero_noise = np.zeros((n_sub, n))
             noise = self._zero_noise
         _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
-                np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float), n_sub, self.h,
+                cmd, load, n_sub, self.h,
                 *self._fault_arrays(faults), noise,
                 self._no_rates if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
         return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,

@@ -45,6 +45,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from tvsim.errors import DomainError
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
@@ -61,6 +62,16 @@ class NozzleInlet:
     r_j_kg_k: float
     w_kg_s: float
     p_amb_pa: float
+
+
+def _check_inlet(inlet: NozzleInlet) -> None:
+    """The model's domain: a finite state with outflow (Pt7 above ambient), hot gas, gamma above 1."""
+    v = (inlet.pt_pa, inlet.tt_k, inlet.gamma, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa)
+    if not all(math.isfinite(x) for x in v) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
+            or inlet.gamma <= 1.0:
+        raise DomainError(f"nozzle inlet {inlet}: every value must be finite and positive, gamma > 1")
+    if inlet.pt_pa <= inlet.p_amb_pa:
+        raise DomainError(f"nozzle inlet Pt7 {inlet.pt_pa:.0f} Pa not above ambient {inlet.p_amb_pa:.0f} Pa: no outflow")
 
 
 @dataclass(frozen=True)
@@ -221,6 +232,7 @@ class NozzleAero:
         without it C_thR is computed against a symmetric copy of ``pose``.
         """
         g, gm = self.g, inlet.gamma
+        _check_inlet(inlet)
         w = g.width_m
         cu, cl, du_w, dl_w = self._walls(pose)
         h_conv = np.hypot(cu[:, 0] - cl[:, 0], cu[:, 1] - cl[:, 1])  # element-wise: reproducible bits

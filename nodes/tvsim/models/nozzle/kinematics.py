@@ -310,6 +310,8 @@ class Kinematics:
 
     def clamp_demand(self, a8_m2: float, a9_m2: float, vector_deg: float) -> tuple[float, float, float, bool]:
         """The demand saturated to the envelope (A8, A9/A8, vector angle), and whether it was clipped."""
+        if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
+            raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         env = self.g.envelope
         a8 = min(max(a8_m2, env.a8_m2[0]), env.a8_m2[1])
         a9 = min(max(a9_m2, a8 * env.a9_over_a8[0]), a8 * env.a9_over_a8[1])

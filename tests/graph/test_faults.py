@@ -188,5 +188,7 @@ def test_noise_shows_in_the_bag_as_injected(faulted):
     npr = [(_t(m), m.npr) for _, m in msgs["/nozzle/loads"]]
     quiet = [v for t, v in npr if t0 - 1.0 < t < t0 - 0.05]
     noisy = [v for t, v in npr if t0 + 0.05 < t < t0 + 0.95]
-    spread = lambda v: max(v) - min(v)  # noqa: E731
-    assert len(noisy) > 20 and spread(noisy) > 0.1 and spread(noisy) > 20 * spread(quiet)  # std 0.05 on a slow signal
+    import numpy as np
+
+    step = lambda v: float(np.median(np.abs(np.diff(v))))  # noqa: E731 - sample-to-sample change
+    assert len(noisy) > 20 and step(noisy) > 0.02 and step(noisy) > 10 * step(quiet)  # std 0.05 on a smooth signal

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from tvsim.errors import DomainError
 
 ANY = st.floats(allow_nan=True, allow_infinity=True)
-SETTINGS = settings(max_examples=80, deadline=None)
+SETTINGS = settings(max_examples=80, deadline=None, derandomize=True, database=None)  # the same examples in every run
 
 
 def _finite(obj) -> bool:
@@ -129,7 +129,7 @@ def test_actuator_bank_steps_stay_finite_and_refuse_non_finite_inputs(runner, cm
     assert np.all(np.isfinite(st_.y)) and np.all(np.isfinite(st_.sensor_m))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
 @given(wf=st.floats(0.0, 10.0), a8=st.floats(0.05, 1.0), c_thr=st.floats(0.3, 1.5))
 def test_engine_steps_stay_finite_for_any_plausible_command(runner, wf, a8, c_thr):
     r, ini = runner
@@ -138,7 +138,7 @@ def test_engine_steps_stay_finite_for_any_plausible_command(runner, wf, a8, c_th
     assert _finite(out)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
 @given(nl=st.floats(0.0, 30000.0), nh=st.floats(0.0, 30000.0), t41=st.floats(150.0, 3000.0), sm=st.floats(-100.0, 100.0),
        pla=st.floats(0.0, 130.0), vec=st.floats(-30.0, 30.0))
 def test_the_fadec_commands_stay_finite_for_any_plausible_measurement(runner, nl, nh, t41, sm, pla, vec):
@@ -147,3 +147,13 @@ def test_the_fadec_commands_stay_finite_for_any_plausible_measurement(runner, nl
     fadec, cmd = ctl.step(0.0, replace(ini.engine, nl_rpm=nl, nh_rpm=nh, t41_k=t41, sm_hpc_pct=sm),
                           replace(ini.flight, pla_deg=pla, vector_cmd_deg=vec), ini.nozzle_cmd)
     assert _finite(fadec) and _finite(cmd)
+
+
+@SETTINGS
+@given(a8=ANY, a9=ANY, vec=ANY)
+def test_inverse_of_any_demand_is_a_pose_or_a_domain_error(nozzle, a8, a9, vec):
+    try:
+        pose = nozzle.kin.inverse(a8, a9, vec)
+    except DomainError:
+        return
+    assert _finite(pose.strokes_m) and _finite((pose.a8_m2, pose.a9_m2, pose.vector_geom_rad))

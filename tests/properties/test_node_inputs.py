@@ -89,7 +89,8 @@ def _values(node, topic: str, path: str):
 
 
 @pytest.mark.parametrize("case", CASES, ids=[f"{n}:{p}" for n, _, _, p in CASES])
-@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     name, key, topic, path = case

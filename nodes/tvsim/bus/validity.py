@@ -12,24 +12,57 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Mapping
 
-__all__ = ["range_problem", "field_paths", "float_paths", "nonfinite_field", "values_at"]
+__all__ = ["range_problem", "field_paths", "float_paths", "nonfinite_field", "values_at", "MessageCheck"]
+
+
+def _values(msg: Any, parts: tuple[str, ...]) -> list:
+    objs: list[Any] = [msg]
+    for part in parts:
+        nxt: list[Any] = []
+        for o in objs:
+            v = getattr(o, part)
+            if isinstance(v, (float, int)):
+                nxt.append(v)
+            elif not isinstance(v, (str, bytes)):
+                nxt.extend(v)  # an array, or a sequence of nested messages
+        objs = nxt
+    return objs
 
 
 def values_at(msg: Any, path: str) -> list[float]:
     """Every numeric value at ``path`` (dotted; arrays and sequences of nested messages expand)."""
-    objs: list[Any] = [msg]
-    for part in path.split("."):
-        nxt: list[Any] = []
-        for o in objs:
-            v = getattr(o, part)
-            if isinstance(v, (str, bytes)):
+    return [float(v) for v in _values(msg, tuple(path.split(".")))]
+
+
+class MessageCheck:
+    """The checks of one topic, prepared once (a consumer runs them on every sample it receives)."""
+
+    def __init__(self, float_fields: Iterable[str], valid: Mapping[str, tuple[float, float]]) -> None:
+        self.floats = [tuple(p.split(".")) for p in float_fields]
+        self.valid = [(p, tuple(p.split(".")), lo, hi) for p, (lo, hi) in valid.items()]
+
+    def nonfinite(self, msg: Any) -> str | None:
+        """The first float field holding a NaN or an infinity, or None."""
+        isfinite = math.isfinite
+        for parts in self.floats:
+            v = getattr(msg, parts[0]) if len(parts) == 1 else _values(msg, parts)
+            if isinstance(v, float):
+                if not isfinite(v):
+                    return f"{parts[0]} = {v}"
                 continue
-            if isinstance(v, Iterable):
-                nxt.extend(v)
-            else:
-                nxt.append(v)
-        objs = nxt
-    return [float(v) for v in objs]
+            for x in v:  # small arrays: a Python loop is cheaper than numpy's call overhead
+                if not isfinite(x):
+                    return f"{'.'.join(parts)} = {x}"
+        return None
+
+    def out_of_range(self, msg: Any) -> str | None:
+        """The first field outside its valid range, as ``field = value outside [lo, hi]``, or None."""
+        for path, parts, lo, hi in self.valid:
+            v = getattr(msg, parts[0]) if len(parts) == 1 else _values(msg, parts)
+            for x in ((v,) if isinstance(v, float) else v):
+                if not lo <= x <= hi:
+                    return f"{path} = {x:.6g} outside [{lo:g}, {hi:g}]"
+        return None
 
 
 def range_problem(msg: Any, valid: Mapping[str, tuple[float, float]]) -> str | None:

@@ -33,7 +33,7 @@ from rclpy.node import Node
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
 from tvsim.bus.ros import message_class, qos_profile
 from tvsim.bus.msgdefs import load_message_defs
-from tvsim.bus.validity import float_paths, nonfinite_field, range_problem
+from tvsim.bus.validity import MessageCheck, float_paths
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
 from tvsim.loaders import load_scenario
@@ -44,6 +44,7 @@ __all__ = ["BusNode", "run_node"]
 
 HEALTH_PERIOD_S = 0.1
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
+REJECT_KINDS = ("nan_input", "range_input", "rejected_input", "late_input")
 STARTUP_GRACE_S = 1.0  # realtime: no late-sample rejection while the endpoints settle (first-second latencies)
 
 
@@ -94,10 +95,12 @@ class BusNode(Node):
         self._rx: dict[str, float] = {}  # input key -> monotonic time of the last valid sample
         self._stale: set[str] = set()
         self._reported: set[tuple[str, str]] = set()  # (input key, kind) reported in the current episode
+        self._bad_at: dict[str, float] = {}  # input key -> monotonic time of its last rejected sample
         self.safe: set[str] = set()  # inputs in safe mode
         self.safe_after_s = self.bus.nodes[name].safe_after_s
         self._first_t: float | None = None
         self._first_wall: float | None = None
+        self._step_stamp = 0  # stamp of the step being computed [ns]
         self._last_outs: dict[str, Any] = {}  # held when a step's inputs lie outside the model's domain
 
     # -- wiring (call from the subclass once its stepper exists) -------------------------
@@ -108,12 +111,11 @@ class BusNode(Node):
         pin_to_executor(self)
         self.initial = dict(initial)
         self._deadline_s = {}
-        self._valid, self._float_paths = {}, {}
+        self._checks = {}
         defs = load_message_defs()
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
-            self._valid[key] = spec.valid
-            self._float_paths[key] = float_paths(defs, spec.type)  # every float of the message, used or not
+            self._checks[key] = MessageCheck(float_paths(defs, spec.type), spec.valid)  # every float, used or not
             dl = self.bus.qos_of(spec).deadline_ms
             self._deadline_s[key] = (dl if dl is not None else 1000.0) / 1000.0
             self.latest[key] = initial[key]
@@ -139,6 +141,7 @@ class BusNode(Node):
 
     def _reject(self, key: str, kind: str, detail: str) -> None:
         self.rejected += 1
+        self._bad_at[key] = time.monotonic()
         if (key, kind) not in self._reported:  # once per episode: the count is in NodeHealth
             self._reported.add((key, kind))
             self.fault(kind, f"{self.inputs[key]}: {detail}")
@@ -150,11 +153,12 @@ class BusNode(Node):
             except (ValueError, TypeError) as exc:
                 self._reject(key, "rejected_input", str(exc))
                 return
-            nonfinite = nonfinite_field(msg, self._float_paths[key])
+            check = self._checks[key]
+            nonfinite = check.nonfinite(msg)
             if nonfinite is not None:
                 self._reject(key, "nan_input", f"non-finite value rejected ({nonfinite})")
                 return
-            bad = range_problem(msg, self._valid[key])
+            bad = check.out_of_range(msg)
             if bad is not None:
                 self._reject(key, "range_input", f"{bad} rejected (config/bus.yaml valid)")
                 return
@@ -164,7 +168,11 @@ class BusNode(Node):
                 if age_s > self._deadline_s[key]:
                     self._reject(key, "late_input", f"sample {age_s * 1e3:.0f} ms old (deadline {self._deadline_s[key] * 1e3:.0f} ms) rejected")
                     return
-            self._rx[key] = time.monotonic()
+            now = time.monotonic()
+            self._rx[key] = now
+            if key in self._bad_at and now - self._bad_at[key] > self._deadline_s[key]:
+                del self._bad_at[key]  # valid for a whole deadline: the rejection episode is over, the next one is reported
+                self._reported = {r for r in self._reported if r[0] != key or r[1] not in REJECT_KINDS}
             hist = self.history[key]
             hist[st] = obj
             if len(hist) > 64:
@@ -219,7 +227,8 @@ class BusNode(Node):
         from tvsim_msgs.msg import FaultEvent
 
         ev = FaultEvent(source=source or self.get_name(), kind=kind, severity=severity, detail=detail)
-        self.publish("/tvsim/faults", ev, time.time_ns())
+        # lockstep: the simulation time of the step (the bag's log time there); realtime: wall time
+        self.publish("/tvsim/faults", ev, self._step_stamp if self.clock_mode == "lockstep" else time.time_ns())
 
     def unmatched(self) -> list[str]:
         """Output topics whose publisher does not yet see every subscriber the table lists."""
@@ -338,6 +347,7 @@ class BusNode(Node):
         return "holding the last valid value"
 
     def _step(self, tick: int, t_s: float, stamp_ns: int) -> None:
+        self._step_stamp = stamp_ns
         if self._first_t is None:
             self._first_t, self._first_wall = t_s, time.monotonic()
         self._inject_node_faults(t_s)

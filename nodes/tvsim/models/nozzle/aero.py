@@ -70,6 +70,10 @@ def _check_inlet(inlet: NozzleInlet) -> None:
     if not all(math.isfinite(x) for x in v) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
             or inlet.gamma <= 1.0:
         raise DomainError(f"nozzle inlet {inlet}: every value must be finite and positive, gamma > 1")
+    if not (200.0 <= inlet.tt_k <= 3500.0 and inlet.pt_pa <= 1e8 and 100.0 <= inlet.p_amb_pa <= 2e5 and inlet.w_kg_s <= 1e4
+            and inlet.gamma <= 2.0 and inlet.r_j_kg_k <= 1e4):
+        raise DomainError(f"nozzle inlet {inlet}: outside the model's range (Tt 200-3500 K, Pt <= 100 MPa, "
+                          "p_amb 100 Pa-200 kPa, W <= 10 t/s, gamma <= 2)")
     if inlet.pt_pa <= inlet.p_amb_pa:
         raise DomainError(f"nozzle inlet Pt7 {inlet.pt_pa:.0f} Pa not above ambient {inlet.p_amb_pa:.0f} Pa: no outflow")
 

@@ -257,6 +257,8 @@ class Kinematics:
     def forward(self, strokes_m: tuple[float, float, float, float]) -> NozzlePose:
         """Four strokes (A8 upper, A8 lower, A9 upper, A9 lower) [m] -> pose."""
         s8u, s8l, s9u, s9l = strokes_m
+        if not all(math.isfinite(s) for s in strokes_m):
+            raise KinematicsError(f"strokes {tuple(strokes_m)} m must be finite")
         eu, el = self._eps_from_a8_stroke(s8u), self._eps_from_a8_stroke(s8l)
         uu = self._ups_from_a9_stroke(self._d_point(eu), s9u)
         ul = self._ups_from_a9_stroke(self._d_point(el), s9l)
@@ -281,6 +283,8 @@ class Kinematics:
             a, c = jac[0]
             b, d = jac[1]
             det = a * d - b * c
+            if det == 0.0 or not math.isfinite(det):
+                raise KinematicsError(f"no throat of A8 {a8_m2:g} m^2 at a tilt of {math.degrees(tilt):g} deg")
             eu -= (d * r[0] - b * r[1]) / det
             el -= (-c * r[0] + a * r[1]) / det
         return eu, el
@@ -288,6 +292,8 @@ class Kinematics:
     def inverse_angles(self, a8_m2: float, a9_m2: float, vector_deg: float) -> tuple[SideAngles, SideAngles]:
         """Flap angles for A8, A9 and a geometric vector angle (throat tilted per config)."""
         g = self.g
+        if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
+            raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         delta = math.radians(vector_deg)
         eu, el = self._throat(a8_m2, math.radians(g.throat_tilt_per_deg * vector_deg))
         du, dl = self._d_point(eu), self._d_point(el)
@@ -305,6 +311,8 @@ class Kinematics:
             if abs(f) < 1e-15:
                 break
             df = (exit_height(beta + 1e-8) - exit_height(beta - 1e-8)) / 2e-8
+            if df == 0.0 or not math.isfinite(df):
+                raise KinematicsError(f"no divergent flap angle gives A9 {a9_m2:g} m^2")
             beta -= f / df
         return SideAngles(eu, beta - delta), SideAngles(el, beta + delta)
 

@@ -5,10 +5,11 @@ NaN; inside their domain the kinematics round-trip and the loads are physical.""
 from __future__ import annotations
 
 import math
-from dataclasses import fields, is_dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import pytest
+from finite import all_finite
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,16 +17,6 @@ from tvsim.errors import DomainError
 
 ANY = st.floats(allow_nan=True, allow_infinity=True)
 SETTINGS = settings(max_examples=80, deadline=None, derandomize=True, database=None)  # the same examples in every run
-
-
-def _finite(obj) -> bool:
-    if isinstance(obj, (float, np.floating)):
-        return math.isfinite(obj)
-    if isinstance(obj, (tuple, list)):
-        return all(_finite(v) for v in obj)
-    if is_dataclass(obj):
-        return all(_finite(getattr(obj, f.name)) for f in fields(obj))
-    return True
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +57,7 @@ def test_any_demand_saturates_to_reachable_strokes_or_is_refused(nozzle, a8, a9,
         assert "must be finite" in str(exc)
         return
     pose = nozzle.kin.inverse(a8c, a9c, vc)
-    assert _finite(pose.strokes_m) and not nozzle.kin.stroke_flags(pose.strokes_m)
+    assert all_finite(pose.strokes_m) and not nozzle.kin.stroke_flags(pose.strokes_m)
 
 
 @SETTINGS
@@ -76,7 +67,7 @@ def test_forward_of_any_strokes_is_a_pose_or_a_domain_error(nozzle, strokes):
         pose = nozzle.kin.forward(strokes)
     except DomainError:
         return
-    assert _finite((pose.a8_m2, pose.a9_m2, pose.vector_geom_rad, pose.throat_tilt_rad))
+    assert all_finite((pose.a8_m2, pose.a9_m2, pose.vector_geom_rad, pose.throat_tilt_rad))
 
 
 @SETTINGS
@@ -92,8 +83,8 @@ def test_loads_are_finite_and_physical_over_the_inlet_range(nozzle, npr, tt, p_a
     w = 0.97 * a8 * pt / math.sqrt(r * tt) * math.sqrt(gm) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))  # choked
     est = nozzle.at_pose(pose, NozzleInlet(pt, tt, gm, r, w, p_amb))
     L = est.loads
-    assert _finite((L.conv_force_n, L.div_force_n, L.conv_centre_m, L.div_centre_m, L.c_thr, L.vector_eff_rad))
-    assert _finite(tuple(est.actuator_forces_n.values()))
+    assert all_finite((L.conv_force_n, L.div_force_n, L.conv_centre_m, L.div_centre_m, L.c_thr, L.vector_eff_rad))
+    assert all_finite(tuple(est.actuator_forces_n.values()))
     assert 0.5 < L.c_thr <= 1.05 and abs(L.vector_eff_rad) < math.radians(35.0)
 
 
@@ -108,7 +99,7 @@ def test_loads_outside_the_domain_are_refused_by_name(nozzle, pt, tt, p_amb, w):
     except DomainError as exc:
         assert "nozzle inlet" in str(exc)
         return
-    assert _finite((est.loads.conv_force_n, est.loads.div_force_n, est.loads.c_thr))
+    assert all_finite((est.loads.conv_force_n, est.loads.div_force_n, est.loads.c_thr))
 
 
 @SETTINGS
@@ -135,7 +126,7 @@ def test_engine_steps_stay_finite_for_any_plausible_command(runner, wf, a8, c_th
     r, ini = runner
     eng = r.steppers(ini)["engine"]
     out = eng.step(replace(ini.fadec, wf_kg_s=wf), replace(ini.nozzle_state, a8_m2=a8), replace(ini.loads, c_thr=c_thr))
-    assert _finite(out)
+    assert all_finite(out)
 
 
 @settings(max_examples=40, deadline=None, derandomize=True, database=None)
@@ -146,7 +137,7 @@ def test_the_fadec_commands_stay_finite_for_any_plausible_measurement(runner, nl
     ctl = r.steppers(ini)["controller"]
     fadec, cmd = ctl.step(0.0, replace(ini.engine, nl_rpm=nl, nh_rpm=nh, t41_k=t41, sm_hpc_pct=sm),
                           replace(ini.flight, pla_deg=pla, vector_cmd_deg=vec), ini.nozzle_cmd)
-    assert _finite(fadec) and _finite(cmd)
+    assert all_finite(fadec) and all_finite(cmd)
 
 
 @SETTINGS
@@ -156,4 +147,4 @@ def test_inverse_of_any_demand_is_a_pose_or_a_domain_error(nozzle, a8, a9, vec):
         pose = nozzle.kin.inverse(a8, a9, vec)
     except DomainError:
         return
-    assert _finite(pose.strokes_m) and _finite((pose.a8_m2, pose.a9_m2, pose.vector_geom_rad))
+    assert all_finite(pose.strokes_m) and all_finite((pose.a8_m2, pose.a9_m2, pose.vector_geom_rad))

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import fields, is_dataclass
 
 import pytest
+from finite import all_finite
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -21,16 +21,6 @@ from tvsim.graph.rehearsal_spec import get_path, set_path
 pytestmark = pytest.mark.ros
 NODES = ("controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 EXAMPLES = 60
-
-
-def _finite(obj) -> bool:
-    if isinstance(obj, float):
-        return math.isfinite(obj)
-    if isinstance(obj, tuple):
-        return all(_finite(v) for v in obj)
-    if is_dataclass(obj):
-        return all(_finite(getattr(obj, f.name)) for f in fields(obj))
-    return True
 
 
 @pytest.fixture(scope="module")
@@ -110,5 +100,5 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
         assert node.latest[key] is not held  # taken
     node._step(0, 0.0, 0)  # the node's step (publishes on the real publishers; a domain error is counted, outputs held)
     for obj in node._last_outs.values():
-        assert _finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
+        assert all_finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
     node.latest[key] = node.initial[key]  # the next example starts from the trimmed input

@@ -21,7 +21,9 @@ Assumptions:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+
+from numba import njit
 
 __all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF"]
 
@@ -70,59 +72,145 @@ def _fuel_delta_moles() -> dict[str, float]:
     return {"CO2": n_c, "H2O": n_c * _H_PER_C / 2.0, "O2": -n_c * (1.0 + _H_PER_C / 4.0)}
 
 
-def _h(a: tuple[float, ...], t: float) -> float:
+_AIR = _combine(_air_moles())  # (low, high) coefficient sets of dry air [J/kg/K scale]
+_DLT = _combine(_fuel_delta_moles())  # their change per kg of fuel burnt
+_R_AIR = R_UNIVERSAL * sum(_air_moles().values())
+_R_DLT = R_UNIVERSAL * sum(_fuel_delta_moles().values())
+
+# -- compiled kernels (numba): the property arithmetic, one call each from the methods below ----
+# The coefficient sets are module constants (numba freezes them at compile time).
+
+
+@njit(cache=True)
+def _sets(t: float):
+    return (_AIR[0], _DLT[0]) if t < 1000.0 else (_AIR[1], _DLT[1])
+
+
+@njit(cache=True)
+def _h(a, t: float) -> float:
     return t * (a[0] + t * (a[1] / 2 + t * (a[2] / 3 + t * (a[3] / 4 + t * a[4] / 5)))) + a[5]
 
 
-def _cp(a: tuple[float, ...], t: float) -> float:
+@njit(cache=True)
+def _cp(a, t: float) -> float:
     return a[0] + t * (a[1] + t * (a[2] + t * (a[3] + t * a[4])))
 
 
-def _s(a: tuple[float, ...], t: float) -> float:
+@njit(cache=True)
+def _s(a, t: float) -> float:
     return a[0] * math.log(t) + t * (a[1] + t * (a[2] / 2 + t * (a[3] / 3 + t * a[4] / 4))) + a[6]
+
+
+@njit(cache=True)
+def _k_h(t: float, far: float) -> float:
+    a, d = _sets(t)
+    return (_h(a, t) + far * _h(d, t)) / (1.0 + far)
+
+
+@njit(cache=True)
+def _k_cp(t: float, far: float) -> float:
+    a, d = _sets(t)
+    return (_cp(a, t) + far * _cp(d, t)) / (1.0 + far)
+
+
+@njit(cache=True)
+def _k_phi(t: float, far: float) -> float:
+    a, d = _sets(t)
+    return (_s(a, t) + far * _s(d, t)) / (1.0 + far)
+
+
+@njit(cache=True)
+def _k_r(far: float) -> float:
+    return (_R_AIR + far * _R_DLT) / (1.0 + far)
+
+
+@njit(cache=True)
+def _k_gamma(t: float, far: float) -> float:
+    cp = _k_cp(t, far)
+    return cp / (cp - _k_r(far))
+
+
+@njit(cache=True)
+def _k_t_from_h(h: float, far: float, t_guess: float) -> float:
+    t = min(max(t_guess, _T_MIN), _T_MAX)
+    inv = 1.0 / (1.0 + far)
+    for _ in range(30):  # Newton on cp
+        a, d = _sets(t)
+        dt = ((_h(a, t) + far * _h(d, t)) * inv - h) / ((_cp(a, t) + far * _cp(d, t)) * inv)
+        t = min(max(t - dt, _T_MIN), _T_MAX)
+        if abs(dt) < 1e-9 * t:
+            return t
+    return t
+
+
+@njit(cache=True)
+def _k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
+    t = min(max(t_guess, _T_MIN), _T_MAX)
+    for _ in range(30):  # Newton on cp/T
+        dt = (_k_phi(t, far) - phi) * t / _k_cp(t, far)
+        t = min(max(t - dt, _T_MIN), _T_MAX)
+        if abs(dt) < 1e-9 * t:
+            return t
+    return t
+
+
+@njit(cache=True)
+def _k_isentropic_t(t1: float, p_ratio: float, far: float) -> float:
+    phi2 = _k_phi(t1, far) + _k_r(far) * math.log(p_ratio)
+    g = _k_gamma(t1, far)
+    return _k_t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
+
+
+@njit(cache=True)
+def _k_compress(t1: float, pr: float, eff: float, far: float):
+    h1 = _k_h(t1, far)
+    dh = (_k_h(_k_isentropic_t(t1, pr, far), far) - h1) / eff
+    return _k_t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
+
+
+@njit(cache=True)
+def _k_expand(t1: float, pr: float, eff: float, far: float):
+    h1 = _k_h(t1, far)
+    dh = (h1 - _k_h(_k_isentropic_t(t1, 1.0 / pr, far), far)) * eff
+    return _k_t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
+
+
+@njit(cache=True)
+def _k_work_to_pr(t1: float, dh: float, eff: float, far: float) -> float:
+    t2s = _k_t_from_h(_k_h(t1, far) - dh / eff, far, t1 * 0.8)
+    return math.exp((_k_phi(t1, far) - _k_phi(t2s, far)) / _k_r(far))
 
 
 @dataclass(frozen=True)
 class Gas:
     """Properties of air + kerosene products; every method takes T [K] and far [-].
 
-    Units: h [J/kg], cp and phi and R [J/(kg K)].
+    Units: h [J/kg], cp and phi and R [J/(kg K)]. The arithmetic is in the compiled kernels
+    above (numba); the methods are the API.
     """
 
     lhv_j_kg: float = _LHV
-    _air: tuple = field(default_factory=lambda: _combine(_air_moles()), repr=False)
-    _dlt: tuple = field(default_factory=lambda: _combine(_fuel_delta_moles()), repr=False)
-    _r_air: float = field(default_factory=lambda: R_UNIVERSAL * sum(_air_moles().values()), repr=False)
-    _r_dlt: float = field(default_factory=lambda: R_UNIVERSAL * sum(_fuel_delta_moles().values()), repr=False)
 
     # -- properties ---------------------------------------------------------------------
-    def _sets(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
-        k = 0 if t < 1000.0 else 1
-        return self._air[k], self._dlt[k]
-
     def h(self, t: float, far: float = 0.0) -> float:
         """Specific enthalpy, absolute (formation included) [J/kg]."""
-        a, d = self._sets(t)
-        return (_h(a, t) + far * _h(d, t)) / (1.0 + far)
+        return _k_h(float(t), float(far))
 
     def cp(self, t: float, far: float = 0.0) -> float:
         """Specific heat at constant pressure [J/(kg K)]."""
-        a, d = self._sets(t)
-        return (_cp(a, t) + far * _cp(d, t)) / (1.0 + far)
+        return _k_cp(float(t), float(far))
 
     def phi(self, t: float, far: float = 0.0) -> float:
         """Entropy function s0(T) at fixed composition [J/(kg K)]."""
-        a, d = self._sets(t)
-        return (_s(a, t) + far * _s(d, t)) / (1.0 + far)
+        return _k_phi(float(t), float(far))
 
     def r(self, far: float = 0.0) -> float:
         """Gas constant [J/(kg K)]."""
-        return (self._r_air + far * self._r_dlt) / (1.0 + far)
+        return (_R_AIR + far * _R_DLT) / (1.0 + far)
 
     def gamma(self, t: float, far: float = 0.0) -> float:
         """Ratio of specific heats [-]."""
-        cp = self.cp(t, far)
-        return cp / (cp - self.r(far))
+        return _k_gamma(float(t), float(far))
 
     @property
     def far_stoich(self) -> float:
@@ -133,66 +221,38 @@ class Gas:
     @property
     def h_fuel_j_kg(self) -> float:
         """Absolute enthalpy of the fuel at 298.15 K consistent with the LHV [J/kg]."""
-        a, d = self._air[0], self._dlt[0]
-        return self.lhv_j_kg + _h(d, T_REF)
+        return self.lhv_j_kg + _h(_DLT[0], T_REF)
 
     # -- inversions ---------------------------------------------------------------------
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
-        t = min(max(t_guess, _T_MIN), _T_MAX)
-        inv = 1.0 / (1.0 + far)
-        for _ in range(30):
-            a, d = self._sets(t)
-            # h and cp in one pass of each polynomial (Horner)
-            ha = t * (a[0] + t * (a[1] / 2 + t * (a[2] / 3 + t * (a[3] / 4 + t * a[4] / 5)))) + a[5]
-            hd = t * (d[0] + t * (d[1] / 2 + t * (d[2] / 3 + t * (d[3] / 4 + t * d[4] / 5)))) + d[5]
-            cpa = a[0] + t * (a[1] + t * (a[2] + t * (a[3] + t * a[4])))
-            cpd = d[0] + t * (d[1] + t * (d[2] + t * (d[3] + t * d[4])))
-            dt = ((ha + far * hd) * inv - h) / ((cpa + far * cpd) * inv)
-            t = min(max(t - dt, _T_MIN), _T_MAX)
-            if abs(dt) < 1e-9 * t:
-                return t
-        return t
+        return _k_t_from_h(float(h), float(far), float(t_guess))
 
     def t_from_phi(self, phi: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with entropy function ``phi`` (Newton on cp/T) [K]."""
-        t = min(max(t_guess, _T_MIN), _T_MAX)
-        for _ in range(30):
-            dt = (self.phi(t, far) - phi) * t / self.cp(t, far)
-            t = min(max(t - dt, _T_MIN), _T_MAX)
-            if abs(dt) < 1e-9 * t:
-                return t
-        return t
+        return _k_t_from_phi(float(phi), float(far), float(t_guess))
 
     def isentropic_t(self, t1: float, p_ratio: float, far: float = 0.0) -> float:
         """Temperature after an isentropic step from t1 by p2/p1 = ``p_ratio`` [K]."""
-        phi2 = self.phi(t1, far) + self.r(far) * math.log(p_ratio)
-        g = self.gamma(t1, far)
-        return self.t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
+        return _k_isentropic_t(float(t1), float(p_ratio), float(far))
 
     def compress(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic compression by ``pr`` with isentropic efficiency ``eff``.
 
         Returns (t2 [K], specific work h2 - h1 [J/kg]).
         """
-        h1 = self.h(t1, far)
-        dh = (self.h(self.isentropic_t(t1, pr, far), far) - h1) / eff
-        return self.t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
+        return _k_compress(float(t1), float(pr), float(eff), float(far))
 
     def expand(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic expansion by ``pr`` = p1/p2 > 1 with isentropic efficiency ``eff``.
 
         Returns (t2 [K], specific work h1 - h2 > 0 [J/kg]).
         """
-        h1 = self.h(t1, far)
-        dh = (h1 - self.h(self.isentropic_t(t1, 1.0 / pr, far), far)) * eff
-        return self.t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
+        return _k_expand(float(t1), float(pr), float(eff), float(far))
 
     def work_to_pr(self, t1: float, dh: float, eff: float, far: float = 0.0) -> float:
         """Expansion ratio p1/p2 of a turbine that delivers ``dh`` [J/kg] at ``eff``."""
-        h1 = self.h(t1, far)
-        t2s = self.t_from_h(h1 - dh / eff, far, t1 * 0.8)
-        return math.exp((self.phi(t1, far) - self.phi(t2s, far)) / self.r(far))
+        return _k_work_to_pr(float(t1), float(dh), float(eff), float(far))
 
 
 GAS = Gas()

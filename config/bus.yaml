@@ -41,6 +41,8 @@ qos_profiles:
     history: keep_last
     depth: 1
 
+# Per node, optional realtime-host settings (docs/REALTIME.md), off by default: cpu_affinity [CPU ids]
+# and sched_fifo_priority (1-99, needs CAP_SYS_NICE). On this shared 2-core VM they did not help.
 nodes:
   flight_conditions:
     description: scenario source; flight condition, PLA and vector demand as the flight-control computer sends them

@@ -47,6 +47,7 @@ TARGETS = {
     "deadline_miss_pct": ("< 0.1 %", lambda v, r: v < 0.1),
     "e2e_latency_p99_ms": ("<= floor + 5 ms", lambda v, r: v <= r["rclpy_floor_latency_p99_ms"] + 5.0),
     "cpu_cores_total": ("< 1 core", lambda v, r: v < 1.0),
+    "parallel_graphs": (">= 2 within the deadline-miss limit", lambda v, r: v >= 2),
 }
 
 
@@ -60,7 +61,7 @@ def headline(out: dict) -> dict:
         "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"], "lockstep_rtf": g.get("lockstep_rtf"),
         "jitter_p99_ms": rt.get("jitter_p99_ms"), "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
         "deadline_miss_pct": rt.get("deadline_miss_pct"), "e2e_latency_p99_ms": rt.get("e2e_latency_p99_ms"),
-        "parallel_graphs": None,  # not measured yet
+        "parallel_graphs": g.get("parallel", {}).get("graphs"),  # with every graph's deadline misses < 0.1 %
         "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
     }
 
@@ -175,7 +176,7 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
         except TypeError:  # its reference (a floor) was not measured
             met = "-"
         lines.append(f"| {k} | {v if v is None else f'{v:.3g}'} | {target} | {met} |")
-    for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs"):
+    for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms"):
         lines.append(f"| {k} | {res.get(k) if res.get(k) is None else f'{res[k]:.3g}'} | (reference) | |")
     rt = res.get("graph", {}).get("realtime", {})
     if rt.get("topics"):

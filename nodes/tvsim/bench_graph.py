@@ -132,8 +132,6 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
             return {"error": res.reason}
         rep, _ = analyze(bag, settle_s=SETTLE_S)
     data = {n: t for n, t in rep["topics"].items() if n.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
-    steps = sum(h.get("step_count", 0) for h in rep["health"].values())
-    overruns = sum(h.get("overruns", 0) for h in rep["health"].values())
     return {
         "duration_s": sim_s, "settle_s": SETTLE_S,
         "topics": {n: {k: t[k] for k in ("count", "rate_hz", "configured_hz", "jitter_p50_ms", "jitter_p99_ms", "jitter_max_ms",
@@ -143,11 +141,48 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         "latency_p99_ms": max(t["latency_p99_ms"] for t in data.values()),
         "e2e_latency_p99_ms": sum(data[t]["latency_p99_ms"] for t in ("/fadec/nozzle_command", "/nozzle/actuator_command",
                                                                      "/nozzle/actuator_state", "/nozzle/state", "/engine/state")),
-        "deadline_miss_pct": 100.0 * overruns / steps if steps else float("nan"),
+        "deadline_miss_pct": _miss_pct_of(rep),
         "cpu_pct_per_process": cpu,
         "cpu_cores_total": sum(cpu.values()) / 100.0,
         "metrics": {k: rep["metrics"].get(k) for k in ("nl_variation_pct", "sm_hpc_variation_pct", "a8_upper_fluctuation_pct")},
     }
+
+
+def _miss_pct_of(rep: dict) -> float:
+    """Deadline misses of a run's analysis: overruns / steps over every node [%]."""
+    steps = sum(h.get("step_count", 0) for h in rep["health"].values())
+    return 100.0 * sum(h.get("overruns", 0) for h in rep["health"].values()) / steps if steps else float("nan")
+
+
+def _miss_pct(bag: Path) -> float:
+    from tvsim.bag.analysis import analyze
+
+    return _miss_pct_of(analyze(bag, settle_s=SETTLE_S)[0])
+
+
+def parallel_graphs(single_miss_pct: float, sim_s: float, max_graphs: int = 3, limit_pct: float = 0.1) -> dict:
+    """How many independent graphs (each on a free ROS domain of its own) run together in realtime
+    with every graph's deadline misses under ``limit_pct``; ``single_miss_pct`` is one graph alone."""
+    import subprocess
+    import sys
+
+    by_count = {1: single_miss_pct}
+    if not single_miss_pct < limit_pct:
+        return {"graphs": 0, "miss_pct_by_count": by_count, "limit_pct": limit_pct}
+    ok = 1
+    for k in range(2, max_graphs + 1):
+        with tempfile.TemporaryDirectory(prefix="tvsim-bench-par-") as tmp:
+            bags = [Path(tmp) / f"g{i}" for i in range(k)]
+            procs = [subprocess.Popen([sys.executable, "-m", "tvsim", "run", "cruise_vector_20", "--clock", "realtime",
+                                       "--duration", f"{sim_s:g}", "--domain", "auto", "--record", str(b), "--quiet"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for b in bags]
+            codes = [p.wait() for p in procs]
+            misses = [_miss_pct(b) if c == 0 else float("inf") for b, c in zip(bags, codes)]
+        by_count[k] = max(misses)
+        if not by_count[k] < limit_pct:
+            break
+        ok = k
+    return {"graphs": ok, "miss_pct_by_count": by_count, "limit_pct": limit_pct}
 
 
 def graph_figures(quick: bool, progress=lambda s: None) -> dict:
@@ -160,4 +195,6 @@ def graph_figures(quick: bool, progress=lambda s: None) -> dict:
     ls = lockstep_rtf(1.5 if quick else 4.0)
     progress("realtime graph")
     rt = realtime_graph(10.0 if quick else 60.0)
-    return {"floor_loop": floor, "floor_rclpy": rfloor, "lockstep_rtf": ls, "realtime": rt}
+    progress("parallel graphs")
+    par = parallel_graphs(rt.get("deadline_miss_pct", float("inf")), 10.0 if quick else 30.0)
+    return {"floor_loop": floor, "floor_rclpy": rfloor, "lockstep_rtf": ls, "realtime": rt, "parallel": par}

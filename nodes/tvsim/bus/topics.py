@@ -45,6 +45,8 @@ class NodeSpec(StrictModel):
     restart_backoff_s: float = Field(default=1.0, ge=0.0, le=60.0)  # doubled at each restart
     heartbeat_timeout_s: float = Field(default=1.0, ge=0.2, le=60.0)  # silent this long (realtime): failed
     safe_after_s: float = Field(default=0.5, ge=0.05, le=60.0)  # an input stale this long (realtime): safe mode
+    cpu_affinity: tuple[int, ...] | None = None  # realtime host: CPUs the process may run on (docs/REALTIME.md)
+    sched_fifo_priority: int | None = Field(default=None, ge=1, le=99)  # realtime host: SCHED_FIFO priority
 
 
 class TopicSpec(StrictModel):

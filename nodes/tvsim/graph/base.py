@@ -439,6 +439,11 @@ def run_node(cls, args=None) -> int:
     code = 0
     try:
         node = cls()
+        if node.clock_mode == "realtime":
+            from tvsim.graph.rt_host import apply_rt_settings
+
+            for line in apply_rt_settings(node.bus.nodes[node.get_name()]):
+                print(f"{node.get_name()}: {line}", flush=True)
         node.warm_up()
         print(f"{node.get_name()} ready", flush=True)
         spin = node.spin_lockstep if node.clock_mode == "lockstep" else node.spin_realtime

@@ -23,20 +23,23 @@ NODES = ("controller", "nozzle_kinematics", "actuators", "load_estimator", "engi
 EXAMPLES = 60
 
 
-@pytest.fixture(scope="module")
-def nodes():
+def _node_class(name: str):
+    """The node class of a graph node (the one subclass of BusNode in its module)."""
     import importlib
 
-    import rclpy
-
+    from tvsim.graph.base import BusNode
     from tvsim.graph_cli import NODE_MODULES
 
+    mod = importlib.import_module(NODE_MODULES[name])
+    return next(v for v in vars(mod).values() if isinstance(v, type) and issubclass(v, BusNode) and v is not BusNode)
+
+
+@pytest.fixture(scope="module")
+def nodes():
+    import rclpy
+
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs", "-p", "clock:=realtime"])
-    made = {}
-    for n in NODES:
-        mod = importlib.import_module(NODE_MODULES[n])
-        cls = next(v for k, v in vars(mod).items() if k.endswith("Node") and k != "BusNode" and isinstance(v, type))
-        made[n] = cls()
+    made = {n: _node_class(n)() for n in NODES}
     yield made
     for node in made.values():
         node.destroy_node()
@@ -47,17 +50,12 @@ def _cases():
     """(node, input key, topic, field path) for every numeric field of every input."""
     from tvsim.bus.msgdefs import load_message_defs
     from tvsim.bus.topics import load_bus
-    from tvsim.graph.supervisor import GRAPH_NODES  # noqa: F401 - the graph's node names
-    from tvsim.graph_cli import NODE_MODULES
-    import importlib
 
     bus = load_bus()
     defs = load_message_defs()
     out = []
     for n in NODES:
-        mod = importlib.import_module(NODE_MODULES[n])
-        cls = next(v for k, v in vars(mod).items() if k.endswith("Node") and k != "BusNode" and isinstance(v, type))
-        for key, topic in cls.inputs.items():
+        for key, topic in _node_class(n).inputs.items():
             t = bus.topic(topic)
             for path, typ in field_paths(defs, t.type).items():
                 if typ.startswith("float") and "." not in path:  # nested sequences: their own case below

@@ -215,7 +215,8 @@ class _Harness:
             self.pubs[spec.name].publish(msg)
             self.last_pub[spec.name] = time.monotonic()
 
-    def start_tick(self, stop: bool = False) -> None:
+    def tick(self, stop: bool = False) -> None:
+        """The start tick our realtime nodes wait for (tick 0), or the stop at the end."""
         from tvsim_msgs.msg import LockstepTick
 
         self.tick_pub.publish(LockstepTick(tick=0, stop=stop))
@@ -291,7 +292,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
         t_settle = time.monotonic() + 1.0  # the subscriptions match
         while time.monotonic() < t_settle:
             rclpy.spin_once(node, timeout_sec=0.02)
-        h.start_tick()
+        h.tick()
         t0 = time.monotonic()
         marks = {}
         while (t := time.monotonic() - t0) < tl.end:
@@ -306,7 +307,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
         for _ in range(50):  # what is still queued
             rclpy.spin_once(node, timeout_sec=0.01)
         alive = proc is None or proc.poll() is None
-        h.start_tick(stop=True)
+        h.tick(stop=True)
         _judge(rep, h, tl, t0, end, marks, alive, proc)
     finally:
         node.destroy_node()

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+from numba import njit
 
 __all__ = ["SolveResult", "newton", "fd_jacobian"]
 
@@ -28,8 +29,41 @@ class SolveResult:
     jacobian: np.ndarray | None
 
 
+@njit(cache=True)
+def _eliminate(m: np.ndarray) -> bool:
+    """Forward elimination with partial pivoting of the augmented matrix ``m`` in place; False if singular."""
+    n = m.shape[0]
+    for k in range(n):
+        p, big = k, abs(m[k, k])
+        for i in range(k + 1, n):  # the first largest pivot, as argmax picks it
+            if abs(m[i, k]) > big:
+                p, big = i, abs(m[i, k])
+        if m[p, k] == 0.0 or not np.isfinite(m[p, k]):
+            return False
+        if p != k:
+            for j in range(n + 1):
+                m[k, j], m[p, j] = m[p, j], m[k, j]
+        for i in range(k + 1, n):
+            f = m[i, k] / m[k, k]
+            for j in range(n + 1):
+                m[i, j] -= f * m[k, j]
+    return True
+
+
+@njit(cache=True)
+def _back(m: np.ndarray) -> np.ndarray:
+    n = m.shape[0]
+    x = np.zeros(n)
+    for k in range(n - 1, -1, -1):
+        acc = 0.0
+        for j in range(k + 1, n):
+            acc += m[k, j] * x[j]
+        x[k] = (m[k, n] - acc) / m[k, k]
+    return x
+
+
 def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Gaussian elimination with partial pivoting on element-wise numpy operations.
+    """Gaussian elimination with partial pivoting, compiled (numba), in a fixed order of operations.
 
     Used instead of LAPACK so that the result does not depend on BLAS kernels or memory
     alignment: the same inputs give the same bits in every process (the node graph in
@@ -37,17 +71,9 @@ def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """
     n = b.size
     m = np.hstack([a.astype(float), b.reshape(n, 1).astype(float)])
-    for k in range(n):
-        p = k + int(np.argmax(np.abs(m[k:, k])))
-        if m[p, k] == 0.0 or not np.isfinite(m[p, k]):
-            raise np.linalg.LinAlgError("singular Jacobian")
-        if p != k:
-            m[[k, p]] = m[[p, k]]
-        m[k + 1:] -= np.multiply.outer(m[k + 1:, k] / m[k, k], m[k])
-    x = np.zeros(n)
-    for k in range(n - 1, -1, -1):
-        x[k] = (m[k, n] - np.sum(m[k, k + 1:n] * x[k + 1:])) / m[k, k]
-    return x
+    if not _eliminate(m):
+        raise np.linalg.LinAlgError("singular Jacobian")
+    return _back(m)
 
 
 def fd_jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, r0: np.ndarray, step: float = 1e-6) -> np.ndarray:

@@ -16,7 +16,8 @@ pytestmark = pytest.mark.ros
 TIMEOUT_S = 300.0
 OUTPUT = {"flight_conditions": "/fcc/flight_condition", "controller": "/fadec/command", "nozzle_kinematics": "/nozzle/state",
           "actuators": "/nozzle/actuator_state", "load_estimator": "/nozzle/loads", "engine": "/engine/state"}
-KILL_EVERY_S = 4.0
+KILL_EVERY_S = 3.5
+REJOIN_S = 14.0  # after the last kill: back-off 1 s plus a start-up that takes 3-10 s on a loaded machine
 
 
 def _faults(run_cli, env, bag) -> list[tuple[str, str, str]]:
@@ -49,9 +50,10 @@ def test_restart_policy_brings_each_killed_node_back_in_turn(tmp_path, ros_env, 
     bag = tmp_path / "bag"
     kills = {n: 2.0 + KILL_EVERY_S * i for i, n in enumerate(GRAPH_NODES)}
     args = [a for n in GRAPH_NODES for a in ("--restart", n)] + [a for n, t in kills.items() for a in ("--fault", f"kill:{n}@{t:g}")]
-    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", f"{max(kills.values()) + 8:g}",
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", f"{max(kills.values()) + REJOIN_S:g}",
                    "--record", str(bag), "--quiet", *args, env=env, timeout=TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "restart 1/3" in proc.stdout + proc.stderr and "rejoined" in proc.stdout  # said on the command line too
     ev = _faults(run_cli, env, bag)
     for n in GRAPH_NODES:
         assert ("supervisor", "node_exit", f"process {n} exited with code 70 (the injected kill)") in ev, n
@@ -62,3 +64,4 @@ def test_restart_policy_brings_each_killed_node_back_in_turn(tmp_path, ros_env, 
         i = max(range(len(gaps)), key=gaps.__getitem__)
         assert gaps[i] > 1.0, (n, gaps[i])  # the gap while it was down (back-off 1 s plus its start-up)
         assert len(st) - i - 1 > 20, n  # and it published again after rejoining
+        assert all(b > a for a, b in zip(st, st[1:])), n  # in order: the restarted node joins at the current tick

@@ -1,4 +1,4 @@
-"""The supervisor's restart policy, ./tvsim graph on a live system, and ./tvsim demo."""
+"""The supervisor's default policy, ./tvsim graph on a live system, and ./tvsim demo (restarts: test_node_loss.py)."""
 
 from __future__ import annotations
 
@@ -8,13 +8,10 @@ import sys
 import time
 from pathlib import Path
 
-import psutil
 import pytest
 
-from tvsim.bag.reader import iter_raw
 from tvsim.bag.signals import bag_summary
 from tvsim.bus.topics import load_bus
-from tvsim.graph.recorder_node import header_stamp_ns
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.ros
@@ -23,48 +20,6 @@ pytestmark = pytest.mark.ros
 def _start(args: list[str], env: dict) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "tvsim", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, cwd=ROOT, env=env)
-
-
-def _node_process(sup: psutil.Process, name: str, timeout: float = 60.0) -> psutil.Process:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        for c in sup.children(recursive=True):
-            cmd = c.cmdline()
-            if "node" in cmd and name in cmd:
-                return c
-        time.sleep(0.2)
-    raise AssertionError(f"no {name} process")
-
-
-def _wait_messages(bag: Path, topic: str, n: int, timeout: float = 90.0) -> None:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if list(bag.glob("*.mcap")) and sum(1 for _ in iter_raw(bag, [topic])) >= n:
-            return
-        time.sleep(0.5)
-    raise AssertionError("the run did not get going")
-
-
-def _stamps(bag: Path, topic: str) -> list[int]:
-    return [header_stamp_ns(d) for _, _, _, _, d in iter_raw(bag, [topic])]
-
-
-def test_restart_policy_brings_a_killed_node_back(tmp_path, ros_env):
-    bag = tmp_path / "restart"
-    sup = _start(["run", "cruise_vector_20", "--clock", "realtime", "--duration", "20", "--record", str(bag),
-                  "--restart", "load_estimator", "--quiet"], ros_env())
-    victim = _node_process(psutil.Process(sup.pid), "load_estimator")
-    _wait_messages(bag, "/nozzle/loads", 100)  # two seconds into the run
-    victim.kill()
-    out, err = sup.communicate(timeout=120)
-    assert sup.returncode == 0, err[-2000:]
-    assert "process load_estimator exited" in out and "restart 1/3" in out and "load_estimator rejoined" in out, out + err
-    st = _stamps(bag, "/nozzle/loads")
-    gaps = [(b - a) * 1e-9 for a, b in zip(st, st[1:])]
-    assert max(gaps) > 1.0, (out, len(st), max(gaps))  # the gap while it was down (start-up takes seconds)
-    after = [s for s in st if s > st[gaps.index(max(gaps))]]
-    assert len(after) > 50  # and it published again at its rate after rejoining
-    assert all(b > a for a, b in zip(st, st[1:]))
 
 
 def test_abort_policy_is_the_default_and_restart_needs_a_known_node(run_cli, ros_env):

@@ -172,3 +172,6 @@ def newton(
     if norm < tol:
         return SolveResult(x, r, True, "converged", max_iter, evals, norm, jac)
     return SolveResult(best[1], best[2], False, f"no convergence (max |residual| {best[0]:.2e})", max_iter, evals, best[0], jac)
+
+
+_solve(np.eye(2), np.ones(2))  # compile (or load from the numba cache) at import, not in a realtime step

@@ -133,3 +133,18 @@ def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
     # roots u = (-b -/+ root)/(2a); the subsonic one is 2/(-b + root) (stable form)
     u = 2.0 / (-b + root) if (-b + root) > 0.0 else 1.0
     return min(math.sqrt(u), 1.0)
+
+
+def _compile_now() -> None:
+    """Compile (or load from the numba cache) every function at import, never in a realtime step."""
+    for sup in (False, True):
+        mach_from_flow_function(0.02, 1.4, 287.0, sup)
+        mach_from_area_ratio(1.5, 1.4, sup)
+    pt_over_ps(0.5, 1.4)
+    area_ratio(2.0, 1.4)
+    mach_from_lambda(lambda_from_mach(0.5, 1.4), 1.4)
+    q_lambda(0.5, 1.4)
+    impulse_mach(600.0, 300.0, 1.4, 287.0)
+
+
+_compile_now()

@@ -257,3 +257,15 @@ class Gas:
 
 GAS = Gas()
 """The one gas model instance (immutable)."""
+
+
+def _compile_now() -> None:
+    """Compile (or load from the numba cache) every kernel at import, never in the middle of a realtime run."""
+    _k_compress(300.0, 2.0, 0.9, 0.0)
+    _k_expand(1500.0, 2.0, 0.9, 0.02)
+    _k_work_to_pr(1500.0, 1e5, 0.9, 0.02)
+    _k_t_from_h(1e6, 0.02, 900.0)
+    _k_gamma(300.0, 0.0)
+
+
+_compile_now()

@@ -4,14 +4,11 @@ Total/static ratios, the mass-flow function, the gas-dynamic function q(lambda) 
 paper's eq 35 uses, area-Mach relations and the impulse function. The ratio of specific
 heats ``g`` is passed in (evaluated by the caller from :mod:`thermo` at the local state),
 which is the usual gas-dynamic-function practice of component-level engine models.
-Scalar functions, compiled with numba (the engine cycle calls them tens of times per evaluation).
 """
 
 from __future__ import annotations
 
 import math
-
-from numba import njit
 
 __all__ = [
     "tt_over_ts",
@@ -28,31 +25,26 @@ __all__ = [
 ]
 
 
-@njit(cache=True)
 def tt_over_ts(mach: float, g: float) -> float:
     """Tt/T [-]."""
     return 1.0 + 0.5 * (g - 1.0) * mach * mach
 
 
-@njit(cache=True)
 def pt_over_ps(mach: float, g: float) -> float:
     """Pt/p [-]."""
     return tt_over_ts(mach, g) ** (g / (g - 1.0))
 
 
-@njit(cache=True)
 def flow_function(mach: float, g: float, r: float) -> float:
     """W sqrt(Tt) / (Pt A) [kg K^0.5/(N s)] at Mach ``mach``."""
     return math.sqrt(g / r) * mach * tt_over_ts(mach, g) ** (-(g + 1.0) / (2.0 * (g - 1.0)))
 
 
-@njit(cache=True)
 def flow_function_max(g: float, r: float) -> float:
     """The choked (Mach 1) flow function."""
     return flow_function(1.0, g, r)
 
 
-@njit(cache=True)
 def mach_from_flow_function(ff: float, g: float, r: float, supersonic: bool = False) -> tuple[float, bool]:
     """Mach with flow function ``ff``; returns (mach, choked).
 
@@ -80,13 +72,11 @@ def mach_from_flow_function(ff: float, g: float, r: float, supersonic: bool = Fa
     return m, False
 
 
-@njit(cache=True)
 def area_ratio(mach: float, g: float) -> float:
     """A/A* [-] at Mach ``mach``."""
     return flow_function(1.0, g, 1.0) / flow_function(mach, g, 1.0)
 
 
-@njit(cache=True)
 def mach_from_area_ratio(ar: float, g: float, supersonic: bool) -> float:
     """Mach with A/A* = ``ar`` (>= 1) on the chosen branch."""
     if ar <= 1.0:
@@ -95,26 +85,22 @@ def mach_from_area_ratio(ar: float, g: float, supersonic: bool) -> float:
     return m
 
 
-@njit(cache=True)
 def lambda_from_mach(mach: float, g: float) -> float:
     """Velocity coefficient lambda = V / a_cr [-]."""
     return math.sqrt((g + 1.0) / 2.0 * mach * mach / tt_over_ts(mach, g))
 
 
-@njit(cache=True)
 def mach_from_lambda(lam: float, g: float) -> float:
     """Mach from the velocity coefficient."""
     lam2 = lam * lam
     return math.sqrt(2.0 / (g + 1.0) * lam2 / (1.0 - (g - 1.0) / (g + 1.0) * lam2))
 
 
-@njit(cache=True)
 def q_lambda(lam: float, g: float) -> float:
     """Gas-dynamic flow function q(lambda) = (rho V)/(rho V)_cr [-] (eq 35)."""
     return lam * ((g + 1.0) / 2.0) ** (1.0 / (g - 1.0)) * (1.0 - (g - 1.0) / (g + 1.0) * lam * lam) ** (1.0 / (g - 1.0))
 
 
-@njit(cache=True)
 def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
     """Subsonic Mach with impulse per unit mass flow (p A + W V)/W = ``imp_per_w`` [m/s].
 
@@ -133,18 +119,3 @@ def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
     # roots u = (-b -/+ root)/(2a); the subsonic one is 2/(-b + root) (stable form)
     u = 2.0 / (-b + root) if (-b + root) > 0.0 else 1.0
     return min(math.sqrt(u), 1.0)
-
-
-def _compile_now() -> None:
-    """Compile (or load from the numba cache) every function at import, never in a realtime step."""
-    for sup in (False, True):
-        mach_from_flow_function(0.02, 1.4, 287.0, sup)
-        mach_from_area_ratio(1.5, 1.4, sup)
-    pt_over_ps(0.5, 1.4)
-    area_ratio(2.0, 1.4)
-    mach_from_lambda(lambda_from_mach(0.5, 1.4), 1.4)
-    q_lambda(0.5, 1.4)
-    impulse_mach(600.0, 300.0, 1.4, 287.0)
-
-
-_compile_now()

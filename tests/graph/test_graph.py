@@ -121,7 +121,7 @@ def test_sigint_stops_everything_and_closes_the_bag(tmp_path, ros_env):
     t0 = time.monotonic()
     sup.send_signal(signal.SIGINT)
     sup.communicate(timeout=20)
-    assert time.monotonic() - t0 < 5.0
+    assert time.monotonic() - t0 < 8.0  # nodes 1 s + SIGINT grace, recorder last: no hang (5 s was missed on a loaded CI)
     assert sup.returncode == 130
     assert not [k for k in kids if k.is_running() and k.status() != psutil.STATUS_ZOMBIE]
     assert (bag / "metadata.yaml").is_file()

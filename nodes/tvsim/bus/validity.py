@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Mapping
 
-__all__ = ["range_problem", "field_paths", "float_paths", "nonfinite_field", "values_at", "MessageCheck"]
+__all__ = ["range_problem", "field_paths", "float_paths", "values_at", "MessageCheck"]
 
 
 def _values(msg: Any, parts: tuple[str, ...]) -> list:
@@ -66,12 +66,11 @@ class MessageCheck:
 
 
 def range_problem(msg: Any, valid: Mapping[str, tuple[float, float]]) -> str | None:
-    """The first field outside its range (or not finite), as ``field = value outside [lo, hi] unit``; None if all pass."""
-    for path, (lo, hi) in valid.items():
-        for v in values_at(msg, path):
-            if not math.isfinite(v) or v < lo or v > hi:
-                return f"{path} = {v:.6g} outside [{lo:g}, {hi:g}]"
-    return None
+    """The first field outside its range (or not finite), as ``field = value outside [lo, hi]``; None if all pass.
+
+    The same check the consumers run (:class:`MessageCheck`), for a one-off message.
+    """
+    return MessageCheck((), valid).out_of_range(msg)
 
 
 def field_paths(defs: Mapping[str, Any], type_name: str, prefix: str = "") -> dict[str, str]:
@@ -93,11 +92,3 @@ def float_paths(defs: Mapping[str, Any], type_name: str) -> list[str]:
     """The floating-point field paths of a message type (what must be finite)."""
     return [p for p, t in field_paths(defs, type_name).items() if t.startswith("float")]
 
-
-def nonfinite_field(msg: Any, paths: Iterable[str]) -> str | None:
-    """The first float field (of ``paths``) holding a NaN or an infinity; None if every one is finite."""
-    for path in paths:
-        for v in values_at(msg, path):
-            if not math.isfinite(v):
-                return f"{path} = {v}"
-    return None

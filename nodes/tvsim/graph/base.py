@@ -358,8 +358,7 @@ class BusNode(Node):
         try:
             outs = self.compute(tick, t_s)
             self._last_outs = outs
-            if ("model", "rejected_input") in self._reported:
-                self._reported.discard(("model", "rejected_input"))
+            self._reported.discard(("model", "rejected_input"))  # a good step ends a domain-error episode
         except DomainError as exc:  # the held inputs lie outside the model's domain: count, report, hold the outputs
             self.rejected += 1
             if ("model", "rejected_input") not in self._reported:

@@ -102,13 +102,6 @@ class _Timeline:
         return cls(settle, stim, stale, recover, nan, oor, tail, tail + 0.5)
 
 
-def _finite_paths(type_name: str) -> list[str]:
-    from tvsim.bus.msgdefs import load_message_defs
-    from tvsim.bus.validity import float_paths
-
-    return float_paths(load_message_defs(), type_name)
-
-
 class _Harness:
     """The rest of the bus, as one rclpy node: publishes the inputs, records the outputs."""
 
@@ -139,7 +132,9 @@ class _Harness:
     def listen(self, offered: dict[str, Any]) -> None:
         from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+        from tvsim.bus.msgdefs import load_message_defs
         from tvsim.bus.ros import message_class, qos_profile
+        from tvsim.bus.validity import MessageCheck, float_paths
 
         for t in self.outputs:
             qos = qos_profile(self.bus.qos_of(t))
@@ -148,12 +143,11 @@ class _Harness:
             if got is not None and got.reliability != ReliabilityPolicy.RELIABLE:  # measure it anyway: the QoS check fails
                 qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT, durability=qos.durability)
             self.rx[t.name] = []
-            paths = _finite_paths(t.type)
-            self.node.create_subscription(message_class(t.type), t.name, self._on_output(t.name, paths), qos)
+            check = MessageCheck(float_paths(load_message_defs(), t.type), {})  # what a consumer checks for NaN
+            self.node.create_subscription(message_class(t.type), t.name, self._on_output(t.name, check), qos)
 
-    def _on_output(self, topic: str, paths: list[str]):
+    def _on_output(self, topic: str, check):
         from tvsim.bus.convert import stamp_of
-        from tvsim.bus.validity import values_at
 
         resp = self.stim.response if self.stim is not None and self.stim.output == topic else None
 
@@ -169,7 +163,7 @@ class _Harness:
                 if msg.source == self.name:
                     self.faults.append((now, msg.kind, msg.detail))
                 return
-            finite = all(math.isfinite(v) for p in paths for v in values_at(msg, p))
+            finite = check.nonfinite(msg) is None
             y = math.nan
             if resp is not None:
                 try:

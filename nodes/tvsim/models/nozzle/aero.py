@@ -46,10 +46,11 @@ from functools import lru_cache
 import numpy as np
 
 from tvsim.errors import DomainError
+from tvsim.models.nozzle.aero_kernels import area_mach_table, k_channel, k_exit_thrust, k_min_section, k_pressures, k_resultants, pm_table
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
-__all__ = ["NozzleInlet", "FlapLoads", "NozzleAero", "prandtl_meyer", "mach_from_prandtl_meyer"]
+__all__ = ["NozzleInlet", "FlapLoads", "NozzleAero"]
 
 
 @dataclass(frozen=True)
@@ -102,93 +103,14 @@ class FlapLoads:
     p_div_pa: np.ndarray  # shape (2, n): upper, lower
 
 
-def prandtl_meyer(m: np.ndarray, g: float) -> np.ndarray:
-    """Prandtl-Meyer function nu(M) [rad] (M >= 1)."""
-    m = np.maximum(m, 1.0)
-    a = math.sqrt((g + 1) / (g - 1))
-    b = np.sqrt(m * m - 1.0)
-    return a * np.arctan(b / a) - np.arctan(b)
-
-
 @lru_cache(maxsize=64)
-def _pm_table(g_key: float) -> tuple[np.ndarray, np.ndarray]:
-    m = 1.0 + np.geomspace(1e-8, 9.0, 6000)
-    return prandtl_meyer(m, g_key), m
+def _tables(g_key: float) -> tuple[np.ndarray, ...]:
+    """Start tables of the inverses for a gamma rounded to 1e-4: subsonic and supersonic A/A*, nu(M)."""
+    return (*area_mach_table(g_key, False), *area_mach_table(g_key, True), *pm_table(g_key))
 
 
-def mach_from_prandtl_meyer(nu: np.ndarray, g: float) -> np.ndarray:
-    """Inverse of :func:`prandtl_meyer`: table start, then Newton (vectorised)."""
-    nu = np.clip(nu, 0.0, 0.95 * (math.pi / 2) * (math.sqrt((g + 1) / (g - 1)) - 1))
-    tab_nu, tab_m = _pm_table(round(g, 4))
-    m = np.maximum(np.interp(nu, tab_nu, tab_m), 1.0 + 1e-12)
-    for _ in range(10):
-        f = prandtl_meyer(m, g) - nu
-        df = np.sqrt(m * m - 1.0) / (m * (1 + 0.5 * (g - 1) * m * m))
-        step = f / np.maximum(df, 1e-9)
-        m = np.maximum(m - step, 1.0 + 1e-12)
-        if float(np.max(np.abs(step))) < 1e-12:
-            break
-    return np.where(nu <= 0.0, 1.0, m)
-
-
-@lru_cache(maxsize=64)
-def _area_mach_table(g_key: float, supersonic: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(A/A*, Mach) on one branch, dense in log(A/A* - 1), for a gamma rounded to 1e-4."""
-    g = g_key
-    if supersonic:
-        m = 1.0 + np.geomspace(1e-7, 5.0, 6000)
-    else:
-        m = 1.0 - np.geomspace(1e-7, 1.0 - 1e-4, 6000)
-    ar = (1 / m) * ((2 / (g + 1)) * (1 + 0.5 * (g - 1) * m * m)) ** ((g + 1) / (2 * (g - 1)))
-    order = np.argsort(ar)
-    return ar[order], m[order]
-
-
-def _mach_from_area(ar: np.ndarray, g: float, supersonic: bool) -> np.ndarray:
-    """Vectorised A/A* -> Mach on one branch: table interpolation, then one Newton step."""
-    ar = np.maximum(ar, 1.0)
-    tab_ar, tab_m = _area_mach_table(round(g, 4), supersonic)
-    m = np.interp(ar, tab_ar, tab_m)
-    k = (g + 1) / (2 * (g - 1))
-    t = 1 + 0.5 * (g - 1) * m * m
-    base = ((2 / (g + 1)) * t) ** k
-    df = base * ((m * m - 1) / (m * m * t))
-    ok = np.abs(df) > 1e-9
-    m = np.where(ok, m - (base / m - ar) / np.where(ok, df, 1.0), m)
-    m = np.maximum(m, 1.0) if supersonic else np.minimum(m, 1.0)
-    return np.where(ar <= 1.0 + 1e-12, 1.0, m)
-
-
-def _mach_from_area_newton(ar: np.ndarray, g: float, supersonic: bool) -> np.ndarray:
-    """Vectorised A/A* -> Mach on one branch (Newton on the flow function); the reference."""
-    ar = np.maximum(ar, 1.0)
-    # starting points from the asymptotes: subsonic M ~ 1/ar-like, supersonic from the
-    # near-sonic expansion M - 1 ~ sqrt(2 (ar - 1) / (g + 1)) blended with the large-ar form
-    if supersonic:
-        m = 1.0 + np.sqrt(2.0 * (ar - 1.0) / (g + 1.0)) * (1.0 + 0.3 * (ar - 1.0)) + 1e-6
-    else:
-        m = np.clip(0.58 / ar, 1e-3, 0.99)
-    k = (g + 1) / (2 * (g - 1))
-    for _ in range(60):
-        t = 1 + 0.5 * (g - 1) * m * m
-        base = ((2 / (g + 1)) * t) ** k
-        f = base / m - ar
-        df = base * ((m * m - 1) / (m * m * t))
-        step = f / np.where(np.abs(df) < 1e-12, -1e-12, df)
-        m_new = np.maximum(m - step, 1.0 + 1e-9) if supersonic else np.clip(m - step, 1e-6, 1.0 - 1e-9)
-        done = float(np.max(np.abs(m_new - m))) < 1e-13
-        m = m_new
-        if done:
-            break
-    return np.where(ar <= 1.0 + 1e-12, 1.0, m)
-
-
-def _pt_over_p(m: np.ndarray, g: float) -> np.ndarray:
-    return (1 + 0.5 * (g - 1) * m * m) ** (g / (g - 1))
-
-
-def _trapz(y: np.ndarray, x: np.ndarray) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * (x[1:] - x[:-1])))
+def _sonic_pt_over_p(g: float) -> float:
+    return (0.5 * (g + 1)) ** (g / (g - 1))
 
 
 class NozzleAero:
@@ -201,27 +123,12 @@ class NozzleAero:
         self._fd = np.linspace(0.0, 1.0, a.points_divergent)
         self._fe = np.linspace(0.0, 1.0, a.points_exit)
 
-    def _walls(self, pose: NozzlePose):
-        """Global wall points (upper, lower) of both flaps, shape (n, 2) each."""
-        g = self.g
-        e_u = np.array([0.0, g.h7_m / 2])
-        e_l = np.array([0.0, -g.h7_m / 2])
-        du, dl = np.array(pose.d_upper), np.array(pose.d_lower)
-        pu, pl = np.array(pose.p_upper), np.array(pose.p_lower)
-        fc, fd = self._fc[:, None], self._fd[:, None]
-        return (e_u + fc * (du - e_u), e_l + fc * (dl - e_l), du + fd * (pu - du), dl + fd * (pl - dl))
-
     def min_section_ratio(self, pose: NozzlePose) -> float:
         """Minimum channel height / geometric throat height (geometric part of eq 34)."""
-        _, _, du_w, dl_w = self._walls(pose)
-        def min_dist(points: np.ndarray, seg0: np.ndarray, seg1: np.ndarray) -> float:
-            d = seg1 - seg0
-            rel = points - seg0
-            t = np.clip((rel[:, 0] * d[0] + rel[:, 1] * d[1]) / float(d[0] * d[0] + d[1] * d[1]), 0.0, 1.0)
-            gap = points - (seg0 + t[:, None] * d)
-            return float(np.min(np.hypot(gap[:, 0], gap[:, 1])))
-        h = min(min_dist(du_w, dl_w[0], dl_w[-1]), min_dist(dl_w, du_w[0], du_w[-1]), pose.h8_m)
-        return h / pose.h8_m
+        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
+        h = k_min_section(float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx), float(ply),
+                          self._fd)
+        return min(h, pose.h8_m) / pose.h8_m
 
     def c_a8e(self, pose: NozzlePose) -> float:
         """Effective throat-area coefficient (eq 34)."""
@@ -235,51 +142,31 @@ class NozzleAero:
         ``reference_pose`` (the same A8 and A9 undeflected) gives C_th,axis for C_thR;
         without it C_thR is computed against a symmetric copy of ``pose``.
         """
-        g, gm = self.g, inlet.gamma
+        g, gm = self.g, float(inlet.gamma)
         _check_inlet(inlet)
         w = g.width_m
-        cu, cl, du_w, dl_w = self._walls(pose)
-        h_conv = np.hypot(cu[:, 0] - cl[:, 0], cu[:, 1] - cl[:, 1])  # element-wise: reproducible bits
-        h_div = np.hypot(du_w[:, 0] - dl_w[:, 0], du_w[:, 1] - dl_w[:, 1])
+        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
+        h_conv, h_div = k_channel(float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx),
+                                  float(ply), g.h7_m / 2, self._fc, self._fd)
         ff_star = math.sqrt(gm / inlet.r_j_kg_k) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))
         c_a8e = self.c_a8e(pose)
         a_eff = pose.a8_m2 * c_a8e
         a_star_flow = inlet.w_kg_s * math.sqrt(inlet.tt_k) / (inlet.pt_pa * ff_star)
         npr = inlet.pt_pa / inlet.p_amb_pa
-        choked = bool(npr >= float(_pt_over_p(np.array(1.0), gm)))
+        choked = bool(npr >= _sonic_pt_over_p(gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
-        p_conv = inlet.pt_pa / _pt_over_p(_mach_from_area(h_conv * w / a_star, gm, False), gm)
-        delta = pose.vector_geom_rad
-        if choked:
-            m1d = _mach_from_area(h_div * w / a_eff, gm, True)
-            nu = prandtl_meyer(m1d, gm)
-            turn = delta * np.exp(-self._fd * g.l_dp_m / (g.aero.turning_relaxation_throat_heights * pose.h8_m))
-            p_u = inlet.pt_pa / _pt_over_p(mach_from_prandtl_meyer(nu - turn, gm), gm)
-            p_l = inlet.pt_pa / _pt_over_p(mach_from_prandtl_meyer(nu + turn, gm), gm)
-        else:
-            p_u = p_l = inlet.pt_pa / _pt_over_p(_mach_from_area(h_div * w / a_star, gm, False), gm)
-        sep = []
-        p_div = []
-        k_sep = g.aero.separation_pressure_ratio * inlet.p_amb_pa
-        for p in (p_u, p_l):  # Summerfield: separated from the first point below k p_amb
-            below = np.nonzero(p < k_sep)[0]
-            if below.size:
-                p = p.copy()
-                p[below[0]:] = inlet.p_amb_pa
-            sep.append(bool(below.size))
-            p_div.append(p)
+        delta = float(pose.vector_geom_rad)
+        decay = g.l_dp_m / (g.aero.turning_relaxation_throat_heights * pose.h8_m)
+        p_conv, p_u, p_l, sep_u, sep_l = k_pressures(
+            h_conv, h_div, self._fd, w, float(a_star), float(a_eff), float(inlet.pt_pa), gm, choked, delta, float(decay),
+            g.aero.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa), *_tables(round(gm, 4)))
         s_c = self._fc * g.l_ed_m
         s_d = self._fd * g.l_dp_m
-        q_c = p_conv - inlet.p_amb_pa
-        pe = w * _trapz(q_c, s_c)  # eq 23
-        xe = w * _trapz(q_c * s_c, s_c) / pe if pe != 0 else 0.0
-        forces, centres = [], []
-        for p in p_div:
-            q = p - inlet.p_amb_pa
-            f = w * _trapz(q, s_d)  # eq 21
-            forces.append(f)
-            centres.append(w * _trapz(q * s_d, s_d) / f if f != 0 else 0.0)  # eq 22
-        fx, fz, f_ideal = self._exit_thrust(pose, inlet, p_div[0][-1], p_div[1][-1])
+        pe, xe, f_u, xc_u, f_l, xc_l = k_resultants(p_conv, p_u, p_l, s_c, s_d, w, float(inlet.p_amb_pa))  # eq 21-23
+        seg_x, seg_y = float(pux) - float(plx), float(puy) - float(ply)
+        fx, fz, f_ideal = k_exit_thrust(float(p_u[-1]), float(p_l[-1]), float(pose.upper.ups), float(pose.lower.ups),
+                                        seg_x, seg_y, self._fe, w, float(inlet.pt_pa), float(inlet.tt_k), gm,
+                                        float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))  # eq 17
         c_th = math.hypot(fx, fz) / f_ideal  # eq 19-20
         c_th_axis = c_th
         if with_reference and abs(delta) > 1e-12 and reference_pose is not None:
@@ -289,35 +176,9 @@ class NozzleAero:
             c_th_axis = self.loads(reference_pose, ref_inlet, with_reference=False).c_th
         c_thr = c_th / c_th_axis  # eq 36
         return FlapLoads(
-            conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(forces[0], forces[1]),
-            div_centre_m=(centres[0], centres[1]), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
+            conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(f_u, f_l),
+            div_centre_m=(xc_u, xc_l), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
-            thrust_normal_n=-fz, npr=npr, choked=bool(choked), separated=(sep[0], sep[1]),
-            s_conv_m=s_c, p_conv_pa=np.vstack([p_conv, p_conv]), s_div_m=s_d, p_div_pa=np.vstack(p_div),
+            thrust_normal_n=-fz, npr=npr, choked=choked, separated=(bool(sep_u), bool(sep_l)),
+            s_conv_m=s_c, p_conv_pa=np.vstack([p_conv, p_conv]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
         )
-
-    def _exit_thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_up: float, p_lo: float) -> tuple[float, float, float]:
-        """Eq 17 over the exit segment; returns (F_x, F_z jet-side with z up, F_ideal)."""
-        gm, r = inlet.gamma, inlet.r_j_kg_k
-        cp = gm * r / (gm - 1)
-        pu, pl = np.array(pose.p_upper), np.array(pose.p_lower)
-        fe = self._fe
-        mid = 0.5 * (fe[1:] + fe[:-1])
-        p = p_lo + mid * (p_up - p_lo)
-        th = -pose.lower.ups + mid * (pose.upper.ups + pose.lower.ups)
-        seg = pu - pl
-        n = np.array([seg[1], -seg[0]]) / math.hypot(float(seg[0]), float(seg[1]))  # exit normal, downstream
-        seg_len = math.hypot(float(seg[0]), float(seg[1]))
-        da = seg_len * self.g.width_m / (fe.size - 1)
-        ratio = np.clip(p / inlet.pt_pa, 1e-6, 1.0)
-        v = np.sqrt(2 * cp * inlet.tt_k * (1 - ratio ** ((gm - 1) / gm)))
-        t = inlet.tt_k - v * v / (2 * cp)
-        rho = p / (r * t)
-        vn = v * (np.cos(th) * n[0] + np.sin(th) * n[1])
-        dm = rho * np.maximum(vn, 0.0) * da
-        dm *= inlet.w_kg_s / max(float(dm.sum()), 1e-12)  # renormalise to the throat flow
-        gauge = (p - inlet.p_amb_pa) * da
-        fx = float(np.sum(dm * v * np.cos(th)) + np.sum(gauge) * n[0])
-        fz = float(np.sum(dm * v * np.sin(th)) + np.sum(gauge) * n[1])
-        v_ideal = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm))) if inlet.pt_pa > inlet.p_amb_pa else 0.0
-        return fx, fz, max(inlet.w_kg_s * v_ideal, 1e-9)

@@ -47,6 +47,7 @@ class EngineState:
     residual_norm: float
     failed_steps: int
     jacobian: np.ndarray | None = None
+    z_prev: tuple[float, ...] | None = None  # the solution one step earlier (the predictor's second point)
 
 
 class Engine:
@@ -60,17 +61,18 @@ class Engine:
         Step [s] (default: the engine file's ``dt_s``).
     integrator : {"euler", "heun"}, optional
         Default: the engine file's ``integrator``.
-    tol : float
-        Residual tolerance of the per-step solve.
+    tol : float, optional
+        Residual tolerance of the per-step solve (relative flow and pressure mismatches);
+        default: the engine file's ``step_tol``.
     """
 
-    def __init__(self, model: CycleModel, dt_s: float | None = None, integrator: str | None = None, tol: float = 1e-8) -> None:
+    def __init__(self, model: CycleModel, dt_s: float | None = None, integrator: str | None = None, tol: float | None = None) -> None:
         self.model = model
         self.dt_s = dt_s or model.spec.dt_s
         self.integrator = integrator or model.spec.integrator
         if self.integrator not in ("euler", "heun"):
             raise ValueError(f"integrator must be 'euler' or 'heun' (got {self.integrator!r})")
-        self.tol = tol
+        self.tol = tol or model.spec.step_tol
 
     def initial_state(self, inputs: EngineInputs, t_s: float = 0.0) -> EngineState:
         """The steady state at the given fuel flow and nozzle, as a transient start."""
@@ -114,7 +116,8 @@ class Engine:
     def step(self, state: EngineState, inputs: EngineInputs, dt_s: float | None = None) -> EngineState:
         """Advance one step with inputs held; never raises on a failed solve."""
         dt = dt_s or self.dt_s
-        res, p = self._solve_at(state.nl_rpm, state.nh_rpm, state.z, state.jacobian, inputs)
+        z0 = state.z if state.z_prev is None else tuple(2.0 * a - b for a, b in zip(state.z, state.z_prev))  # linear predictor
+        res, p = self._solve_at(state.nl_rpm, state.nh_rpm, z0, state.jacobian, inputs)
         if p is None:
             return replace(state, t_s=state.t_s + dt, converged=False, iterations=res.iterations,
                            residual_norm=res.residual_norm, failed_steps=state.failed_steps + 1, jacobian=None)
@@ -131,4 +134,4 @@ class Engine:
                 nl, nh = state.nl_rpm + 0.5 * dt * (dnl + dnl2), state.nh_rpm + 0.5 * dt * (dnh + dnh2)
                 iters += res2.iterations
         return EngineState(state.t_s + dt, nl, nh, tuple(float(v) for v in res.x), p, True, iters,
-                           res.residual_norm, state.failed_steps, res.jacobian)
+                           res.residual_norm, state.failed_steps, res.jacobian, state.z)

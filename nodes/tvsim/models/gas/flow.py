@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 __all__ = [
     "tt_over_ts",
     "pt_over_ps",
@@ -25,21 +27,30 @@ __all__ = [
 ]
 
 
+# The scalar functions the engine's Newton loops call thousands of times per step are compiled
+# (numba) with one explicit signature each, compiled or loaded from the cache at import: calls
+# with ints, numpy scalars or bools are converted, never compiled anew mid-run.
+
+
+@njit("float64(float64, float64)", cache=True)
 def tt_over_ts(mach: float, g: float) -> float:
     """Tt/T [-]."""
     return 1.0 + 0.5 * (g - 1.0) * mach * mach
 
 
+@njit("float64(float64, float64)", cache=True)
 def pt_over_ps(mach: float, g: float) -> float:
     """Pt/p [-]."""
     return tt_over_ts(mach, g) ** (g / (g - 1.0))
 
 
+@njit("float64(float64, float64, float64)", cache=True)
 def flow_function(mach: float, g: float, r: float) -> float:
     """W sqrt(Tt) / (Pt A) [kg K^0.5/(N s)] at Mach ``mach``."""
     return math.sqrt(g / r) * mach * tt_over_ts(mach, g) ** (-(g + 1.0) / (2.0 * (g - 1.0)))
 
 
+@njit("float64(float64, float64)", cache=True)
 def flow_function_max(g: float, r: float) -> float:
     """The choked (Mach 1) flow function."""
     return flow_function(1.0, g, r)
@@ -50,6 +61,12 @@ def mach_from_flow_function(ff: float, g: float, r: float, supersonic: bool = Fa
 
     Above the choked value the result is Mach 1 with ``choked`` True (never NaN).
     """
+    return _mach_from_ff(ff, g, r, supersonic)
+
+
+@njit("Tuple((float64, boolean))(float64, float64, float64, boolean)", cache=True)
+def _mach_from_ff(ff: float, g: float, r: float, supersonic: bool) -> tuple[float, bool]:
+    """Newton on the flow function, on the chosen branch."""
     fmax = flow_function_max(g, r)
     if ff >= fmax:
         return 1.0, True

@@ -43,3 +43,9 @@ gains:
   t41_max: {kp: 2.0e-3, ki: 1.0e-2}     # kg/s per K
   sm_min:  {kp: 0.0, ki: 2.0e-1}        # kg/s per % margin (integral only: the margin estimate is noisy)
   nl_a8:   {kp: 3.0e-4, ki: 8.0e-4}     # A8 trim (fraction of the scheduled A8) per rpm
+compensation:
+  # compensated mode: the fed-forward C_A8e reaches the A8 command through a first-order lag
+  # (5 control periods) that spreads its steps so the A8 stroke commands move no faster than
+  # the deflection makes them (cruise_vector_20: upper A8 max |x - x_cmd| 0.50 % of stroke
+  # unshaped, 0.26 % shaped; NL variation 0.094 % -> 0.10 %; docs/CONTROL.md)
+  c_a8e_lag_s: 0.05

@@ -16,7 +16,8 @@ __all__ = ["demo_report", "FIGURES"]
 FIGURES = [
     ("nl_variation_pct", "nl_variation_pct", "NL variation during deflection", "%"),
     ("sm_hpc_variation_pct", "sm_hpc_variation_pct", "HPC surge-margin variation", "pts"),
-    ("a8_upper_fluctuation_pct", "a8_displacement_fluctuation_pct", "A8 upper displacement fluctuation", "% stroke"),
+    ("a8_upper_load_fluctuation_pct", "a8_displacement_fluctuation_pct", "A8 upper displacement from the load change", "% stroke"),
+    ("a8_upper_fluctuation_pct", None, "A8 upper max |x - x_cmd|", "% stroke"),
     ("nh_variation_pct", "nh_variation_pct", "NH variation", "%"),
     ("t41_variation_pct", "t41_variation_pct", "T41 variation", "%"),
     ("thrust_net_variation_pct", None, "net thrust variation", "%"),

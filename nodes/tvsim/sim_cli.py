@@ -115,12 +115,20 @@ PAPER = {
     "flow_capacity_change_pct_20deg": (-6.5, "C_A8e at 20 deg vs 0 (eq 34), spectrum at subsonic cruise"),
     "thrust_coeff_change_pct_20deg": (-0.5, "C_thR at 20 deg (eq 36), spectrum at subsonic cruise"),
     "a8_upper_load_ratio_20deg": (2.0, "|F_A8 upper| at 20 deg / at 0 deg, spectrum at subsonic cruise"),
-    "a8_displacement_fluctuation_pct": (1.225, "max |x - x_cmd| of the upper A8 actuator / its working stroke, cruise_vector_20"),
+    "a8_displacement_fluctuation_pct": (1.225, "upper A8 displacement caused by the load change: max |x(loads) - x(loads held at t 0)| "
+                                        "under the same commands / working stroke, cruise_vector_20 (sim/disturbance.py)"),
+    "a8_stroke_tracking_max_pct": ("-", "max |x - x_cmd| of the upper A8 actuator / its working stroke (the command as "
+                                   "published at the same instant: includes one bus period of transport), cruise_vector_20"),
+    "a8_stroke_tracking_rms_pct": ("-", "rms of the same, cruise_vector_20"),
     "nl_variation_pct": (1.78, "max |NL - NL(0)| / NL(0), cruise_vector_20"),
     "sm_hpc_variation_pct": (2.88, "max |SM_HPC - SM_HPC(0)| in margin points, cruise_vector_20"),
     "nh_variation_pct": ("small", "max |NH - NH(0)| / NH(0), cruise_vector_20"),
     "t41_variation_pct": ("small", "max |T41 - T41(0)| / T41(0), cruise_vector_20"),
 }
+
+
+_RUN_KEY = {"a8_displacement_fluctuation_pct": "a8_upper_load_fluctuation_pct",
+            "a8_stroke_tracking_max_pct": "a8_upper_fluctuation_pct", "a8_stroke_tracking_rms_pct": "a8_upper_tracking_rms_pct"}
 
 
 def paper_table() -> dict:
@@ -142,8 +150,8 @@ def paper_table() -> dict:
     for key, (ref, definition) in PAPER.items():
         if key in spectrum:
             vals = {"baseline": spectrum[key], "compensated": spectrum[key]}
-        elif key == "a8_displacement_fluctuation_pct":
-            vals = {m: runs[m]["a8_upper_fluctuation_pct"] for m in runs}
+        elif key in _RUN_KEY:
+            vals = {m: runs[m][_RUN_KEY[key]] for m in runs}
         else:
             vals = {m: runs[m][key] for m in runs}
         out[key] = {"paper": ref, **vals, "definition": definition}

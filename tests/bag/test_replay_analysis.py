@@ -82,9 +82,10 @@ def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp
     runner.sc = runner.sc.model_copy(update={"duration_s": float(DURATION)})
     ref = runner.run().summary
     for k in ("nl_variation_pct", "sm_hpc_variation_pct", "nh_variation_pct", "t41_variation_pct", "a8_upper_fluctuation_pct",
+              "a8_upper_load_fluctuation_pct",
               "c_a8e_min", "a8_upper_load_ratio", "engine_failed_steps"):
         assert rep["metrics"][k] == pytest.approx(ref[k], rel=1e-12, abs=1e-15), k
-    assert rep["metrics"]["a8_displacement_fluctuation_pct"] == rep["metrics"]["a8_upper_fluctuation_pct"]
+    assert rep["metrics"]["a8_displacement_fluctuation_pct"] == rep["metrics"]["a8_upper_load_fluctuation_pct"]
     assert rep["state"]["complete"]
     for name in ("/engine/state", "/nozzle/actuator_state", "/fcc/flight_condition"):
         t = rep["topics"][name]

@@ -33,6 +33,30 @@ def test_compensated_beats_the_paper_controller(cruise):
     assert c["a8_tracking_error_rms_m2"] < 1e-3
 
 
+def test_compensation_loses_no_a8_actuator_tracking(cruise):
+    """Upper A8 actuator: max and rms |x - x_cmd| and the load-induced displacement no worse than the baseline's."""
+    b, c = cruise["baseline"].summary, cruise["compensated"].summary
+    for key in ("a8_upper_fluctuation_pct", "a8_upper_tracking_rms_pct", "a8_upper_load_fluctuation_pct"):
+        assert 0.0 < c[key] <= b[key], key
+
+
+def test_replay_reproduces_the_actuators_and_isolates_the_load_effect(cruise):
+    """The run's commands and loads replayed through the actuator model give the logged positions
+    bit for bit; with the loads held, the difference is the load-induced displacement."""
+    from tvsim.loaders import load_actuators
+    from tvsim.sim.disturbance import load_induced_deviation, replay_positions
+
+    res = cruise["compensated"]
+    r = build_runner("cruise_vector_20", "compensated")
+    args = (res.signals, load_actuators(), r.sc, r.rates.periods["actuators"], r.rates.periods["nozzle_kinematics"])
+    x = replay_positions(*args, channels=(0, 1, 2, 3))
+    for i, c in enumerate(("a8_upper", "a8_lower", "a9_upper", "a9_lower")):
+        assert np.array_equal(x[:, i], res.signals[f"stroke_{c}_m"]), c
+    dev = load_induced_deviation(*args)["a8_upper"]
+    assert 1e-7 < np.max(np.abs(dev)) < 1e-3
+    assert np.max(np.abs(dev)) < np.max(np.abs(x[:, 0] - x[0, 0]))  # far below the commanded motion
+
+
 def test_deflection_reaches_20_deg_and_returns(cruise):
     sig = cruise["baseline"].signals
     assert np.max(sig["vector_geom_deg"]) == pytest.approx(20.0, abs=0.5)  # A9 servo overshoot under fast deflection

@@ -87,7 +87,7 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
         summary, run = bag_summary(bag)
         signals = run.signals
         metrics = dict(summary)
-        metrics["a8_displacement_fluctuation_pct"] = summary["a8_upper_fluctuation_pct"]
+        metrics["a8_displacement_fluctuation_pct"] = summary["a8_upper_load_fluctuation_pct"]
         manifest = {k: run.manifest.get(k) for k in ("clock_mode", "controller", "git_revision", "host", "started_utc",
                                                      "duration_s")}
         metrics_note = "from the bag's signals (one row per engine state)"
@@ -103,7 +103,8 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
 _METRICS = [("nl_variation_pct", "NL variation [%]"), ("nh_variation_pct", "NH variation [%]"),
             ("t41_variation_pct", "T41 variation [%]"), ("sm_hpc_variation_pct", "HPC surge-margin variation [pts]"),
             ("thrust_net_variation_pct", "net thrust variation [%]"),
-            ("a8_displacement_fluctuation_pct", "A8 upper displacement fluctuation [% stroke]"),
+            ("a8_displacement_fluctuation_pct", "A8 upper displacement from the load change [% stroke]"),
+            ("a8_upper_fluctuation_pct", "A8 upper max |x - x_cmd| [% stroke]"),
             ("a8_tracking_error_max_m2", "A8 tracking error max [m2]"), ("a8_tracking_error_rms_m2", "A8 tracking error rms [m2]"),
             ("a8_upper_load_ratio", "A8 upper load peak / start"), ("c_a8e_min", "C_A8e min"), ("c_thr_min", "C_thR min"),
             ("vector_eff_max_deg", "effective vector angle max [deg]"), ("sm_hpc_min_pct", "HPC surge margin min [%]"),

@@ -26,6 +26,7 @@ from tvsim.models.fadec.params import ControllerConfig
 from tvsim.models.hydraulics.bank import ActuatorBank
 from tvsim.models.hydraulics.params import CHANNELS, ActuatorConfig
 from tvsim.models.nozzle.estimator import Nozzle
+from tvsim.sim.disturbance import load_induced_deviation
 from tvsim.sim.scenario import Scenario
 from tvsim.sim.steppers import (
     ActuatorStepper, ControllerStepper, EngineStepper, FlightStepper, Initial, KinematicsStepper, LoadStepper,
@@ -163,7 +164,7 @@ class Runner:
                 progress(k / n_ticks)
         signals = {k: np.array(v) for k, v in log.items()}
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
-        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s)
+        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r)
         return res
 
 
@@ -201,8 +202,13 @@ def record(log: dict, t: float, bus: _Bus) -> None:
         log.setdefault(key, []).append(val)
 
 
-def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float) -> dict:
-    """The run's figures (variations relative to the value at t = 0)."""
+def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,
+              act_cfg: ActuatorConfig | None = None, rates: Rates | None = None) -> dict:
+    """The run's figures (variations relative to the value at t = 0).
+
+    With ``act_cfg`` and ``rates``, also the load-induced displacement of the upper A8 actuator
+    (:mod:`tvsim.sim.disturbance`: the commands replayed with the loads held).
+    """
     def var_pct(key: str) -> float:
         x = s[key]
         return float(np.max(np.abs(x - x[0])) / abs(x[0]) * 100.0)
@@ -211,6 +217,11 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
     span8 = lim.a8[1] - lim.a8[0]
     dev = np.abs(s["stroke_a8_upper_m"] - s["stroke_cmd_a8_upper_m"])
     settle = s["t_s"] > 0.2
+    load_dev = float("nan")
+    if act_cfg is not None and rates is not None:
+        cmd_period = rates.periods["nozzle_kinematics"] if mode == "compensated" else None
+        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], cmd_period)["a8_upper"]
+        load_dev = float(np.max(np.abs(dev_l[settle])) / span8 * 100.0) if np.any(settle) else 0.0
     return {
         "scenario": sc.name, "controller": mode, "duration_s": sc.duration_s, "wall_s": wall_s,
         "real_time_factor": sc.duration_s / wall_s if wall_s > 0 else float("inf"),
@@ -224,6 +235,8 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
         "a8_tracking_error_rms_m2": float(np.sqrt(np.mean((s["a8_m2"][settle] - s["a8_cmd_m2"][settle]) ** 2))),
         "a8_eff_variation_pct": var_pct("a8_eff_m2"),
         "a8_upper_fluctuation_pct": float(np.max(dev[settle]) / span8 * 100.0),
+        "a8_upper_tracking_rms_pct": float(np.sqrt(np.mean(dev[settle] ** 2)) / span8 * 100.0),
+        "a8_upper_load_fluctuation_pct": load_dev,
         "c_a8e_min": float(np.min(s["c_a8e"])), "c_thr_min": float(np.min(s["c_thr"])),
         "a8_upper_load_ratio": float(np.max(np.abs(s["load_a8_upper_n"])) / abs(s["load_a8_upper_n"][0]))
         if s["load_a8_upper_n"][0] != 0 else float("nan"),

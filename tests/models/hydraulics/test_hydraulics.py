@@ -185,3 +185,19 @@ def test_command_rate_feedforward_cuts_the_ramp_transients(cfg, load_n):
         worst[ff] = max(err)
         assert abs(st.position_m[0] - 0.02) < 2e-4  # both settle on the end of the ramp
     assert worst[True] < 0.5 * worst[False], worst
+
+
+@pytest.mark.parametrize("v, load_n", [(0.1, 60e3), (0.1, -60e3), (-0.1, 60e3), (-0.1, -60e3), (0.1, 0.0), (-0.1, 0.0)])
+def test_feedforward_current_gives_the_velocity_under_load(cfg, v, load_n):
+    """Open loop (no PID action, no leakage or friction): the command-rate feed-forward alone
+    drives the piston at the commanded rate whatever the load (tension positive). (At small
+    openings the chambers' common pressure level settles slowly, hence 0.1 m/s.)"""
+    t = cfg.types.a8
+    c = _cfg_with(cfg, a8={"internal_leakage_m3_s_pa": 0.0, "viscous_n_s_m": 0.0, "coulomb_n": 0.0,
+                           "valve": t.valve.model_copy(update={"underlap": 0.0}),
+                           "controller": t.controller.model_copy(update={"kp_a_m": 1e-12, "ki_a_m_s": 0.0})})
+    bank = ActuatorBank(c, channels=(0,))
+    st = bank.initial_state([0.0], [load_n])
+    for _ in range(40):  # 0.2 s
+        st = bank.step(st, 0.005, [0.0], [load_n], command_rates_m_s=[v])
+    assert st.velocity_m_s[0] == pytest.approx(v, rel=0.01)

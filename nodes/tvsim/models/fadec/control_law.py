@@ -10,7 +10,11 @@ A8: the scheduled A8(PLA) times (1 + trim), the trim from a velocity-form PI on 
 A8 raises NL) within +-trim_max, then rate- and range-limited. In the *compensated* mode the
 result is an effective throat area and the geometric command is A8_eff / C_A8e(pose): the
 throat-area loss of the vector deflection (eq 34) is fed forward from the nozzle model
-instead of waiting for the NL error (beyond the paper).
+instead of waiting for the NL error (beyond the paper). The fed-forward C_A8e passes a
+first-order lag (``compensation.c_a8e_lag_s``, 50 ms: five control periods) so that the
+A8 stroke commands never step by more than the deflection alone makes them step: unshaped,
+the compensation doubled the upper A8 stroke rate at the start of a return from 20 deg and
+the actuators' error with it; shaped, NL still moves 0.10 % instead of 0.09 %.
 
 Afterburner: above the light-off PLA, fuel from the Wf_ab/P3 schedule, rate-limited; the NL
 loop opens A8 to hold NL. Vector angle: the flight-side demand, range- and rate-limited.
@@ -59,6 +63,7 @@ class FadecState:
     prev_errors: tuple[float, ...]  # nh, nh_max, nl_max, t41_max, sm_min, nl
     in_control: str = "nh"
     flags: int = 0
+    c_a8e_ff: float = 1.0  # compensated mode: the fed-forward C_A8e after its lag filter
 
 
 @dataclass(frozen=True)
@@ -112,13 +117,14 @@ class Fadec:
     def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
                       sensed: Sensed | None = None) -> FadecState:
         """Bumpless start from a trimmed engine (the trim absorbs the A8 the trim found)."""
-        a8_eff = a8_geom_m2
+        a8_eff, c_ff = a8_geom_m2, 1.0
         if self.mode == "compensated":
-            a8_eff = a8_geom_m2 * self.c_a8e_of(a8_geom_m2, vector_deg)
+            c_ff = self.c_a8e_of(a8_geom_m2, vector_deg)
+            a8_eff = a8_geom_m2 * c_ff
         p3 = sensed.p3_pa if sensed is not None else 1e6
         trim = a8_eff / self.a8_scheduled(wf_ab_kg_s, p3) - 1.0
         errs = self._errors(sensed) if sensed is not None else (0.0,) * 6
-        return FadecState(wf_kg_s, wf_ab_kg_s, trim, a8_geom_m2, vector_deg, errs)
+        return FadecState(wf_kg_s, wf_ab_kg_s, trim, a8_geom_m2, vector_deg, errs, c_a8e_ff=c_ff)
 
     def _errors(self, s: Sensed) -> tuple[float, ...]:
         lim = self.cfg.limits
@@ -172,8 +178,11 @@ class Fadec:
             flags |= LIMIT_BITS["vector_rate"]
         a8_geom = a8_state
         lo, hi = lim.a8_range_m2
+        c_ff = state.c_a8e_ff
         if self.mode == "compensated":
-            a8_geom = a8_state / self.c_a8e_of(min(max(a8_state, lo), hi), vec)  # eq 34 fed forward
+            c_now = self.c_a8e_of(min(max(a8_state, lo), hi), vec)
+            c_ff = c_ff + dt / (cfg.compensation.c_a8e_lag_s + dt) * (c_now - c_ff)  # shaped: see the module docstring
+            a8_geom = a8_state / c_ff  # eq 34 fed forward
         if a8_geom < lo or a8_geom > hi:
             flags |= LIMIT_BITS["a8_range"]
             a8_geom = min(max(a8_geom, lo), hi)
@@ -183,5 +192,5 @@ class Fadec:
             a8_geom = state.a8_cmd_m2 + math.copysign(da, a8_geom - state.a8_cmd_m2)
         nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
         new = replace(state, wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_trim=trim, a8_cmd_m2=a8_geom, vector_deg=vec,
-                      prev_errors=errs, in_control=winner, flags=flags)
+                      prev_errors=errs, in_control=winner, flags=flags, c_a8e_ff=c_ff)
         return new, FadecOutput(wf, wf_ab, a8_geom, vec, nh_d, nl_d, winner, flags, lit)

@@ -79,6 +79,12 @@ class Gains(StrictModel):
     nl_a8: Gain
 
 
+class Compensation(StrictModel):
+    """Compensated mode only: how the C_A8e feed-forward reaches the A8 command."""
+
+    c_a8e_lag_s: float = Field(default=0.05, ge=0.0, le=1.0)  # first-order lag of the fed-forward C_A8e [s]
+
+
 class ControllerConfig(StrictModel):
     """The whole controller file."""
 
@@ -88,3 +94,4 @@ class ControllerConfig(StrictModel):
     a8_schedule: A8Schedule
     limits: Limits
     gains: Gains
+    compensation: Compensation = Compensation()

@@ -7,6 +7,9 @@ substep) -> RK4 of [x, v, Pa, Pb, spool, spool rate, sensor filter] -> end stops
 limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
 seeded by the config and advanced once per step.
 
+Command-rate feed-forward (optional, per channel): the valve current of the commanded
+velocity under the present load (:func:`feedforward_current`) is added to the PID output.
+
 Faults (per channel, inputs): supply loss (supply falls to return pressure), stuck spool
 (spool frozen where it is), sensor bias [m], sensor freeze (reading held), open feedback wire
 (reading at the electrical zero). Each gives its physical behaviour and the FAULT status.
@@ -100,21 +103,22 @@ def _rates(y, i, f_load, prm, ps, stuck, out):
 
 
 @njit(cache=True)
-def feedforward_current(v, aa, ab, ps, pr, k_or, i_rated):
-    """Valve current [A] that gives velocity ``v`` with no load (module docstring).
+def feedforward_current(v, f_load, aa, ab, ps, pr, k_or, i_rated):
+    """Valve current [A] that gives velocity ``v`` under the load ``f_load`` (module docstring).
 
-    No load: pa Aa = pb Ab; the flow in through the supply land and out through the return
-    land are in the ratio of the areas, which fixes the chamber pressures and so the drop
-    across the supply land.
+    Steady motion: each metering land passes the chamber flow, Aa |v| = K_or s sqrt(drop_A) and
+    Ab |v| = K_or s sqrt(drop_B), and the chamber pressures hold the load, pa Aa - pb Ab = -F.
+    With u = |v| / (K_or |s|): u^2 (Aa^3 + Ab^3) = ps Aa - pr Ab + F extending (supply -> A),
+    ps Ab - pr Aa - F retracting (supply -> B). Past the stall load (u^2 <= 0) it is held at 1 %
+    of the no-load value (full opening, the valve saturates anyway).
     """
-    r = ab / aa
-    if v > 0.0:  # extending: supply -> A, B -> return
-        pb = (r * r * ps + pr) / (1.0 + r ** 3)
-        drop, area = ps - r * pb, aa
-    else:  # retracting: supply -> B, A -> return
-        pb = (ps + r * r * pr) / (1.0 + r ** 3)
-        drop, area = ps - pb, ab
-    return i_rated * v * area / (k_or * math.sqrt(max(drop, 1.0)))
+    den = aa ** 3 + ab ** 3
+    if v > 0.0:
+        free, load = ps * aa - pr * ab, f_load
+    else:
+        free, load = ps * ab - pr * aa, -f_load
+    u2 = max(free + load, 0.01 * free) / den
+    return i_rated * v / (k_or * math.sqrt(u2))
 
 
 @njit(cache=True)
@@ -133,7 +137,7 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
         stop_any = False
         i_ff = 0.0
         if rate[ch] != 0.0:
-            i_ff = feedforward_current(rate[ch], prm[AA], prm[AB], ps, prm[PR], prm[KOR], prm[IR])
+            i_ff = feedforward_current(rate[ch], load[ch], prm[AA], prm[AB], ps, prm[PR], prm[KOR], prm[IR])
         for k in range(n_sub):
             meas = reading(yc[6], noise[k, ch], bias[ch], freeze[ch], held[ch], open_wire[ch])
             i, integ[ch], dfilt[ch], sat = pid(cmd[ch], meas, integ[ch], dfilt[ch], h, prm[KP], prm[KI],

@@ -1,0 +1,72 @@
+"""The load-induced displacement of the actuators in a run: the paper's "displacement fluctuation".
+
+The paper (section V-C, conclusion 2) reports how far the A8 actuator's output moves because
+its load changes during the deflection, under the displacement command it is given. In a
+comprehensive run the command moves too, so max |x - x_cmd| mixes that with the lag of
+following a moving command. This module separates the two: it replays the run's actuator
+commands through the actuator model twice, once with the recorded loads and once with the
+loads held at their first value, and returns the difference of the two positions: the
+displacement the load change alone causes (same commands, same controller, same
+feed-forward).
+
+Replay timing: the signals are rows at the engine rate; at each actuator step the model is
+given the last row published before it (sample and hold, as on the bus).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tvsim.models.hydraulics.bank import ActuatorBank
+from tvsim.models.hydraulics.params import CHANNELS, ActuatorConfig
+from tvsim.sim.scenario import Scenario
+
+__all__ = ["load_induced_deviation", "replay_positions"]
+
+
+@dataclass(frozen=True)
+class _Cmd:
+    strokes_m: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class _Loads:
+    actuator_force_n: tuple[float, ...]
+
+
+def replay_positions(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Scenario, dt_act_s: float,
+                     cmd_period_s: float | None, channels: tuple[int, ...] = (0,), hold_loads: bool = False) -> np.ndarray:
+    """Piston positions [m] (rows x channels) of the run's commands replayed through the actuator model.
+
+    With ``hold_loads`` the loads stay at their first value. ``cmd_period_s`` switches on the
+    command-rate feed-forward (compensated mode), as in the run.
+    """
+    from tvsim.sim.steppers import ActuatorStepper
+
+    t = np.asarray(signals["t_s"], dtype=float)
+    cmd = np.column_stack([signals[f"stroke_cmd_{c}_m"] for c in CHANNELS])
+    load = np.column_stack([signals[f"load_{c}_n"] for c in CHANNELS])
+    x0 = cmd[0, list(channels)]  # the trimmed start: at rest on the first command
+    if t.size < 2:
+        return np.tile(x0, (t.size, 1))
+    n_act = int(round((t[-1] - t[0]) / dt_act_s)) + 1
+    t_act = t[0] + dt_act_s * np.arange(n_act)
+    src = np.clip(np.searchsorted(t, t_act - 1e-9, side="left") - 1, 0, t.size - 1)  # last row published before
+    bank = ActuatorBank(cfg, channels)
+    stepper = ActuatorStepper(bank, sc, bank.initial_state(x0, load[0, list(channels)]), dt_act_s, cmd_period_s)
+    x = np.empty((n_act, len(channels)))
+    for j in range(n_act):
+        k = src[j]
+        x[j] = stepper.step(float(t_act[j]), _Cmd(tuple(cmd[k])), _Loads(tuple(load[0] if hold_loads else load[k]))).position_m
+    at_rows = np.clip(np.searchsorted(t_act, t + 1e-9, side="right") - 1, 0, n_act - 1)
+    return x[at_rows]
+
+
+def load_induced_deviation(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Scenario, dt_act_s: float,
+                           cmd_period_s: float | None, channels: tuple[int, ...] = (0,)) -> dict[str, np.ndarray]:
+    """x(recorded loads) - x(loads held at t = 0) [m] per channel name, at the signal rows."""
+    args = (signals, cfg, sc, dt_act_s, cmd_period_s, channels)
+    diff = replay_positions(*args) - replay_positions(*args, hold_loads=True)
+    return {CHANNELS[c]: diff[:, i] for i, c in enumerate(channels)}

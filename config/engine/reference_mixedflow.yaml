@@ -46,3 +46,7 @@ j_l_kg_m2: 2.0
 j_h_kg_m2: 0.8
 dt_s: 0.01
 integrator: euler
+# per-step solve of the map coefficients: largest relative flow/pressure mismatch accepted
+# (1e-6: cruise_vector_20 figures equal to 5 digits those at 1e-8, 1.8 instead of 2.6 cycle
+# evaluations per step with the linear predictor)
+step_tol: 1.0e-6

@@ -25,6 +25,9 @@ from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+from numba import njit
+
 __all__ = ["MapTable", "CompressorMap", "TurbineMap", "map_from_json", "MapLookup"]
 
 
@@ -84,6 +87,35 @@ def _bilinear(tab: tuple[tuple[float, ...], ...], i: int, fi: float, j: int, fj:
     return a + fi * (b - a)
 
 
+@njit("Tuple((int64, float64, boolean))(float64[::1], float64)", cache=True)
+def _k_locate(axis, x: float):
+    """:func:`_locate`, compiled."""
+    lo, hi = axis[0], axis[-1]
+    clamped = x < lo or x > hi
+    x = min(max(x, lo), hi)
+    i = min(max(np.searchsorted(axis, x, side="right") - 1, 0), axis.size - 2)
+    return i, (x - axis[i]) / (axis[i + 1] - axis[i]), clamped
+
+
+@njit("Tuple((float64, float64, float64, boolean))(float64[::1], float64[::1], float64[:, :, ::1], float64, float64)",
+      cache=True)
+def _k_lookup(speed, third, tabs, x_speed: float, x_third: float):
+    """Bilinear values of the three tables ``tabs`` at (speed, third-axis value), clamped; and whether it was.
+
+    The per-evaluation hot path of the engine (four or five lookups per cycle evaluation);
+    the same arithmetic as :func:`_locate` and :func:`_bilinear`, compiled (numba).
+    """
+    i, fi, c1 = _k_locate(speed, x_speed)
+    j, fj, c2 = _k_locate(third, x_third)
+    out = np.empty(3)
+    for k in range(3):
+        t = tabs[k]
+        a = t[i, j] + fj * (t[i, j + 1] - t[i, j])
+        b = t[i + 1, j] + fj * (t[i + 1, j + 1] - t[i + 1, j])
+        out[k] = a + fi * (b - a)
+    return out[0], out[1], out[2], c1 or c2
+
+
 @dataclass(frozen=True)
 class MapLookup:
     """Scaled map values at one point."""
@@ -109,23 +141,29 @@ class _ScaledMap:
     s_eff: float
     s_n: float
     off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
+    _arrays: tuple = field(init=False, compare=False, repr=False)  # (speed, third, tables) for the kernel
+
+    def __post_init__(self) -> None:
+        t = self.table
+        tabs = (t.flow, t.pr, t.eff) if t.pr is not None else (t.flow, t.eff, t.eff)
+        object.__setattr__(self, "_arrays", (np.ascontiguousarray(t.speed, dtype=float),
+                                             np.ascontiguousarray(t.third, dtype=float),
+                                             np.ascontiguousarray(tabs, dtype=float)))
+
+    def _values(self, n_corr_rel: float, z: float) -> tuple[float, float, float, float, bool]:
+        """(flow, pr or eff, eff, third-axis value, clamped) of the unscaled tables at (speed, Z); clamps counted."""
+        t = self.table
+        third = t.third[0] + z * (t.third[-1] - t.third[0])
+        v0, v1, v2, off = _k_lookup(*self._arrays, float(n_corr_rel * self.s_n), float(third))
+        if off:
+            self.off_map.count += 1
+        return v0, v1, v2, third, off
 
     @property
     def z_design(self) -> float:
         """Z of the map's design third-axis value (R-line or PR)."""
         t = self.table.third
         return (self.table.design_third - t[0]) / (t[-1] - t[0])
-
-    def _cell(self, n_corr_rel: float, z: float):
-        """Grid cell of (speed, Z), the third-axis value, and whether it was clamped (counted)."""
-        t = self.table
-        third = t.third[0] + z * (t.third[-1] - t.third[0])
-        i, fi, c1 = _locate(t.speed, n_corr_rel * self.s_n)
-        j, fj, c2 = _locate(t.third, third)
-        off = c1 or c2
-        if off:
-            self.off_map.count += 1
-        return i, fi, j, fj, third, off
 
 
 def _design_cell(table: MapTable):
@@ -147,14 +185,8 @@ class CompressorMap(_ScaledMap):
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
-        t = self.table
-        i, fi, j, fj, _, off = self._cell(n_corr_rel, z)
-        return MapLookup(
-            flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
-            pr=1.0 + self.s_pr * (_bilinear(t.pr, i, fi, j, fj) - 1.0),
-            eff=self.s_eff * _bilinear(t.eff, i, fi, j, fj),
-            off_map=off,
-        )
+        flow, pr, eff, _, off = self._values(n_corr_rel, z)
+        return MapLookup(flow=self.s_flow * flow, pr=1.0 + self.s_pr * (pr - 1.0), eff=self.s_eff * eff, off_map=off)
 
     def surge_margin_pct(self, n_corr_rel: float, wc: float, pr: float) -> float:
         """((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0)."""
@@ -176,10 +208,6 @@ class TurbineMap(_ScaledMap):
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
         t = self.table
-        i, fi, j, fj, pr_map, off = self._cell(n_corr_rel, z)
-        return MapLookup(
-            flow=self.s_flow * _bilinear(t.flow, i, fi, j, fj),
-            pr=1.0 + self.s_pr * (min(max(pr_map, t.third[0]), t.third[-1]) - 1.0),
-            eff=self.s_eff * _bilinear(t.eff, i, fi, j, fj),
-            off_map=off,
-        )
+        flow, eff, _, pr_map, off = self._values(n_corr_rel, z)
+        return MapLookup(flow=self.s_flow * flow, pr=1.0 + self.s_pr * (min(max(pr_map, t.third[0]), t.third[-1]) - 1.0),
+                         eff=self.s_eff * eff, off_map=off)

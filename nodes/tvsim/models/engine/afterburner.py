@@ -29,5 +29,5 @@ def afterburner(
         wf = fuel_for_exit_temperature(fs, t7_k, eff)
     wf = min(wf, max(GAS.far_stoich * fs.w_air - (fs.w - fs.w_air), 0.0))
     if wf <= 0.0:
-        return fs._replace(pt=fs.pt * (1.0 - dpqp_unlit)), 0.0
+        return fs.with_pt(fs.pt * (1.0 - dpqp_unlit)), 0.0
     return burn_fuel(fs, wf, eff, dpqp_lit), wf

@@ -167,8 +167,8 @@ class CycleModel:
     def _hpc_and_burner_air(self, fs25: FlowStation, pr: float, eff: float):
         b = self.spec.bleeds
         fs3, bleed_lpt, p_hpc = compress_with_bleed(fs25, pr, eff, b.lpt_frac_w25, b.frac_p, b.frac_w)
-        cool_hpt = fs3._replace(w=fs3.w * b.hpt_frac_w3)
-        burner_in = fs3._replace(w=fs3.w - cool_hpt.w)
+        cool_hpt = fs3.with_w(fs3.w * b.hpt_frac_w3)
+        burner_in = fs3.with_w(fs3.w - cool_hpt.w)
         return fs3, bleed_lpt, cool_hpt, burner_in, p_hpc
 
     def _burner(self, burner_in: FlowStation, cool_hpt: FlowStation, wf: float):
@@ -194,8 +194,8 @@ class CycleModel:
         fs2, v0 = inlet(w2, amb, d.mach, s.inlet_ram_recovery, L.inlet_duct)
         fs21f, p_fan = compress(fs2, s.fan.pr, s.fan.eff)
         w_core = w2 / (1.0 + bpr)
-        fs21 = fs21f._replace(w=w_core)
-        fs13 = fs21f._replace(w=w2 - w_core)
+        fs21 = fs21f.with_w(w_core)
+        fs13 = fs21f.with_w(w2 - w_core)
         p_boost = 0.0
         fs22 = None
         fs_c = duct(fs21, L.core_duct)
@@ -339,7 +339,7 @@ class CycleModel:
         n_f = nl_rel / _theta_rel(fs2_t.tt, sz.tt2_des_k)
         mf = sz.fan.lookup(n_f, zf)
         w2 = mf.flow * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)
-        fs2 = fs2_t._replace(w=w2)
+        fs2 = fs2_t.with_w(w2)
         fs21f, _ = compress(fs2, mf.pr, mf.eff)
         off |= mf.off_map
         # core and booster
@@ -351,7 +351,7 @@ class CycleModel:
             mb = sz.booster.lookup(n_b, zb)
             off |= mb.off_map
             w_core = mb.flow * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
-            fs_cb = fs_c._replace(w=w_core)
+            fs_cb = fs_c.with_w(w_core)
             fs22, p_boost = compress(fs_cb, mb.pr, mb.eff)
             fs25_t = duct(fs22, L.booster_duct)
         else:
@@ -365,9 +365,9 @@ class CycleModel:
             w_core = fs25_t.w
         else:
             w_core = w25
-        fs25 = fs25_t._replace(w=w_core)
-        fs21 = fs21f._replace(w=w_core)
-        fs13 = fs21f._replace(w=w2 - w_core)
+        fs25 = fs25_t.with_w(w_core)
+        fs21 = fs21f.with_w(w_core)
+        fs13 = fs21f.with_w(w2 - w_core)
         p_fan = w2 * (fs21f.h - fs2.h)
         fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, mc.pr, mc.eff)
         fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
@@ -382,7 +382,7 @@ class CycleModel:
         fs6 = duct(fs5, L.lpt_duct)
         fs16 = duct(fs13, L.bypass_duct)
         if fs16.w <= 0.0:  # reversed bypass: keep the residual defined and push back
-            fs16 = fs16._replace(w=1e-6 * w2)
+            fs16 = fs16.with_w(1e-6 * w2)
         st6, st16 = static_state(fs6, sz.a6_m2), static_state(fs16, sz.a16_m2)
         e5 = (st6[0] - st16[0]) / st6[0]
         fs64, fs7, wfab = self._exhaust(fs6, fs16, sz.a6_m2, sz.a16_m2, op.t7_k, op.wf_ab_kg_s, (st6, st16))

@@ -9,4 +9,4 @@ __all__ = ["duct"]
 
 def duct(fs: FlowStation, dpqp: float) -> FlowStation:
     """The stream after a loss of ``dpqp`` of its total pressure."""
-    return fs._replace(pt=fs.pt * (1.0 - dpqp))
+    return fs.with_pt(fs.pt * (1.0 - dpqp))

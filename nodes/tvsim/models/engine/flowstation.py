@@ -22,6 +22,14 @@ class FlowStation(NamedTuple):
     far: float  # fuel-air ratio [-]
     h: float  # total specific enthalpy [J/kg]
 
+    def with_w(self, w: float) -> "FlowStation":
+        """The same stream state at mass flow ``w`` (a split or a bleed) [kg/s]."""
+        return FlowStation(w, self.tt, self.pt, self.far, self.h)
+
+    def with_pt(self, pt: float) -> "FlowStation":
+        """The same stream at total pressure ``pt`` (after a loss) [Pa]."""
+        return FlowStation(self.w, self.tt, pt, self.far, self.h)
+
     @property
     def w_air(self) -> float:
         """Air part of the mass flow [kg/s]."""

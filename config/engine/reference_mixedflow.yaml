@@ -47,6 +47,6 @@ j_h_kg_m2: 0.8
 dt_s: 0.01
 integrator: euler
 # per-step solve of the map coefficients: largest relative flow/pressure mismatch accepted
-# (1e-6: cruise_vector_20 figures equal to 5 digits those at 1e-8, 1.8 instead of 2.6 cycle
+# (1e-5: cruise_vector_20 figures equal to 4 digits those at 1e-8, 1.6 instead of 2.6 cycle
 # evaluations per step with the linear predictor)
-step_tol: 1.0e-6
+step_tol: 1.0e-5

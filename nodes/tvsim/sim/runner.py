@@ -12,8 +12,9 @@ the loads) -> kinematics (forward, from the sensed strokes: real A8, A9, deflect
 
 from __future__ import annotations
 
+import copy
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import reduce
 from typing import Callable
 
@@ -139,7 +140,7 @@ class Runner:
         log: dict[str, list] = {}
         for k in range(n_ticks):
             t = k * r.base_s
-            nxt = replace(bus)
+            nxt = copy.copy(bus)  # the outputs published at this tick replace their fields below
             if k % ev["flight_conditions"] == 0:
                 nxt.flight = st["flight_conditions"].step(t)
             if k % ev["controller"] == 0:

@@ -140,10 +140,10 @@ class KinematicsStepper:
 
 def actuator_out(st: BankState, channels: tuple[int, ...], cmd, loads) -> ActuatorOut:
     """The wire view of the actuator bank."""
-    y = st.y
-    tup = lambda a: tuple(float(v) for v in a)  # noqa: E731
-    return ActuatorOut(tuple(channels), tup(y[:, 0]), tup(y[:, 1]), tup(y[:, 2]), tup(y[:, 3]), tup(y[:, 4]),
-                       tup(st.sensor_m), tup(loads), tup(cmd), tup(st.current_a), tuple(int(s) for s in st.status))
+    x, v, pa, pb, spool = (tuple(col) for col in st.y[:, :5].T.tolist())  # Python floats
+    tup = lambda a: tuple(np.asarray(a, dtype=float).tolist())  # noqa: E731
+    return ActuatorOut(tuple(channels), x, v, pa, pb, spool, tup(st.sensor_m), tup(loads), tup(cmd), tup(st.current_a),
+                       tuple(int(s) for s in st.status))
 
 
 class ActuatorStepper:

@@ -150,5 +150,5 @@ class EngineSpec(StrictModel):
     j_h_kg_m2: float = Field(gt=0.0, le=100.0)
     dt_s: float = Field(default=0.01, gt=0.0, le=0.1)
     integrator: Literal["euler", "heun"] = "euler"
-    step_tol: float = Field(default=1e-6, gt=0.0, le=1e-3)  # max |flow, pressure mismatch| [-] accepted per transient step
+    step_tol: float = Field(default=1e-5, gt=0.0, le=1e-3)  # max |flow, pressure mismatch| [-] accepted per transient step
     pla: PlaSchedule | None = None

@@ -18,7 +18,7 @@ Faults (per channel, inputs): supply loss (supply falls to return pressure), stu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -272,7 +272,7 @@ class ActuatorBank:
         ``command_rates_m_s`` (per channel, optional) switches on the command-rate feed-forward.
         """
         cmd, load = np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float)
-        if not (math.isfinite(dt_s) and dt_s > 0.0 and np.all(np.isfinite(cmd)) and np.all(np.isfinite(load))):
+        if not (math.isfinite(dt_s) and dt_s > 0.0 and math.isfinite(cmd.sum()) and math.isfinite(load.sum())):
             raise DomainError(f"actuator bank step: dt {dt_s!r} s, commands {cmd.tolist()} m and loads {load.tolist()} N "
                               "must be finite (dt > 0)")
         n_sub = max(1, int(round(dt_s / self.h)))
@@ -291,6 +291,4 @@ class ActuatorBank:
                 cmd, load, n_sub, self.h,
                 *self._fault_arrays(faults), noise,
                 self._no_rates if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
-        return replace(state, t_s=state.t_s + n_sub * self.h, y=y, integ=integ, dfilt=dfilt, held=held,
-                       current_a=cur, sensor_m=sens, status=status, max_pressure_pa=pmax, stop_substeps=stops,
-                       steps=state.steps + 1)
+        return BankState(state.t_s + n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops, state.steps + 1)

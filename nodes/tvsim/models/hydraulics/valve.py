@@ -35,9 +35,12 @@ def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: floa
     open_at = max(0.0, under - s)
     open_pb = max(0.0, under - s)
     open_bt = max(0.0, under + s)
-    qa = k_or * (open_pa * orifice(ps - pa, p_tr) - open_at * orifice(pa - pr, p_tr))
-    qb = k_or * (open_pb * orifice(ps - pb, p_tr) - open_bt * orifice(pb - pr, p_tr))
-    return qa, qb
+    # a closed land passes nothing: skip its square root (two of the four, outside the underlap)
+    qa_in = open_pa * orifice(ps - pa, p_tr) if open_pa > 0.0 else 0.0
+    qa_out = open_at * orifice(pa - pr, p_tr) if open_at > 0.0 else 0.0
+    qb_in = open_pb * orifice(ps - pb, p_tr) if open_pb > 0.0 else 0.0
+    qb_out = open_bt * orifice(pb - pr, p_tr) if open_bt > 0.0 else 0.0
+    return k_or * (qa_in - qa_out), k_or * (qb_in - qb_out)
 
 
 @njit(cache=True)

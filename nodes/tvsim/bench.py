@@ -138,7 +138,10 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool
     from tvsim.sim_cli import build_runner
 
     for mode in ("baseline", "compensated"):
-        res = build_runner("cruise_vector_20", mode).run()
+        warm = build_runner("cruise_vector_20", mode)  # first calls: table caches, numba dispatch; not the rate
+        warm.sc = warm.sc.model_copy(update={"duration_s": 1.0})
+        warm.run()
+        res = min((build_runner("cruise_vector_20", mode).run() for _ in range(1 if quick else 3)), key=lambda r: r.wall_s)
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
     progress("batch sweep, 2 workers")

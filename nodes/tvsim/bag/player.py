@@ -118,9 +118,10 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
     stop: list[int] = []
     old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    from tvsim.bus.ros import pin_to_executor
+    from tvsim.bus.ros import own_executor
 
-    node = pin_to_executor(rclpy.create_node("tvsim_player"))
+    node = rclpy.create_node("tvsim_player")
+    ex = own_executor(node)
     res = PlayResult(topics=sorted(channels))
     try:
         pubs = {}
@@ -139,7 +140,7 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
             clock_pub = node.create_publisher(Clock, "/clock", QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
         t_wait = time.monotonic()
         while time.monotonic() - t_wait < wait_s and not stop and any(p.get_subscription_count() == 0 for p in pubs.values()):
-            rclpy.spin_once(node, timeout_sec=0.05)
+            ex.spin_once(timeout_sec=0.05)
         t_wall0 = time.monotonic()
         first = msgs[0][0]
         span_ns = max(msgs[-1][0] - first, 1)
@@ -170,7 +171,7 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
         # let reliable writers deliver what is queued before the participant goes away
         t_flush = time.monotonic()
         while time.monotonic() - t_flush < 0.5:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            ex.spin_once(timeout_sec=0.05)
         res.wall_s = time.monotonic() - t_wall0
         res.interrupted = bool(stop)
     finally:

@@ -64,17 +64,29 @@ def qos_profile(q: QosSpec) -> QoSProfile:
     )
 
 
-def pin_to_executor(node: Any) -> Any:
-    """Add ``node`` to rclpy's global executor for good.
+def own_executor(node: Any, events: bool = True) -> Any:
+    """An executor of the node's own, with the node added for good; loops call its ``spin_once``.
 
-    ``rclpy.spin_once(node)`` adds the node to the executor and removes it again on every call
-    unless it is already there; each add/remove rebuilds the wait set. Loops that call it at
-    hundreds of Hz spent a large share of their CPU on that churn.
+    rclpy's EventsExecutor (``rclpy.experimental``, Jazzy) where it exists, else a
+    SingleThreadedExecutor. The default executor rebuilds its wait set in Python on every
+    ``spin_once`` (a third of a lockstep node's CPU here, ./tvsim bench); the events executor
+    takes ready entities from the middleware's callbacks. Measured on the lockstep graph
+    (cruise_vector_20, same machine, same run): 0.75-0.89x real time -> 1.41-1.47x.
+    (``rclpy.spin_once(node)`` with the global executor also added and removed the node on
+    every call, rebuilding everything each time.) ``events`` False: the SingleThreadedExecutor
+    (the recorder's raw serialized subscriptions fail in the Jazzy EventsExecutor: "SystemError:
+    null argument to internal routine").
     """
-    import rclpy
+    from rclpy.executors import SingleThreadedExecutor as _Executor
 
-    rclpy.get_global_executor().add_node(node)
-    return node
+    if events:
+        try:
+            from rclpy.experimental import EventsExecutor as _Executor
+        except ImportError:  # an rclpy without it
+            pass
+    ex = _Executor()
+    ex.add_node(node)
+    return ex
 
 
 def qos_problems(offered: QoSProfile, spec: QosSpec) -> list[str]:

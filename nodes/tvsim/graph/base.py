@@ -106,9 +106,9 @@ class BusNode(Node):
     # -- wiring (call from the subclass once its stepper exists) -------------------------
     def wire(self, initial: dict[str, Any]) -> None:
         """Create publishers and subscriptions from the bus table; ``initial`` holds t<0 inputs."""
-        from tvsim.bus.ros import pin_to_executor
+        from tvsim.bus.ros import own_executor
 
-        pin_to_executor(self)
+        self._ex = own_executor(self)
         self.initial = dict(initial)
         self._deadline_s = {}
         self._checks = {}
@@ -379,7 +379,7 @@ class BusNode(Node):
         self.health(0)
         last_health = time.monotonic()
         while rclpy.ok() and not self.stopped:
-            rclpy.spin_once(self, timeout_sec=0.001 if self._pending is not None else 0.05)
+            self._ex.spin_once(timeout_sec=0.001 if self._pending is not None else 0.05)
             if self._pending is None:
                 if time.monotonic() - last_health > HEALTH_PERIOD_S:  # alive while waiting for the start
                     self.health(0)
@@ -400,7 +400,7 @@ class BusNode(Node):
     def spin_realtime(self) -> None:
         """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""
         while rclpy.ok() and not self.stopped and self._pending is None:
-            rclpy.spin_once(self, timeout_sec=0.05)
+            self._ex.spin_once(timeout_sec=0.05)
             self.health(time.time_ns())
         k0 = self._pending or 0  # 0 at the run's start; the current tick for a restarted node
         n = -(-k0 // self.every)
@@ -416,13 +416,13 @@ class BusNode(Node):
                 if now >= deadline:
                     break
                 wake = min(deadline, next_health, self._delayed[0][0] if self._delayed else deadline)
-                rclpy.spin_once(self, timeout_sec=max(wake - now, 0.0))  # wakes on a message, a heartbeat or the deadline
+                self._ex.spin_once(timeout_sec=max(wake - now, 0.0))  # wakes on a message, a heartbeat or the deadline
                 self._release_delayed()
             if now - deadline > self.period_s:
                 self.overruns += 1
             self._step(n * self.every, n * self.period_s, time.time_ns())
             n += 1
-            rclpy.spin_once(self, timeout_sec=0)
+            self._ex.spin_once(timeout_sec=0)
 
 
 def run_node(cls, args=None) -> int:

@@ -98,16 +98,17 @@ def main(args=None) -> int:
         signal.signal(s, lambda signum, _f: stop.append(signum))
     node = None
     try:
-        from tvsim.bus.ros import pin_to_executor
+        from tvsim.bus.ros import own_executor
 
-        node = pin_to_executor(RecorderNode())
+        node = RecorderNode()
+        ex = own_executor(node, events=False)  # raw subscriptions
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
+            ex.spin_once(timeout_sec=0.1)
         t_end = time.monotonic() + DRAIN_MAX_S
         seen, quiet_since = node.received, time.monotonic()
         while rclpy.ok() and time.monotonic() < t_end and time.monotonic() - quiet_since < DRAIN_QUIET_S:
-            rclpy.spin_once(node, timeout_sec=0.02)
+            ex.spin_once(timeout_sec=0.02)
             if node.received != seen:
                 seen, quiet_since = node.received, time.monotonic()
     finally:

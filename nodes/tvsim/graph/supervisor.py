@@ -328,9 +328,10 @@ def _run(plan: _Plan, progress) -> RunResult:
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    from tvsim.bus.ros import pin_to_executor
+    from tvsim.bus.ros import own_executor
 
-    node = pin_to_executor(rclpy.create_node("supervisor"))
+    node = rclpy.create_node("supervisor")
+    ex = own_executor(node)
     t_wall0 = time.monotonic()
     code, reason = 0, "completed"
     base = [sys.executable, "-m", "tvsim"]
@@ -370,7 +371,7 @@ def _run(plan: _Plan, progress) -> RunResult:
         # readiness: every node alive (health) and every data topic matched
         t_ready = time.monotonic()
         while True:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            ex.spin_once(timeout_sec=0.05)
             g.check(stop_reason)
             missing = [n for n in launched if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
@@ -404,7 +405,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                 t_ask = time.monotonic()
                 due = due_at[k % len(due_at)]
                 while not due <= answers.get(k, set()):
-                    rclpy.spin_once(node, timeout_sec=0.01)
+                    ex.spin_once(timeout_sec=0.01)
                     g.check(stop_reason)
                     if time.monotonic() - t_ask > ANSWER_TIMEOUT_S:
                         late = sorted(due - answers.get(k, set()))
@@ -414,9 +415,9 @@ def _run(plan: _Plan, progress) -> RunResult:
         else:
             tick_pub.publish(LockstepTick(tick=0))
             while time.monotonic() - t_run0 < sim_s:
-                rclpy.spin_once(node, timeout_sec=0.02)
+                ex.spin_once(timeout_sec=0.02)
                 for _ in range(30):  # drain what queued while this process was not scheduled
-                    rclpy.spin_once(node, timeout_sec=0)
+                    ex.spin_once(timeout_sec=0)
                 elapsed = time.monotonic() - t_run0
                 if rp is not None:
                     rp.publish_due(elapsed)

@@ -64,7 +64,7 @@ def qos_profile(q: QosSpec) -> QoSProfile:
     )
 
 
-def own_executor(node: Any, events: bool = True) -> Any:
+def own_executor(node: Any) -> Any:
     """An executor of the node's own, with the node added for good; loops call its ``spin_once``.
 
     rclpy's EventsExecutor (``rclpy.experimental``, Jazzy) where it exists, else a
@@ -73,17 +73,13 @@ def own_executor(node: Any, events: bool = True) -> Any:
     takes ready entities from the middleware's callbacks. Measured on the lockstep graph
     (cruise_vector_20, same machine, same run): 0.75-0.89x real time -> 1.41-1.47x.
     (``rclpy.spin_once(node)`` with the global executor also added and removed the node on
-    every call, rebuilding everything each time.) ``events`` False: the SingleThreadedExecutor
-    (the recorder's raw serialized subscriptions fail in the Jazzy EventsExecutor: "SystemError:
-    null argument to internal routine").
+    every call, rebuilding everything each time.) (In the Jazzy EventsExecutor a raw subscription whose callback takes the MessageInfo fails
+    with "SystemError: null argument to internal routine"; a callback of the data alone works.)
     """
-    from rclpy.executors import SingleThreadedExecutor as _Executor
-
-    if events:
-        try:
-            from rclpy.experimental import EventsExecutor as _Executor
-        except ImportError:  # an rclpy without it
-            pass
+    try:
+        from rclpy.experimental import EventsExecutor as _Executor
+    except ImportError:  # an rclpy without it
+        from rclpy.executors import SingleThreadedExecutor as _Executor
     ex = _Executor()
     ex.add_node(node)
     return ex

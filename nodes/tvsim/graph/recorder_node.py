@@ -65,14 +65,13 @@ class RecorderNode(Node):
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
 
     def _make_cb(self, topic: str):
-        def on_message(data: bytes, info: dict) -> None:
+        def on_message(data: bytes) -> None:
             if self.bag is not None:
                 stamp = header_stamp_ns(data)
-                if self.lockstep:
-                    self.bag.write(topic, data, stamp, stamp)
-                else:  # the middleware's receive and send times (as rosbag2): a busy moment here does not shift them
-                    self.bag.write(topic, data, info.get("received_timestamp") or time.time_ns(),
-                                   info.get("source_timestamp") or stamp)
+                # realtime: log time = when the events executor hands the message over (it runs the
+                # callback as the middleware signals it); lockstep: the simulated time of the stamp.
+                # (The Jazzy EventsExecutor cannot hand raw messages with their MessageInfo.)
+                self.bag.write(topic, data, stamp if self.lockstep else time.time_ns(), stamp)
             if self.live is not None:
                 self.live.feed(topic, data)
             self.received += 1
@@ -101,7 +100,7 @@ def main(args=None) -> int:
         from tvsim.bus.ros import own_executor
 
         node = RecorderNode()
-        ex = own_executor(node, events=False)  # raw subscriptions
+        ex = own_executor(node)
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
             ex.spin_once(timeout_sec=0.1)

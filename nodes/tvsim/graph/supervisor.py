@@ -124,16 +124,15 @@ class _Graph:
         node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
         from tvsim_msgs.msg import FaultEvent
 
+        self._fault_event = FaultEvent
         self.fault_pub = node.create_publisher(FaultEvent, "/tvsim/faults", qos_profile(bus.qos_of(bus.topic("/tvsim/faults"))))
         self._fault_seq = 0
 
     def fault(self, kind: str, detail: str, severity: int) -> None:
         """A FaultEvent from the supervisor (a node lost, restarted, rejoined; the run aborted): it is in the bag."""
-        from tvsim_msgs.msg import FaultEvent
-
         from tvsim.bus.convert import set_header
 
-        ev = set_header(FaultEvent(source="supervisor", kind=kind, severity=severity, detail=detail), time.time_ns(), self._fault_seq)
+        ev = set_header(self._fault_event(source="supervisor", kind=kind, severity=severity, detail=detail), time.time_ns(), self._fault_seq)
         self._fault_seq += 1
         self.fault_pub.publish(ev)
 

@@ -162,6 +162,18 @@ class CycleModel:
         self.spec = spec
         self.tables = tables
         self.design_point, self.sizing = self._design()
+        self._inlet_key: tuple | None = None  # the flight condition of the last evaluation ...
+        self._inlet_val: tuple = ()  # ... and its (ambient, inlet state per kg/s, flight speed)
+
+    def _freestream(self, op: OperatingInputs):
+        """(ambient, engine-face state for 1 kg/s, flight speed) at the flight condition; the same
+        for every Newton iteration and step at one condition, so kept for the last one."""
+        key = (op.altitude_m, op.dt_isa_k, op.mach)
+        if key != self._inlet_key:
+            amb = isa(op.altitude_m, op.dt_isa_k)
+            fs2_t, v0 = inlet(1.0, amb, op.mach, self.spec.inlet_ram_recovery, self.spec.losses.inlet_duct)
+            self._inlet_key, self._inlet_val = key, (amb, fs2_t, v0)
+        return self._inlet_val
 
     # -- shared pieces ------------------------------------------------------------------
     def _hpc_and_burner_air(self, fs25: FlowStation, pr: float, eff: float):
@@ -327,7 +339,7 @@ class CycleModel:
         matches (eq 28-31). With ``full`` False, thrust and margins are not computed.
         """
         s, L, sz = self.spec, self.spec.losses, self.sizing
-        amb = isa(op.altitude_m, op.dt_isa_k)
+        amb, fs2_t, v0 = self._freestream(op)
         if sz.booster is not None:
             zf, zb, zc, ztl, zth = z
         else:
@@ -335,7 +347,6 @@ class CycleModel:
             zb = 0.0
         off = False
         # fan (eq: map flow at NL corrected, Zf)
-        fs2_t, v0 = inlet(1.0, amb, op.mach, s.inlet_ram_recovery, L.inlet_duct)
         n_f = nl_rel / _theta_rel(fs2_t.tt, sz.tt2_des_k)
         mf = sz.fan.lookup(n_f, zf)
         w2 = mf.flow * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)

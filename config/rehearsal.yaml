@@ -12,6 +12,8 @@ limits:
   settle_s: 1.5                 # nominal inputs before anything is measured [s]
   report_within_ms: 300.0       # a stale input reported within its QoS deadline plus this [ms]
   gap_max_periods: 5            # longest silence of an output while its inputs are stale or invalid [periods]
+  gap_floor_ms: 150.0           # ... or this, if longer: a bare rclpy publisher on this VM wakes up to 111 ms
+                                # late (../shared/notes/MACHINE_TIMING.md); a node that stops is silent >= 500 ms
 phases_s:                       # after the settle; the rest of --duration goes to nominal (40 %) and stimulus (60 %)
   stale: 1.5                    # the stimulus input is not published (beyond the node's safe_after_s)
   recover: 1.0                  # nominal again

@@ -81,3 +81,17 @@ def test_the_example_with_the_wrong_qos_fails_the_qos_check(ros_env, run_cli):
 def test_a_missing_external_node_and_a_bad_name_are_clear_errors(ros_env, run_cli, tmp_path):
     bad = run_cli("rehearse", "nosuch", env=ros_env(), timeout=TIMEOUT_S)
     assert bad.returncode == 2 and "must be one of" in bad.stderr
+
+
+def test_the_gap_check_tells_a_stalled_output_from_a_stopped_one():
+    """A 200 Hz output: a 120 ms stall (the VM's wake-up tail) passes, half a second of silence fails."""
+    from tvsim.graph.rehearsal import _gap_check, _gap_ms
+    from tvsim.graph.rehearsal_spec import load_rehearsal
+
+    lim = load_rehearsal().limits
+    steady = [(k * 0.005,) for k in range(200)]  # 1 s at 200 Hz
+    stalled = [r for r in steady if not 0.40 < r[0] < 0.52]
+    stopped = [r for r in steady if r[0] < 0.5]
+    for rows, ok in ((steady, True), (stalled, True), (stopped, False)):
+        gaps = {"/x": _gap_ms(rows, 0.0, 1.0)}
+        assert _gap_check("outputs continue", gaps, "/x", 5.0, lim).passed is ok

@@ -389,15 +389,20 @@ def _judge(rep: RehearsalReport, h: _Harness, tl: _Timeline, t0: float, end: flo
     gaps = {t.name: _gap_ms(h.rx.get(t.name, []), t0 + tl.stale, t0 + tl.recover) for t in data_out}
     worst = max(gaps, key=gaps.get)
     period_ms = 1e3 / h.bus.topic(worst).rate_hz
-    rep.checks.append(Check(f"outputs continue while {s.input} is stale", gaps[worst] <= lim.gap_max_periods * period_ms,
-                            f"longest gap {gaps[worst]:.0f} ms ({worst})", f"<= {lim.gap_max_periods:g} periods"))
+    rep.checks.append(_gap_check(f"outputs continue while {s.input} is stale", gaps, worst, period_ms, lim))
     for kind, a, b, label in (("nan_input", tl.nan, tl.oor, "NaN"), ("range_input", tl.oor, tl.tail, "out-of-range")):
         rep.checks.append(_rejection_check(h, kind, t0 + a, t0 + b, f"{label} {s.input}.{s.field} rejected and counted"))
         gaps = {t.name: _gap_ms(h.rx.get(t.name, []), t0 + a, t0 + b) for t in data_out}
         worst = max(gaps, key=gaps.get)
         period_ms = 1e3 / h.bus.topic(worst).rate_hz
-        rep.checks.append(Check(f"outputs continue on {label} input", gaps[worst] <= lim.gap_max_periods * period_ms,
-                                f"longest gap {gaps[worst]:.0f} ms ({worst})", f"<= {lim.gap_max_periods:g} periods"))
+        rep.checks.append(_gap_check(f"outputs continue on {label} input", gaps, worst, period_ms, lim))
+
+
+def _gap_check(name: str, gaps: dict[str, float], worst: str, period_ms: float, lim) -> Check:
+    """The longest silence of an output within max(gap_max_periods periods, gap_floor_ms)."""
+    limit = max(lim.gap_max_periods * period_ms, lim.gap_floor_ms)
+    return Check(name, gaps[worst] <= limit, f"longest gap {gaps[worst]:.0f} ms ({worst})",
+                 f"<= {lim.gap_max_periods:g} periods or {lim.gap_floor_ms:g} ms ({limit:.0f} ms)")
 
 
 def _judge_response(rep: RehearsalReport, h: _Harness, s: Stimulus, t_end: float) -> None:

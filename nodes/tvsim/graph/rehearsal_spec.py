@@ -29,6 +29,7 @@ class Limits(StrictModel):
     settle_s: float = Field(ge=0.0, le=60.0)
     report_within_ms: float = Field(gt=0.0, le=10000.0)
     gap_max_periods: float = Field(ge=1.0, le=1000.0)
+    gap_floor_ms: float = Field(ge=0.0, le=10000.0)
 
 
 class Phases(StrictModel):

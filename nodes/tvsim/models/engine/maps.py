@@ -21,7 +21,6 @@ coordinates.
 from __future__ import annotations
 
 import json
-from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -72,24 +71,9 @@ def map_from_json(path: Path) -> MapTable:
     )
 
 
-def _locate(axis: tuple[float, ...], x: float) -> tuple[int, float, bool]:
-    """Cell index and fraction of x on an axis, clamped; third item True if clamped."""
-    lo, hi = axis[0], axis[-1]
-    clamped = x < lo or x > hi
-    x = min(max(x, lo), hi)
-    i = min(max(bisect_right(axis, x) - 1, 0), len(axis) - 2)
-    return i, (x - axis[i]) / (axis[i + 1] - axis[i]), clamped
-
-
-def _bilinear(tab: tuple[tuple[float, ...], ...], i: int, fi: float, j: int, fj: float) -> float:
-    a = tab[i][j] + fj * (tab[i][j + 1] - tab[i][j])
-    b = tab[i + 1][j] + fj * (tab[i + 1][j + 1] - tab[i + 1][j])
-    return a + fi * (b - a)
-
-
 @njit("Tuple((int64, float64, boolean))(float64[::1], float64)", cache=True)
 def _k_locate(axis, x: float):
-    """:func:`_locate`, compiled."""
+    """Cell index and fraction of x on an axis, clamped; third item True if clamped."""
     lo, hi = axis[0], axis[-1]
     clamped = x < lo or x > hi
     x = min(max(x, lo), hi)
@@ -102,8 +86,8 @@ def _k_locate(axis, x: float):
 def _k_lookup(speed, third, tabs, x_speed: float, x_third: float):
     """Bilinear values of the three tables ``tabs`` at (speed, third-axis value), clamped; and whether it was.
 
-    The per-evaluation hot path of the engine (four or five lookups per cycle evaluation);
-    the same arithmetic as :func:`_locate` and :func:`_bilinear`, compiled (numba).
+    The per-evaluation hot path of the engine (four or five lookups per cycle evaluation),
+    compiled (numba); the design-point scaling uses it too.
     """
     i, fi, c1 = _k_locate(speed, x_speed)
     j, fj, c2 = _k_locate(third, x_third)
@@ -114,6 +98,19 @@ def _k_lookup(speed, third, tabs, x_speed: float, x_third: float):
         b = t[i + 1, j] + fj * (t[i + 1, j + 1] - t[i + 1, j])
         out[k] = a + fi * (b - a)
     return out[0], out[1], out[2], c1 or c2
+
+
+def _table_arrays(t: MapTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(speed axis, third axis, (flow, pr or eff, eff) tables) of a map slice, as the kernel takes them."""
+    tabs = (t.flow, t.pr, t.eff) if t.pr is not None else (t.flow, t.eff, t.eff)
+    return (np.ascontiguousarray(t.speed, dtype=float), np.ascontiguousarray(t.third, dtype=float),
+            np.ascontiguousarray(tabs, dtype=float))
+
+
+def _at_design(t: MapTable) -> tuple[float, float, float]:
+    """The unscaled (flow, pr or eff, eff) at the map's design coordinates."""
+    v0, v1, v2, _ = _k_lookup(*_table_arrays(t), float(t.design_speed), float(t.design_third))
+    return v0, v1, v2
 
 
 @dataclass(frozen=True)
@@ -144,11 +141,7 @@ class _ScaledMap:
     _arrays: tuple = field(init=False, compare=False, repr=False)  # (speed, third, tables) for the kernel
 
     def __post_init__(self) -> None:
-        t = self.table
-        tabs = (t.flow, t.pr, t.eff) if t.pr is not None else (t.flow, t.eff, t.eff)
-        object.__setattr__(self, "_arrays", (np.ascontiguousarray(t.speed, dtype=float),
-                                             np.ascontiguousarray(t.third, dtype=float),
-                                             np.ascontiguousarray(tabs, dtype=float)))
+        object.__setattr__(self, "_arrays", _table_arrays(self.table))
 
     def _values(self, n_corr_rel: float, z: float) -> tuple[float, float, float, float, bool]:
         """(flow, pr or eff, eff, third-axis value, clamped) of the unscaled tables at (speed, Z); clamps counted."""
@@ -166,12 +159,6 @@ class _ScaledMap:
         return (self.table.design_third - t[0]) / (t[-1] - t[0])
 
 
-def _design_cell(table: MapTable):
-    i, fi, _ = _locate(table.speed, table.design_speed)
-    j, fj, _ = _locate(table.third, table.design_third)
-    return i, fi, j, fj
-
-
 @dataclass(frozen=True)
 class CompressorMap(_ScaledMap):
     """A compressor map scaled to an engine: lookup by (N_rel corrected, Z)."""
@@ -179,8 +166,7 @@ class CompressorMap(_ScaledMap):
     @classmethod
     def scaled(cls, table: MapTable, wc_des: float, pr_des: float, eff_des: float) -> "CompressorMap":
         """Scale so (N_rel=1, Z_des) gives the design corrected flow, PR and efficiency."""
-        c = _design_cell(table)
-        wc, pr, eff = (_bilinear(tab, *c) for tab in (table.flow, table.pr, table.eff))
+        wc, pr, eff = _at_design(table)
         return cls(table, wc_des / wc, (pr_des - 1.0) / (pr - 1.0), eff_des / eff, table.design_speed)
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
@@ -201,8 +187,7 @@ class TurbineMap(_ScaledMap):
     @classmethod
     def scaled(cls, table: MapTable, wp_des: float, pr_des: float, eff_des: float) -> "TurbineMap":
         """Scale so (N_rel=1, Z_des) gives the design flow parameter, PR and efficiency."""
-        c = _design_cell(table)
-        wp, eff = _bilinear(table.flow, *c), _bilinear(table.eff, *c)
+        wp, eff, _ = _at_design(table)
         return cls(table, wp_des / wp, (pr_des - 1.0) / (table.design_third - 1.0), eff_des / eff, table.design_speed)
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:

@@ -46,6 +46,7 @@ from functools import lru_cache
 import numpy as np
 
 from tvsim.errors import DomainError
+from tvsim.models.gas.flow import pt_over_ps
 from tvsim.models.nozzle.aero_kernels import area_mach_table, k_channel, k_exit_thrust, k_min_section, k_pressures, k_resultants, pm_table
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
@@ -109,10 +110,6 @@ def _tables(g_key: float) -> tuple[np.ndarray, ...]:
     return (*area_mach_table(g_key, False), *area_mach_table(g_key, True), *pm_table(g_key))
 
 
-def _sonic_pt_over_p(g: float) -> float:
-    return (0.5 * (g + 1)) ** (g / (g - 1))
-
-
 class NozzleAero:
     """The load model for one geometry."""
 
@@ -153,7 +150,7 @@ class NozzleAero:
         a_eff = pose.a8_m2 * c_a8e
         a_star_flow = inlet.w_kg_s * math.sqrt(inlet.tt_k) / (inlet.pt_pa * ff_star)
         npr = inlet.pt_pa / inlet.p_amb_pa
-        choked = bool(npr >= _sonic_pt_over_p(gm))
+        choked = bool(npr >= pt_over_ps(1.0, gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
         delta = float(pose.vector_geom_rad)
         decay = g.l_dp_m / (g.aero.turning_relaxation_throat_heights * pose.h8_m)

@@ -14,6 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
+from tvsim.models.gas.flow import pt_over_ps
+
 __all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_pressures", "k_resultants", "k_exit_thrust"]
 
 _V = "float64[::1]"  # contiguous float64 vector
@@ -78,11 +80,6 @@ def _m_from_area(ar: float, g: float, supersonic: bool, tab_ar, tab_m) -> float:
     return max(m, 1.0) if supersonic else min(m, 1.0)
 
 
-@njit("float64(float64, float64)", cache=True)
-def _pt_over_p(m: float, g: float) -> float:
-    return (1 + 0.5 * (g - 1) * m * m) ** (g / (g - 1))
-
-
 @njit(f"float64(float64, float64, float64, float64, float64, float64, float64, float64, {_V})", cache=True)
 def k_min_section(dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float, plx: float, ply: float,
                   fd) -> float:
@@ -145,17 +142,17 @@ def k_pressures(h_conv, h_div, fd, width: float, a_star: float, a_eff: float, pt
     """
     p_conv = np.empty(h_conv.size)
     for i in range(h_conv.size):
-        p_conv[i] = pt / _pt_over_p(_m_from_area(max(h_conv[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
+        p_conv[i] = pt / pt_over_ps(_m_from_area(max(h_conv[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
     p_u = np.empty(h_div.size)
     p_l = np.empty(h_div.size)
     for i in range(h_div.size):
         if choked:
             nu = _pm(_m_from_area(max(h_div[i] * width / a_eff, 1.0), g, True, sup_ar, sup_m), g)
             turn = delta * math.exp(-fd[i] * decay)
-            p_u[i] = pt / _pt_over_p(_m_from_pm(nu - turn, g, pm_nu, pm_m), g)
-            p_l[i] = pt / _pt_over_p(_m_from_pm(nu + turn, g, pm_nu, pm_m), g)
+            p_u[i] = pt / pt_over_ps(_m_from_pm(nu - turn, g, pm_nu, pm_m), g)
+            p_l[i] = pt / pt_over_ps(_m_from_pm(nu + turn, g, pm_nu, pm_m), g)
         else:
-            p_u[i] = p_l[i] = pt / _pt_over_p(_m_from_area(max(h_div[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
+            p_u[i] = p_l[i] = pt / pt_over_ps(_m_from_area(max(h_div[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
     sep_u = _separate(p_u, k_sep, p_amb) >= 0
     sep_l = _separate(p_l, k_sep, p_amb) >= 0
     return p_conv, p_u, p_l, sep_u, sep_l

@@ -57,6 +57,11 @@ class Rates:
         """Node period in base ticks."""
         return int(round(self.periods[node] / self.base_s))
 
+    def command_rate_period(self, mode: str) -> float | None:
+        """The stroke-command period the actuators take the command rate from (their feed-forward
+        is on in the compensated mode only, docs/CONTROL.md); None: off."""
+        return self.periods["nozzle_kinematics"] if mode == "compensated" else None
+
 
 @dataclass
 class SimResult:
@@ -115,9 +120,7 @@ class Runner:
             "flight_conditions": FlightStepper(sc),
             "controller": ControllerStepper(self.fadec, self.noz, sc, ini.fadec_state, r.periods["controller"]),
             "nozzle_kinematics": KinematicsStepper(self.noz, sc),
-            # compensated mode: the actuator loops get the command-rate feed-forward (docs/CONTROL.md)
-            "actuators": ActuatorStepper(self.bank, sc, ini.bank_state, r.periods["actuators"],
-                                         r.periods["nozzle_kinematics"] if self.mode == "compensated" else None),
+            "actuators": ActuatorStepper(self.bank, sc, ini.bank_state, r.periods["actuators"], r.command_rate_period(self.mode)),
             "load_estimator": LoadStepper(self.noz, sc.load_model),
             "engine": EngineStepper(self.engine, sc, ini.engine_state),
         }
@@ -220,8 +223,7 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
     settle = s["t_s"] > 0.2
     load_dev = float("nan")
     if act_cfg is not None and rates is not None:
-        cmd_period = rates.periods["nozzle_kinematics"] if mode == "compensated" else None
-        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], cmd_period)["a8_upper"]
+        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], rates.command_rate_period(mode))["a8_upper"]
         load_dev = float(np.max(np.abs(dev_l[settle])) / span8 * 100.0) if np.any(settle) else 0.0
     return {
         "scenario": sc.name, "controller": mode, "duration_s": sc.duration_s, "wall_s": wall_s,

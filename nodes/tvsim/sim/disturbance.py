@@ -56,10 +56,11 @@ def replay_positions(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Sc
     src = np.clip(np.searchsorted(t, t_act - 1e-9, side="left") - 1, 0, t.size - 1)  # last row published before
     bank = ActuatorBank(cfg, channels)
     stepper = ActuatorStepper(bank, sc, bank.initial_state(x0, load[0, list(channels)]), dt_act_s, cmd_period_s)
-    x = np.empty((n_act, len(channels)))
-    for j in range(n_act):
-        k = src[j]
-        x[j] = stepper.step(float(t_act[j]), _Cmd(tuple(cmd[k])), _Loads(tuple(load[0] if hold_loads else load[k]))).position_m
+    rows = [stepper.inputs(float(t_act[j]), _Cmd(tuple(cmd[k])), _Loads(tuple(load[0] if hold_loads else load[k])))
+            for j, k in enumerate(src)]
+    rates = None if cmd_period_s is None else np.array([r[3] for r in rows])
+    _, x = bank.run(stepper.state, dt_act_s, np.array([r[0] for r in rows]), np.array([r[1] for r in rows]),
+                    [r[2] for r in rows], rates)  # one compiled call: the same bits as stepping
     at_rows = np.clip(np.searchsorted(t_act, t + 1e-9, side="right") - 1, 0, n_act - 1)
     return x[at_rows]
 

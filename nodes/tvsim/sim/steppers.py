@@ -175,16 +175,20 @@ class ActuatorStepper:
             self._rate = np.zeros_like(c)
         return self._rate
 
-    def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
+    def inputs(self, t: float, cmd: StrokesOut, loads: LoadsOut):
+        """(commands [m], loads [N], faults, command rates [m/s] or None) of the bank's channels at ``t``."""
         sel = list(self.bank.channels)
         f = np.array(loads.actuator_force_n, dtype=float)
         if self._test_ch >= 0:
             f[self._test_ch] = self.sc.actuator_test.load_n
         c = np.array(cmd.strokes_m, dtype=float)[sel]
         faults = actuator_faults_at(self.sc.faults, t) if self.sc.faults else None
-        self.state = self.bank.step(self.state, self.dt, c, f[sel], faults or NO_FAULTS,
-                                    command_rates_m_s=self._command_rate(t, c))
-        return actuator_out(self.state, self.bank.channels, c, f[sel])
+        return c, f[sel], faults or NO_FAULTS, self._command_rate(t, c)
+
+    def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
+        c, f, faults, rate = self.inputs(t, cmd, loads)
+        self.state = self.bank.step(self.state, self.dt, c, f, faults, command_rates_m_s=rate)
+        return actuator_out(self.state, self.bank.channels, c, f)
 
 
 class LoadStepper:

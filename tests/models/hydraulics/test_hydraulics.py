@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from tvsim.errors import DomainError
 from tvsim.loaders import load_actuators
 from tvsim.models.hydraulics.bank import STATUS, ActuatorBank, Faults, stiffness
 from tvsim.models.hydraulics.response import run_profile, step_metrics
@@ -154,6 +155,31 @@ def test_deterministic_with_seeded_noise(cfg):
             st = bank.step(st, 0.005, np.full(4, 0.01), np.zeros(4))
         runs.append(st.y.copy())
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_run_is_the_same_bits_as_stepping(cfg):
+    """``run`` (n periods in one compiled call) against n ``step`` calls: seeded sensor noise, a fault
+    that starts part-way, a moving command, varying loads and the command-rate feed-forward."""
+    noisy = cfg.model_copy(update={"sensor": cfg.sensor.model_copy(update={"noise_std_m": 1e-5})})
+    n = 60
+    k = np.arange(n)[:, None]
+    cmd = 0.03 + 0.02 * np.sin(0.1 * k + np.arange(4))
+    load = -40e3 + 1e3 * np.cos(0.2 * k + np.arange(4))
+    rates = np.gradient(cmd, 0.005, axis=0)
+    faults = [Faults() if j < 25 else Faults(stuck_spool=(False, True, False, False)) for j in range(n)]
+    a, b = ActuatorBank(noisy), ActuatorBank(noisy)
+    sa = sb = a.initial_state(np.full(4, 0.03), load[0])
+    xs = []
+    for j in range(n):
+        sa = a.step(sa, 0.005, cmd[j], load[j], faults[j], rates[j])
+        xs.append(sa.position_m.copy())
+    sb, x = b.run(sb, 0.005, cmd, load, faults, rates)
+    assert np.array_equal(np.array(xs), x)
+    for name in ("y", "integ", "dfilt", "current_a", "sensor_m", "status", "max_pressure_pa", "stop_substeps"):
+        assert np.array_equal(getattr(sa, name), getattr(sb, name)), name
+    assert sb.steps == sa.steps == n and sb.status[1] == STATUS["fault"]
+    with pytest.raises(DomainError, match="fault sets"):
+        b.run(sb, 0.005, cmd, load, faults[:3])
 
 
 def test_single_channel_matches_the_bank(cfg):

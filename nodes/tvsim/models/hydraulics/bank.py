@@ -1,11 +1,11 @@
 """All four actuators stepped together: a compiled fixed-step RK4 kernel with substeps.
 
 ``ActuatorBank.step(state, dt, commands, loads, faults)`` advances ``dt`` (the bus period,
-e.g. 5 ms) in substeps of the configured size (50 us by default; see
-:func:`stiffness` for why). Per substep: sensor reading -> PID (zero-order hold over the
+e.g. 5 ms) in substeps of the configured size (50 us by default; see :func:`stiffness` for
+why); ``run`` does n periods, one row of inputs each, in one compiled call. Per substep: sensor reading -> PID (zero-order hold over the
 substep) -> RK4 of [x, v, Pa, Pb, spool, spool rate, sensor filter] -> end stops and spool
 limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
-seeded by the config and advanced once per step.
+seeded by the config and advanced once per period.
 
 Command-rate feed-forward (optional, per channel): the valve current of the commanded
 velocity under the present load (:func:`feedforward_current`) is added to the PID output.
@@ -83,7 +83,7 @@ class BankState:
         return self.y[:, 1]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rates(y, i, f_load, prm, ps, stuck, out):
     x, v, pa, pb, s, sdot, sf = y[0], y[1], y[2], y[3], y[4], y[5], y[6]
     qa, qb = spool_flows(s, pa, pb, ps, prm[PR], prm[KOR], prm[UNDER], prm[PTR])
@@ -102,7 +102,7 @@ def _rates(y, i, f_load, prm, ps, stuck, out):
     out[6] = sensor_rate(sf, x, prm[WS])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def feedforward_current(v, f_load, aa, ab, ps, pr, k_or, i_rated):
     """Valve current [A] that gives velocity ``v`` under the load ``f_load`` (module docstring).
 
@@ -121,7 +121,7 @@ def feedforward_current(v, f_load, aa, ab, ps, pr, k_or, i_rated):
     return i_rated * v / (k_or * math.sqrt(u2))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, load, n_sub, h,
             supply_loss, stuck, bias, freeze, open_wire, noise, rate):
     k1 = np.empty(NX)
@@ -180,6 +180,17 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
             status[ch] = 0
 
 
+@njit(cache=True, error_model="numpy")
+def _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmds, loads, n_sub, h,
+                supply_loss, stuck, bias, freeze, open_wire, noise, rates, x_out):
+    """:func:`_kernel` over consecutive bus periods, one row of inputs each; positions after each into ``x_out``."""
+    for j in range(cmds.shape[0]):
+        _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmds[j], loads[j], n_sub, h,
+                supply_loss[j], stuck[j], bias[j], freeze[j], open_wire[j], noise[j], rates[j])
+        for ch in range(y.shape[0]):
+            x_out[j, ch] = y[ch, 0]
+
+
 def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
     """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK4 margin.
 
@@ -233,7 +244,7 @@ class ActuatorBank:
         self._noise_std = cfg.sensor.noise_std_m
         self._no_fault_arrays = None
         self._zero_noise: np.ndarray | None = None
-        self._no_rates = np.zeros(len(self.channels))  # command-rate feed-forward off
+        self._no_fault_rows: dict[int, tuple] = {}
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
@@ -265,30 +276,63 @@ class ActuatorBank:
             self._no_fault_arrays = arrays
         return arrays
 
+    def _faults_per_step(self, faults, n: int) -> tuple[np.ndarray, ...]:
+        """The five fault arrays, one row per step: ``faults`` is one :class:`Faults` for all, or one per step."""
+        if not isinstance(faults, Faults) and all(f is NO_FAULTS for f in faults):
+            faults = NO_FAULTS
+        if faults is NO_FAULTS and n in self._no_fault_rows:
+            return self._no_fault_rows[n]
+        if isinstance(faults, Faults):
+            rows = tuple(np.repeat(a[None], n, axis=0) for a in self._fault_arrays(faults))
+            if faults is NO_FAULTS:
+                self._no_fault_rows = {n: rows}  # the last run length (1 for a node's steps)
+            return rows
+        if len(faults) != n:  # a sequence, one per step
+            raise DomainError(f"actuator bank run: {len(faults)} fault sets for {n} steps")
+        rows = [self._fault_arrays(f) for f in faults]
+        return tuple(np.array([r[k] for r in rows]) for k in range(5))
+
+    def run(self, state: BankState, dt_s: float, commands_m, loads_n, faults=NO_FAULTS,
+            command_rates_m_s=None) -> tuple[BankState, np.ndarray]:
+        """Advance ``n`` bus periods of ``dt_s`` with one row of inputs each, in one compiled call.
+
+        ``commands_m`` and ``loads_n`` have shape (n, channels); ``faults`` is one
+        :class:`Faults` or a sequence of n; ``command_rates_m_s`` (n, channels) switches on the
+        command-rate feed-forward. Returns the final state and the piston positions [m] after
+        each period, shape (n, channels). The same bits as n calls of :meth:`step`.
+        """
+        cmd, load = np.atleast_2d(np.asarray(commands_m, dtype=float)), np.atleast_2d(np.asarray(loads_n, dtype=float))
+        n_steps, n = cmd.shape[0], len(self.channels)
+        if not (math.isfinite(dt_s) and dt_s > 0.0 and math.isfinite(cmd.sum()) and math.isfinite(load.sum())):
+            raise DomainError(f"actuator bank step: dt {dt_s!r} s, commands {cmd.tolist()} m and loads {load.tolist()} N "
+                              "must be finite (dt > 0)")
+        if cmd.shape != (n_steps, n) or load.shape != (n_steps, n):
+            raise DomainError(f"actuator bank run: commands {cmd.shape} and loads {load.shape} must both be ({n_steps}, {n})")
+        n_sub = max(1, int(round(dt_s / self.h)))
+        y = state.y.copy()
+        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
+        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
+        stops = state.stop_substeps.copy()
+        if self._noise_std > 0:
+            noise = self._rng.normal(0.0, self._noise_std, (n_steps, n_sub, n))  # the stream n steps draw in turn
+        else:
+            if self._zero_noise is None or self._zero_noise.shape != (n_steps, n_sub, n):
+                self._zero_noise = np.zeros((n_steps, n_sub, n))
+            noise = self._zero_noise
+        rates = (np.zeros((n_steps, n)) if command_rates_m_s is None
+                 else np.asarray(command_rates_m_s, dtype=float).reshape(n_steps, n))
+        x_out = np.empty((n_steps, n))
+        _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params, cmd, load, n_sub, self.h,
+                    *self._faults_per_step(faults, n_steps), noise, rates, x_out)
+        return (BankState(state.t_s + n_steps * n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops,
+                          state.steps + n_steps), x_out)
+
     def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS,
              command_rates_m_s=None) -> BankState:
         """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state.
 
         ``command_rates_m_s`` (per channel, optional) switches on the command-rate feed-forward.
         """
-        cmd, load = np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float)
-        if not (math.isfinite(dt_s) and dt_s > 0.0 and math.isfinite(cmd.sum()) and math.isfinite(load.sum())):
-            raise DomainError(f"actuator bank step: dt {dt_s!r} s, commands {cmd.tolist()} m and loads {load.tolist()} N "
-                              "must be finite (dt > 0)")
-        n_sub = max(1, int(round(dt_s / self.h)))
-        n = len(self.channels)
-        y = state.y.copy()
-        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
-        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
-        stops = state.stop_substeps.copy()
-        if self._noise_std > 0:
-            noise = self._rng.normal(0.0, self._noise_std, (n_sub, n))
-        else:
-            if self._zero_noise is None or self._zero_noise.shape != (n_sub, n):
-                self._zero_noise = np.zeros((n_sub, n))
-            noise = self._zero_noise
-        _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params,
-                cmd, load, n_sub, self.h,
-                *self._fault_arrays(faults), noise,
-                self._no_rates if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float))
-        return BankState(state.t_s + n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops, state.steps + 1)
+        rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
+        return self.run(state, dt_s, np.asarray(commands_m, dtype=float)[None], np.asarray(loads_n, dtype=float)[None],
+                        faults, rates)[0]

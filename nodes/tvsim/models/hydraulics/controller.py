@@ -13,7 +13,7 @@ from numba import njit
 __all__ = ["pid"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pid(cmd, meas, integ, dfilt, dt, kp, ki, kd, wd, band, i_max, i_ff=0.0):
     """(current [A], new integrator, new derivative-filter state, saturated)."""
     e = cmd - meas

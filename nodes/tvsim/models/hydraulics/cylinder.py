@@ -19,7 +19,7 @@ __all__ = ["chamber_rates", "piston_accel", "end_stop", "V_STICTION"]
 V_STICTION = 1e-3  # m/s, smoothing velocity of the Coulomb friction
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def chamber_rates(x, v, pa, pb, qa, qb, aa, ab, xmin, xmax, v0, leak, beta):
     """(dPa/dt, dPb/dt) [Pa/s]."""
     va = v0 + aa * (x - xmin)
@@ -28,13 +28,13 @@ def chamber_rates(x, v, pa, pb, qa, qb, aa, ab, xmin, xmax, v0, leak, beta):
     return beta / va * (qa - aa * v - q_li), beta / vb * (qb + ab * v + q_li)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def piston_accel(v, pa, pb, f_load, aa, ab, mass, visc, coul) -> float:
     """dv/dt [m/s^2]."""
     return (pa * aa - pb * ab + f_load - visc * v - coul * math.tanh(v / V_STICTION)) / mass
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def end_stop(x, v, xmin, xmax):
     """(x, v, at_stop) after the plastic end-stop contact."""
     if x <= xmin:

@@ -7,13 +7,13 @@ from numba import njit
 __all__ = ["sensor_rate", "reading"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sensor_rate(filtered: float, x: float, ws: float) -> float:
     """d(filtered)/dt of the first-order sensor [m/s]."""
     return ws * (x - filtered)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reading(filtered: float, noise: float, bias: float, frozen: bool, held: float, open_wire: bool) -> float:
     """The value the controller sees [m]: open wire reads the electrical zero (mid-stroke)."""
     if open_wire:

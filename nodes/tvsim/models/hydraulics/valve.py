@@ -18,7 +18,7 @@ from numba import njit
 __all__ = ["orifice", "spool_flows", "spool_accel"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def orifice(dp: float, p_tr: float) -> float:
     """sign(dp) sqrt(|dp|), linear below ``p_tr`` [Pa^0.5]."""
     if dp > p_tr:
@@ -28,7 +28,7 @@ def orifice(dp: float, p_tr: float) -> float:
     return dp / math.sqrt(p_tr)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: float, under: float, p_tr: float):
     """(Q into chamber A, Q into chamber B) [m^3/s] at spool s and the four pressures."""
     open_pa = max(0.0, under + s)
@@ -43,7 +43,7 @@ def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: floa
     return k_or * (qa_in - qa_out), k_or * (qb_in - qb_out)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spool_accel(s: float, sdot: float, i: float, i_rated: float, wv: float, zv: float) -> float:
     """Spool acceleration [1/s^2] of the second-order valve."""
     return wv * wv * (i / i_rated - s) - 2.0 * zv * wv * sdot

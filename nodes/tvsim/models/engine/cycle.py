@@ -16,17 +16,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
 
 from tvsim.models.atmosphere import Ambient, isa
 from tvsim.models.engine.afterburner import afterburner
 from tvsim.models.engine.burner import burn_fuel, fuel_for_exit_temperature
 from tvsim.models.engine.compressor import compress, compress_with_bleed
 from tvsim.models.engine.duct import duct
-from tvsim.models.engine.flowstation import P_STD, T_STD, FlowStation, corrected_flow, mix
+from tvsim.models.engine.flowstation import P_STD, T_STD, FlowStation, corrected_flow, mix, split
 from tvsim.models.engine.inlet import inlet
-from tvsim.models.engine.maps import CompressorMap, MapTable, TurbineMap
+from tvsim.models.engine.maps import CompressorMap, MapTable, TurbineMap, k_compressor_lookup, k_surge_margin, k_turbine_lookup
 from tvsim.models.engine.mixer import area_for_mach, mix_out, static_state
-from tvsim.models.engine.nozzle import NozzleResult, nozzle_thrust, throat_capacity
+from tvsim.models.engine.nozzle import NozzleResult, k_nozzle_thrust, nozzle_result, nozzle_thrust, throat_capacity
 from tvsim.models.engine.spec import EngineSpec
 from tvsim.models.engine.turbine import expand
 from tvsim.models.gas import GAS, area_ratio, pt_over_ps
@@ -135,16 +139,180 @@ class CyclePoint:
         return (self.wf_kg_s + self.wf_ab_kg_s) / self.thrust_net_n if self.thrust_net_n > 0 else float("inf")
 
 
-def _theta_rel(tt: float, tt_des: float) -> float:
-    return math.sqrt(tt / tt_des)
+class ElementConstants(NamedTuple):
+    """The engine file's loss, bleed and efficiency figures, as the compiled elements take them."""
+
+    core_duct: float
+    booster_duct: float
+    burner_loss: float
+    hpt_duct: float
+    lpt_duct: float
+    bypass_duct: float
+    mixer_duct: float
+    ab_lit_loss: float
+    ab_unlit_loss: float
+    burner_eff: float
+    ab_eff: float
+    lpt_frac_w25: float
+    hpt_frac_w3: float
+    frac_p: float
+    frac_w: float
+    hpt_mech_eff: float
+    lpt_mech_eff: float
+    cd8: float
+    cfg: float
+
+    @classmethod
+    def of(cls, s: EngineSpec) -> "ElementConstants":
+        L, b = s.losses, s.bleeds
+        return cls(*(float(v) for v in (
+            L.core_duct, L.booster_duct, L.burner, L.hpt_duct, L.lpt_duct, L.bypass_duct, L.mixer_duct,
+            L.afterburner_lit, L.afterburner_unlit, s.burner_eff, s.afterburner_eff, b.lpt_frac_w25, b.hpt_frac_w3,
+            b.frac_p, b.frac_w, s.hpt.mech_eff, s.lpt.mech_eff, s.nozzle.cd8, s.nozzle.cfg)))
 
 
-def _turbine_stage(tmap: TurbineMap, fs_in: FlowStation, n_rel: float, tt_des: float, z: float):
-    """(exit station, power [W], flow residual, map point) of a turbine on its map (eq 28-29)."""
-    mp = tmap.lookup(n_rel / _theta_rel(fs_in.tt, tt_des), z)
-    w_map = mp.flow * fs_in.pt / math.sqrt(fs_in.tt)
-    fs_out, power = expand(fs_in, mp.pr, mp.eff)
-    return fs_out, power, (fs_in.w - w_map) / fs_in.w, mp
+class DesignConstants(NamedTuple):
+    """What off-design takes from the sizing: mixer and nozzle areas, design temperatures."""
+
+    a6_m2: float
+    a16_m2: float
+    a8_m2: float
+    a9_m2: float
+    tt2_des_k: float
+    tt21_des_k: float
+    tt25_des_k: float
+    tt41_des_k: float
+    tt45_des_k: float
+
+
+# -- elements shared by the design point and the off-design kernel (compiled) -----------------
+@njit(cache=True)
+def _hpc_and_burner_air(k: ElementConstants, fs25: FlowStation, pr: float, eff: float):
+    fs3, bleed_lpt, p_hpc = compress_with_bleed(fs25, pr, eff, k.lpt_frac_w25, k.frac_p, k.frac_w)
+    cool_hpt = split(fs3, fs3.w * k.hpt_frac_w3)
+    burner_in = split(fs3, fs3.w - cool_hpt.w)
+    return fs3, bleed_lpt, cool_hpt, burner_in, p_hpc
+
+
+@njit(cache=True)
+def _burner(k: ElementConstants, burner_in: FlowStation, cool_hpt: FlowStation, wf: float):
+    fs4 = burn_fuel(burner_in, wf, k.burner_eff, k.burner_loss)
+    return fs4, mix(fs4, cool_hpt)
+
+
+@njit(cache=True)
+def _lpt_inlet(k: ElementConstants, fs44: FlowStation, bleed_lpt: FlowStation) -> FlowStation:
+    return mix(duct(fs44, k.hpt_duct), bleed_lpt)
+
+
+@njit(cache=True)
+def _exhaust(k: ElementConstants, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, st6, st16,
+             t7: float, wf_ab: float):
+    """(64, 7, afterburner fuel); ``t7`` and ``wf_ab`` NaN when not given."""
+    fs64 = duct(mix_out(fs6, fs16, a6, a16, st6, st16), k.mixer_duct)
+    fs7, wfab = afterburner(fs64, k.ab_eff, k.ab_unlit_loss, k.ab_lit_loss, t7, wf_ab)
+    return fs64, fs7, wfab
+
+
+@njit(cache=True)
+def _turbine_stage(tmap, fs_in: FlowStation, n_rel: float, tt_des: float, z: float):
+    """(exit station, power [W], flow residual, PR, clamped) of a turbine on its map (eq 28-29)."""
+    flow, pr, eff, off = k_turbine_lookup(tmap, n_rel / math.sqrt(fs_in.tt / tt_des), z)
+    w_map = flow * fs_in.pt / math.sqrt(fs_in.tt)
+    fs_out, power = expand(fs_in, pr, eff)
+    return fs_out, power, (fs_in.w - w_map) / fs_in.w, pr, off
+
+
+OFFDESIGN_STATIONS = ("2", "21", "13", "25", "3", "4", "41", "44", "45", "5", "6", "16", "64", "7")
+_SCALARS = ("w2", "p_fan", "p_boost", "p_hpc", "p_hpt", "p_lpt", "pr_hpt", "pr_lpt", "pr_fan", "pr_hpc", "sm_fan",
+            "sm_hpc", "fg", "fn", "fax", "fnorm", "ram", "a8_eff", "a9", "wf_ab")
+
+
+@njit(cache=True)
+def _k_offdesign(k: ElementConstants, d: DesignConstants, fan, booster, hpc, hpt, lpt, has_booster: bool,
+                 nl_rel: float, nh_rel: float, z: np.ndarray, wf: float, fs2_t: FlowStation, p_amb: float, v0: float,
+                 a8_m2: float, a9_m2: float, c_a8e: float, c_thr: float, vec_rad: float, t7_k: float, wf_ab: float,
+                 w_ext: float, full: bool):
+    """One off-design evaluation (eq 24-31, 35, 37), compiled: see :meth:`CycleModel.evaluate`.
+
+    Returns (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order as
+    FlowStation fields, scalars in _SCALARS order, nozzle tuple of k_nozzle_thrust, clamped
+    lookups per map (fan, booster, HPC, HPT, LPT), clamped surge-margin lookups (fan, HPC)).
+    """
+    zf = z[0]
+    if has_booster:
+        zb, zc, ztl, zth = z[1], z[2], z[3], z[4]
+    else:
+        zb, zc, ztl, zth = 0.0, z[1], z[2], z[3]
+    off = np.zeros(5, dtype=np.bool_)
+    # fan (eq: map flow at NL corrected, Zf)
+    n_f = nl_rel / math.sqrt(fs2_t.tt / d.tt2_des_k)
+    wc_f, pr_f, eff_f, off[0] = k_compressor_lookup(fan, n_f, zf)
+    w2 = wc_f * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)
+    fs2 = split(fs2_t, w2)
+    fs21f, _ = compress(fs2, pr_f, eff_f)
+    # core and booster
+    fs_c = duct(fs21f, k.core_duct)
+    p_boost = 0.0
+    e_b = 0.0
+    fs25_t = fs_c
+    if has_booster:
+        n_b = nl_rel / math.sqrt(fs_c.tt / d.tt21_des_k)
+        wc_b, pr_b, eff_b, off[1] = k_compressor_lookup(booster, n_b, zb)
+        w_core = wc_b * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
+        fs22, p_boost = compress(split(fs_c, w_core), pr_b, eff_b)
+        fs25_t = duct(fs22, k.booster_duct)
+    n_c = nh_rel / math.sqrt(fs25_t.tt / d.tt25_des_k)
+    wc_c, pr_c, eff_c, off[2] = k_compressor_lookup(hpc, n_c, zc)
+    w25 = wc_c * (fs25_t.pt / P_STD) / math.sqrt(fs25_t.tt / T_STD)
+    if has_booster:
+        e_b = (fs25_t.w - w25) / fs25_t.w
+        w_core = fs25_t.w
+    else:
+        w_core = w25
+    fs25 = split(fs25_t, w_core)
+    fs21 = split(fs21f, w_core)
+    fs13 = split(fs21f, w2 - w_core)
+    p_fan = w2 * (fs21f.h - fs2.h)
+    fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = _hpc_and_burner_air(k, fs25, pr_c, eff_c)
+    fs4, fs41 = _burner(k, burner_in, cool_hpt, wf)
+    fs44, p_hpt, e3, pr_h, off[3] = _turbine_stage(hpt, fs41, nh_rel, d.tt41_des_k, zth)  # eq 28
+    fs45 = _lpt_inlet(k, fs44, bleed_lpt)
+    fs5, p_lpt, e4, pr_l, off[4] = _turbine_stage(lpt, fs45, nl_rel, d.tt45_des_k, ztl)  # eq 29
+    # power balances (eq 26, 27)
+    e1 = (p_lpt * k.lpt_mech_eff - p_fan - p_boost) / max(p_lpt * k.lpt_mech_eff, 1.0)
+    e2 = (p_hpt * k.hpt_mech_eff - p_hpc - w_ext) / max(p_hpt * k.hpt_mech_eff, 1.0)
+    # mixer (eq 30)
+    fs6 = duct(fs5, k.lpt_duct)
+    fs16 = duct(fs13, k.bypass_duct)
+    if fs16.w <= 0.0:  # reversed bypass: keep the residual defined and push back
+        fs16 = split(fs16, 1e-6 * w2)
+    st6, st16 = static_state(fs6, d.a6_m2), static_state(fs16, d.a16_m2)
+    e5 = (st6[0] - st16[0]) / st6[0]
+    fs64, fs7, wfab = _exhaust(k, fs6, fs16, d.a6_m2, d.a16_m2, st6, st16, t7_k, wf_ab)
+    # nozzle throat (eq 31, 35)
+    a8_eff = a8_m2 * k.cd8 * c_a8e
+    cap, _ = throat_capacity(fs7, a8_eff, p_amb)
+    e6 = (fs7.w - cap) / fs7.w
+    res = np.array((e1, e2, e3, e4, e5, e6, e_b))
+    stations = np.empty((14, 5))
+    for i, fs in enumerate((fs2, fs21, fs13, fs25, fs3, fs4, fs41, fs44, fs45, fs5, fs6, fs16, fs64, fs7)):
+        stations[i, 0], stations[i, 1], stations[i, 2], stations[i, 3], stations[i, 4] = fs.w, fs.tt, fs.pt, fs.far, fs.h
+    a9 = a8_m2 * d.a9_m2 / d.a8_m2 if math.isnan(a9_m2) else a9_m2
+    noz = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, False)
+    fg = fn = fax = fnorm = sm_f = sm_c = 0.0
+    sm_off = np.zeros(2, dtype=np.bool_)
+    if full:
+        noz = k_nozzle_thrust(fs7, a8_eff, a9, p_amb, k.cfg, c_thr)
+        fg = noz[0]  # eq 37
+        fn = fg - w2 * v0
+        fax = fg * math.cos(vec_rad) - w2 * v0
+        fnorm = fg * math.sin(vec_rad)
+        sm_f, sm_off[0] = k_surge_margin(fan, n_f, wc_f, pr_f)
+        sm_c, sm_off[1] = k_surge_margin(hpc, n_c, wc_c, pr_c)
+    scalars = np.array((w2, p_fan, p_boost, p_hpc, p_hpt, p_lpt, pr_h, pr_l, pr_f, pr_c, sm_f, sm_c, fg, fn, fax,
+                        fnorm, w2 * v0, a8_eff, a9, wfab))
+    return res, stations, scalars, noz, off, sm_off
 
 
 class CycleModel:
@@ -161,7 +329,13 @@ class CycleModel:
     def __init__(self, spec: EngineSpec, tables: dict[str, MapTable]) -> None:
         self.spec = spec
         self.tables = tables
+        self.k = ElementConstants.of(spec)
         self.design_point, self.sizing = self._design()
+        z = self.sizing
+        self.d = DesignConstants(*(float(v) for v in (z.a6_m2, z.a16_m2, z.a8_m2, z.a9_m2, z.tt2_des_k, z.tt21_des_k,
+                                                      z.tt25_des_k, z.tt41_des_k, z.tt45_des_k)))
+        self._maps = (z.fan, z.booster or z.fan, z.hpc, z.hpt, z.lpt)  # the booster slot unused without one
+        self._map_args = tuple(m.kernel_args for m in self._maps)
         self._inlet_key: tuple | None = None  # the flight condition of the last evaluation ...
         self._inlet_val: tuple = ()  # ... and its (ambient, inlet state per kg/s, flight speed)
 
@@ -175,29 +349,9 @@ class CycleModel:
             self._inlet_key, self._inlet_val = key, (amb, fs2_t, v0)
         return self._inlet_val
 
-    # -- shared pieces ------------------------------------------------------------------
-    def _hpc_and_burner_air(self, fs25: FlowStation, pr: float, eff: float):
-        b = self.spec.bleeds
-        fs3, bleed_lpt, p_hpc = compress_with_bleed(fs25, pr, eff, b.lpt_frac_w25, b.frac_p, b.frac_w)
-        cool_hpt = fs3.with_w(fs3.w * b.hpt_frac_w3)
-        burner_in = fs3.with_w(fs3.w - cool_hpt.w)
-        return fs3, bleed_lpt, cool_hpt, burner_in, p_hpc
-
-    def _burner(self, burner_in: FlowStation, cool_hpt: FlowStation, wf: float):
-        fs4 = burn_fuel(burner_in, wf, self.spec.burner_eff, self.spec.losses.burner)
-        return fs4, mix(fs4, cool_hpt)
-
-    def _lpt_inlet(self, fs44: FlowStation, bleed_lpt: FlowStation) -> FlowStation:
-        return mix(duct(fs44, self.spec.losses.hpt_duct), bleed_lpt)
-
-    def _exhaust(
-        self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None, wf_ab: float | None,
-        statics=None,
-    ) -> tuple[FlowStation, FlowStation, float]:
-        L = self.spec.losses
-        fs64 = duct(mix_out(fs6, fs16, a6, a16, statics), L.mixer_duct)
-        fs7, wfab = afterburner(fs64, self.spec.afterburner_eff, L.afterburner_unlit, L.afterburner_lit, t7, wf_ab)
-        return fs64, fs7, wfab
+    def _design_exhaust_of(self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None):
+        st6, st16 = static_state(fs6, a6), static_state(fs16, a16)
+        return _exhaust(self.k, fs6, fs16, a6, a16, st6, st16, math.nan if t7 is None else float(t7), math.nan)
 
     # -- design point -------------------------------------------------------------------
     def _design_cycle(self, w2: float, bpr: float):
@@ -215,13 +369,13 @@ class CycleModel:
             fs22, p_boost = compress(fs_c, s.booster.pr, s.booster.eff)
             fs_c = duct(fs22, L.booster_duct)
         fs25 = fs_c
-        fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, s.hpc.pr, s.hpc.eff)
+        fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = _hpc_and_burner_air(self.k, fs25, s.hpc.pr, s.hpc.eff)
         wf = fuel_for_exit_temperature(burner_in, d.t4_k, s.burner_eff)
-        fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
+        fs4, fs41 = _burner(self.k, burner_in, cool_hpt, wf)
         p_hpt = (p_hpc + s.w_ext_w) / s.hpt.mech_eff
         hpt_pr = GAS.work_to_pr(fs41.tt, p_hpt / fs41.w, s.hpt.eff, fs41.far)
         fs44, _ = expand(fs41, hpt_pr, s.hpt.eff)
-        fs45 = self._lpt_inlet(fs44, bleed_lpt)
+        fs45 = _lpt_inlet(self.k, fs44, bleed_lpt)
         p_lpt = (p_fan + p_boost) / s.lpt.mech_eff
         lpt_pr = GAS.work_to_pr(fs45.tt, p_lpt / fs45.w, s.lpt.eff, fs45.far)
         fs5, _ = expand(fs45, lpt_pr, s.lpt.eff)
@@ -249,7 +403,7 @@ class CycleModel:
         if m16 >= 1.0:
             raise DesignError(f"design: bypass Mach at the mixer would be {m16:.2f} >= 1 (lower mixer_core_mach)")
         a16 = area_for_mach(fs16, m16)
-        fs64, fs7, wfab = self._exhaust(fs6, fs16, a6, a16, d.t7_k, None)
+        fs64, fs7, wfab = self._design_exhaust_of(fs6, fs16, a6, a16, d.t7_k)
         # throat and exit: choked throat at design; A9 for full expansion (or a fixed ratio)
         g7 = GAS.gamma(fs7.tt, fs7.far)
         a8_eff = fs7.w / throat_capacity(fs7, 1.0, amb.p_pa)[0]
@@ -329,6 +483,28 @@ class CycleModel:
         zs = [z.fan.z_design] + ([z.booster.z_design] if z.booster else []) + [z.hpc.z_design, z.lpt.z_design, z.hpt.z_design]
         return tuple(zs)
 
+    def _offdesign(self, nl_rel: float, nh_rel: float, z, wf: float, op: OperatingInputs, full: bool):
+        """The compiled evaluation at these unknowns, and the free stream it used."""
+        amb, fs2_t, v0 = self._freestream(op)
+        nan = math.nan
+        out = _k_offdesign(
+            self.k, self.d, *self._map_args, self.sizing.booster is not None, float(nl_rel), float(nh_rel),
+            np.asarray(z, dtype=float), float(wf), fs2_t, amb.p_pa, v0, float(op.a8_m2),
+            nan if op.a9_m2 is None else float(op.a9_m2), float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad),
+            nan if op.t7_k is None else float(op.t7_k), nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s),
+            float(op.w_ext_w), full)
+        for m, o in zip(self._maps, out[4]):  # the off-map counters (the booster slot is never clamped without one)
+            m.count(o)
+        if full:
+            self.sizing.fan.count(out[5][0])
+            self.sizing.hpc.count(out[5][1])
+        return out, amb
+
+    def residuals(self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs) -> np.ndarray:
+        """The residuals of :meth:`evaluate` alone, (e1, ..., e6[, e_b]) as an array: what Newton iterates on."""
+        res = self._offdesign(nl_rel, nh_rel, z, wf, op, False)[0][0]
+        return res if self.sizing.booster is not None else res[:6]
+
     def evaluate(
         self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs, full: bool = True
     ) -> CyclePoint:
@@ -336,89 +512,20 @@ class CycleModel:
 
         Returns the point with ``residuals`` = (e1, e2, e3, e4, e5, e6[, e_b]); e1 and e2
         are the LP and HP power imbalances (eq 26-27), the others the flow and pressure
-        matches (eq 28-31). With ``full`` False, thrust and margins are not computed.
+        matches (eq 28-31). With ``full`` False, thrust and margins are not computed. The
+        arithmetic is one compiled call (:func:`_k_offdesign`).
         """
-        s, L, sz = self.spec, self.spec.losses, self.sizing
-        amb, fs2_t, v0 = self._freestream(op)
-        if sz.booster is not None:
-            zf, zb, zc, ztl, zth = z
-        else:
-            zf, zc, ztl, zth = z
-            zb = 0.0
-        off = False
-        # fan (eq: map flow at NL corrected, Zf)
-        n_f = nl_rel / _theta_rel(fs2_t.tt, sz.tt2_des_k)
-        mf = sz.fan.lookup(n_f, zf)
-        w2 = mf.flow * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)
-        fs2 = fs2_t.with_w(w2)
-        fs21f, _ = compress(fs2, mf.pr, mf.eff)
-        off |= mf.off_map
-        # core and booster
-        fs_c = duct(fs21f, L.core_duct)
-        p_boost = 0.0
-        e_b = None
-        if sz.booster is not None:
-            n_b = nl_rel / _theta_rel(fs_c.tt, sz.tt21_des_k)
-            mb = sz.booster.lookup(n_b, zb)
-            off |= mb.off_map
-            w_core = mb.flow * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
-            fs_cb = fs_c.with_w(w_core)
-            fs22, p_boost = compress(fs_cb, mb.pr, mb.eff)
-            fs25_t = duct(fs22, L.booster_duct)
-        else:
-            fs25_t = fs_c
-        n_c = nh_rel / _theta_rel(fs25_t.tt, sz.tt25_des_k)
-        mc = sz.hpc.lookup(n_c, zc)
-        off |= mc.off_map
-        w25 = mc.flow * (fs25_t.pt / P_STD) / math.sqrt(fs25_t.tt / T_STD)
-        if sz.booster is not None:
-            e_b = (fs25_t.w - w25) / fs25_t.w
-            w_core = fs25_t.w
-        else:
-            w_core = w25
-        fs25 = fs25_t.with_w(w_core)
-        fs21 = fs21f.with_w(w_core)
-        fs13 = fs21f.with_w(w2 - w_core)
-        p_fan = w2 * (fs21f.h - fs2.h)
-        fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = self._hpc_and_burner_air(fs25, mc.pr, mc.eff)
-        fs4, fs41 = self._burner(burner_in, cool_hpt, wf)
-        fs44, p_hpt, e3, mh = _turbine_stage(sz.hpt, fs41, nh_rel, sz.tt41_des_k, zth)  # eq 28
-        fs45 = self._lpt_inlet(fs44, bleed_lpt)
-        fs5, p_lpt, e4, ml = _turbine_stage(sz.lpt, fs45, nl_rel, sz.tt45_des_k, ztl)  # eq 29
-        off |= mh.off_map or ml.off_map
-        # power balances (eq 26, 27)
-        e1 = (p_lpt * s.lpt.mech_eff - p_fan - p_boost) / max(p_lpt * s.lpt.mech_eff, 1.0)
-        e2 = (p_hpt * s.hpt.mech_eff - p_hpc - op.w_ext_w) / max(p_hpt * s.hpt.mech_eff, 1.0)
-        # mixer (eq 30)
-        fs6 = duct(fs5, L.lpt_duct)
-        fs16 = duct(fs13, L.bypass_duct)
-        if fs16.w <= 0.0:  # reversed bypass: keep the residual defined and push back
-            fs16 = fs16.with_w(1e-6 * w2)
-        st6, st16 = static_state(fs6, sz.a6_m2), static_state(fs16, sz.a16_m2)
-        e5 = (st6[0] - st16[0]) / st6[0]
-        fs64, fs7, wfab = self._exhaust(fs6, fs16, sz.a6_m2, sz.a16_m2, op.t7_k, op.wf_ab_kg_s, (st6, st16))
-        # nozzle throat (eq 31, 35)
-        a8_eff = op.a8_m2 * s.nozzle.cd8 * op.c_a8e
-        cap, _ = throat_capacity(fs7, a8_eff, amb.p_pa)
-        e6 = (fs7.w - cap) / fs7.w
-        res = (e1, e2, e3, e4, e5, e6) + ((e_b,) if e_b is not None else ())
-        st = {"2": fs2, "21": fs21, "13": fs13, "25": fs25, "3": fs3, "4": fs4, "41": fs41, "44": fs44,
-              "45": fs45, "5": fs5, "6": fs6, "16": fs16, "64": fs64, "7": fs7}
-        a9 = op.a9_m2 if op.a9_m2 is not None else op.a8_m2 * sz.a9_m2 / sz.a8_m2
-        noz = None
-        fg = fn = fax = fnorm = sm_f = sm_c = 0.0
-        if full:
-            noz = nozzle_thrust(fs7, a8_eff, a9, amb.p_pa, s.nozzle.cfg, op.c_thr)
-            fg = noz.thrust_gross_n  # eq 37
-            fn = fg - w2 * v0
-            fax = fg * math.cos(op.vector_eff_rad) - w2 * v0
-            fnorm = fg * math.sin(op.vector_eff_rad)
-            sm_f = sz.fan.surge_margin_pct(n_f, mf.flow, mf.pr)
-            sm_c = sz.hpc.surge_margin_pct(n_c, mc.flow, mc.pr)
+        (res, stations, sc, noz, off, _), amb = self._offdesign(nl_rel, nh_rel, z, wf, op, full)
+        v = dict(zip(_SCALARS, sc.tolist()))
+        sz = self.sizing
+        st = {name: FlowStation(*row) for name, row in zip(OFFDESIGN_STATIONS, stations.tolist())}
+        res_t = tuple(res.tolist()) if sz.booster is not None else tuple(res[:6].tolist())
         return CyclePoint(
-            stations=st, residuals=res, nl_rpm=nl_rel * sz.nl_des_rpm, nh_rpm=nh_rel * sz.nh_des_rpm,
-            wf_kg_s=wf, wf_ab_kg_s=wfab, p_fan_w=p_fan, p_booster_w=p_boost, p_hpc_w=p_hpc, p_hpt_w=p_hpt,
-            p_lpt_w=p_lpt, hpt_pr=mh.pr, lpt_pr=ml.pr, fan_pr=mf.pr, hpc_pr=mc.pr, sm_fan_pct=sm_f,
-            sm_hpc_pct=sm_c, nozzle=noz, thrust_gross_n=fg, thrust_net_n=fn, thrust_axial_n=fax,
-            thrust_normal_n=fnorm, ram_drag_n=w2 * v0, a8_eff_m2=a8_eff, a9_m2=a9, p_amb_pa=amb.p_pa, off_map=bool(off),
+            stations=st, residuals=res_t, nl_rpm=nl_rel * sz.nl_des_rpm, nh_rpm=nh_rel * sz.nh_des_rpm,
+            wf_kg_s=wf, wf_ab_kg_s=v["wf_ab"], p_fan_w=v["p_fan"], p_booster_w=v["p_boost"], p_hpc_w=v["p_hpc"],
+            p_hpt_w=v["p_hpt"], p_lpt_w=v["p_lpt"], hpt_pr=v["pr_hpt"], lpt_pr=v["pr_lpt"], fan_pr=v["pr_fan"],
+            hpc_pr=v["pr_hpc"], sm_fan_pct=v["sm_fan"], sm_hpc_pct=v["sm_hpc"],
+            nozzle=nozzle_result(noz) if full else None, thrust_gross_n=v["fg"], thrust_net_n=v["fn"],
+            thrust_axial_n=v["fax"], thrust_normal_n=v["fnorm"], ram_drag_n=v["ram"], a8_eff_m2=v["a8_eff"],
+            a9_m2=v["a9"], p_amb_pa=amb.p_pa, off_map=bool(off.any()),
         )

@@ -1,12 +1,15 @@
-"""Duct: a total-pressure loss dP/P, adiabatic."""
+"""Duct: a total-pressure loss dP/P, adiabatic (compiled)."""
 
 from __future__ import annotations
 
-from tvsim.models.engine.flowstation import FlowStation
+from numba import njit
+
+from tvsim.models.engine.flowstation import FlowStation, at_pt
 
 __all__ = ["duct"]
 
 
+@njit(cache=True)
 def duct(fs: FlowStation, dpqp: float) -> FlowStation:
     """The stream after a loss of ``dpqp`` of its total pressure."""
-    return fs.with_pt(fs.pt * (1.0 - dpqp))
+    return at_pt(fs, fs.pt * (1.0 - dpqp))

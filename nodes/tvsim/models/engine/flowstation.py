@@ -1,13 +1,21 @@
-"""A flow station: mass flow, total temperature and pressure, fuel-air ratio, enthalpy."""
+"""A flow station: mass flow, total temperature and pressure, fuel-air ratio, enthalpy.
+
+The engine's element functions are compiled (numba) and take and return :class:`FlowStation`
+tuples, so the whole off-design cycle runs as one compiled call (:mod:`cycle`). Compiled code
+cannot call the methods of a tuple class: it uses :func:`split` and :func:`at_pt`, of which
+the methods ``with_w`` and ``with_pt`` are the Python face.
+"""
 
 from __future__ import annotations
 
 import math
 from typing import NamedTuple
 
-from tvsim.models.gas import GAS
+from numba import njit
 
-__all__ = ["FlowStation", "station", "mix", "corrected_flow", "P_STD", "T_STD"]
+from tvsim.models.gas.thermo import k_h, k_t_from_h
+
+__all__ = ["FlowStation", "station", "mix", "corrected_flow", "split", "at_pt", "air_flow", "P_STD", "T_STD"]
 
 P_STD = 101325.0  # Pa, corrected-flow reference
 T_STD = 288.15  # K
@@ -36,21 +44,42 @@ class FlowStation(NamedTuple):
         return self.w / (1.0 + self.far)
 
 
+@njit(cache=True)
+def split(fs: FlowStation, w: float) -> FlowStation:
+    """``fs.with_w(w)`` for compiled code."""
+    return FlowStation(w, fs.tt, fs.pt, fs.far, fs.h)
+
+
+@njit(cache=True)
+def at_pt(fs: FlowStation, pt: float) -> FlowStation:
+    """``fs.with_pt(pt)`` for compiled code."""
+    return FlowStation(fs.w, fs.tt, pt, fs.far, fs.h)
+
+
+@njit(cache=True)
+def air_flow(fs: FlowStation) -> float:
+    """``fs.w_air`` for compiled code [kg/s]."""
+    return fs.w / (1.0 + fs.far)
+
+
+@njit(cache=True)
 def station(w: float, tt: float, pt: float, far: float = 0.0) -> FlowStation:
     """A station from W, Tt, Pt and far (enthalpy from the gas model)."""
-    return FlowStation(w, tt, pt, far, GAS.h(tt, far))
+    return FlowStation(w, tt, pt, far, k_h(tt, far))
 
 
-def mix(a: FlowStation, b: FlowStation, pt: float | None = None) -> FlowStation:
-    """Adiabatic mixing of two streams (energy and species balance); Pt = ``pt`` or a's."""
+@njit(cache=True)
+def mix(a: FlowStation, b: FlowStation) -> FlowStation:
+    """Adiabatic mixing of two streams (energy and species balance); Pt is a's."""
     w = a.w + b.w
-    wa = a.w_air + b.w_air
+    wa = air_flow(a) + air_flow(b)
     far = (w - wa) / wa
     h = (a.w * a.h + b.w * b.h) / w
-    tt = GAS.t_from_h(h, far, (a.w * a.tt + b.w * b.tt) / w)
-    return FlowStation(w, tt, a.pt if pt is None else pt, far, h)
+    tt = k_t_from_h(h, far, (a.w * a.tt + b.w * b.tt) / w)
+    return FlowStation(w, tt, a.pt, far, h)
 
 
+@njit(cache=True)
 def corrected_flow(fs: FlowStation) -> float:
     """W sqrt(Tt/288.15 K) / (Pt/101325 Pa) [kg/s]."""
     return fs.w * math.sqrt(fs.tt / T_STD) / (fs.pt / P_STD)

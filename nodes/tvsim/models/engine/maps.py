@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-__all__ = ["MapTable", "CompressorMap", "TurbineMap", "map_from_json", "MapLookup"]
+__all__ = ["MapTable", "CompressorMap", "TurbineMap", "map_from_json", "MapLookup", "k_compressor_lookup",
+           "k_turbine_lookup", "k_surge_margin"]
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,30 @@ def _at_design(t: MapTable) -> tuple[float, float, float]:
     return v0, v1, v2
 
 
+@njit(cache=True)
+def k_compressor_lookup(m, n_corr_rel: float, z: float):
+    """(corrected flow, PR, eff, clamped) of a scaled compressor map ``m`` (``_ScaledMap.kernel_args``)."""
+    speed, third, tabs, s_flow, s_pr, s_eff, s_n = m
+    flow, pr, eff, off = _k_lookup(speed, third, tabs, n_corr_rel * s_n, third[0] + z * (third[-1] - third[0]))
+    return s_flow * flow, 1.0 + s_pr * (pr - 1.0), s_eff * eff, off
+
+
+@njit(cache=True)
+def k_turbine_lookup(m, n_corr_rel: float, z: float):
+    """(flow parameter, PR, eff, clamped) of a scaled turbine map ``m`` (``_ScaledMap.kernel_args``)."""
+    speed, third, tabs, s_flow, s_pr, s_eff, s_n = m
+    pr_map = third[0] + z * (third[-1] - third[0])
+    flow, eff, _, off = _k_lookup(speed, third, tabs, n_corr_rel * s_n, pr_map)
+    return s_flow * flow, 1.0 + s_pr * (min(max(pr_map, third[0]), third[-1]) - 1.0), s_eff * eff, off
+
+
+@njit(cache=True)
+def k_surge_margin(m, n_corr_rel: float, wc: float, pr: float):
+    """(((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0), clamped)."""
+    wc_s, pr_s, _, off = k_compressor_lookup(m, n_corr_rel, 0.0)
+    return ((pr_s / wc_s) / (pr / wc) - 1.0) * 100.0, off
+
+
 @dataclass(frozen=True)
 class MapLookup:
     """Scaled map values at one point."""
@@ -138,19 +163,16 @@ class _ScaledMap:
     s_eff: float
     s_n: float
     off_map: _OffMapCounter = field(default_factory=_OffMapCounter, compare=False, repr=False)
-    _arrays: tuple = field(init=False, compare=False, repr=False)  # (speed, third, tables) for the kernel
+    kernel_args: tuple = field(init=False, compare=False, repr=False)  # what the k_*_lookup kernels take
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_arrays", _table_arrays(self.table))
+        object.__setattr__(self, "kernel_args", _table_arrays(self.table) + (
+            float(self.s_flow), float(self.s_pr), float(self.s_eff), float(self.s_n)))
 
-    def _values(self, n_corr_rel: float, z: float) -> tuple[float, float, float, float, bool]:
-        """(flow, pr or eff, eff, third-axis value, clamped) of the unscaled tables at (speed, Z); clamps counted."""
-        t = self.table
-        third = t.third[0] + z * (t.third[-1] - t.third[0])
-        v0, v1, v2, off = _k_lookup(*self._arrays, float(n_corr_rel * self.s_n), float(third))
-        if off:
+    def count(self, clamped: bool) -> None:
+        """Count a clamped lookup (done in compiled code) on this map."""
+        if clamped:
             self.off_map.count += 1
-        return v0, v1, v2, third, off
 
     @property
     def z_design(self) -> float:
@@ -171,13 +193,15 @@ class CompressorMap(_ScaledMap):
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
-        flow, pr, eff, _, off = self._values(n_corr_rel, z)
-        return MapLookup(flow=self.s_flow * flow, pr=1.0 + self.s_pr * (pr - 1.0), eff=self.s_eff * eff, off_map=off)
+        flow, pr, eff, off = k_compressor_lookup(self.kernel_args, float(n_corr_rel), float(z))
+        self.count(off)
+        return MapLookup(flow=flow, pr=pr, eff=eff, off_map=off)
 
     def surge_margin_pct(self, n_corr_rel: float, wc: float, pr: float) -> float:
         """((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0)."""
-        s = self.lookup(n_corr_rel, 0.0)
-        return ((s.pr / s.flow) / (pr / wc) - 1.0) * 100.0
+        sm, off = k_surge_margin(self.kernel_args, float(n_corr_rel), float(wc), float(pr))
+        self.count(off)
+        return sm
 
 
 @dataclass(frozen=True)
@@ -192,7 +216,6 @@ class TurbineMap(_ScaledMap):
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
         """Scaled values at relative corrected speed and Z."""
-        t = self.table
-        flow, eff, _, pr_map, off = self._values(n_corr_rel, z)
-        return MapLookup(flow=self.s_flow * flow, pr=1.0 + self.s_pr * (min(max(pr_map, t.third[0]), t.third[-1]) - 1.0),
-                         eff=self.s_eff * eff, off_map=off)
+        flow, pr, eff, off = k_turbine_lookup(self.kernel_args, float(n_corr_rel), float(z))
+        self.count(off)
+        return MapLookup(flow=flow, pr=pr, eff=eff, off_map=off)

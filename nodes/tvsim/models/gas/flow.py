@@ -24,6 +24,7 @@ __all__ = [
     "mach_from_lambda",
     "q_lambda",
     "impulse_mach",
+    "k_mach_from_ff",
 ]
 
 
@@ -61,11 +62,11 @@ def mach_from_flow_function(ff: float, g: float, r: float, supersonic: bool = Fa
 
     Above the choked value the result is Mach 1 with ``choked`` True (never NaN).
     """
-    return _mach_from_ff(ff, g, r, supersonic)
+    return k_mach_from_ff(ff, g, r, supersonic)
 
 
 @njit("Tuple((float64, boolean))(float64, float64, float64, boolean)", cache=True)
-def _mach_from_ff(ff: float, g: float, r: float, supersonic: bool) -> tuple[float, bool]:
+def k_mach_from_ff(ff: float, g: float, r: float, supersonic: bool) -> tuple[float, bool]:
     """Newton on the flow function, on the chosen branch."""
     fmax = flow_function_max(g, r)
     if ff >= fmax:
@@ -89,16 +90,18 @@ def _mach_from_ff(ff: float, g: float, r: float, supersonic: bool) -> tuple[floa
     return m, False
 
 
+@njit("float64(float64, float64)", cache=True)
 def area_ratio(mach: float, g: float) -> float:
     """A/A* [-] at Mach ``mach``."""
     return flow_function(1.0, g, 1.0) / flow_function(mach, g, 1.0)
 
 
+@njit("float64(float64, float64, boolean)", cache=True)
 def mach_from_area_ratio(ar: float, g: float, supersonic: bool) -> float:
     """Mach with A/A* = ``ar`` (>= 1) on the chosen branch."""
     if ar <= 1.0:
         return 1.0
-    m, _ = mach_from_flow_function(flow_function(1.0, g, 1.0) / ar, g, 1.0, supersonic)
+    m, _ = k_mach_from_ff(flow_function(1.0, g, 1.0) / ar, g, 1.0, supersonic)
     return m
 
 
@@ -118,6 +121,7 @@ def q_lambda(lam: float, g: float) -> float:
     return lam * ((g + 1.0) / 2.0) ** (1.0 / (g - 1.0)) * (1.0 - (g - 1.0) / (g + 1.0) * lam * lam) ** (1.0 / (g - 1.0))
 
 
+@njit("float64(float64, float64, float64, float64)", cache=True)
 def impulse_mach(imp_per_w: float, tt: float, g: float, r: float) -> float:
     """Subsonic Mach with impulse per unit mass flow (p A + W V)/W = ``imp_per_w`` [m/s].
 

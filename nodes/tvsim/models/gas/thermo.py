@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 from numba import njit
 
-__all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF"]
+__all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF", "LHV_J_KG", "H_FUEL_J_KG", "FAR_STOICH", "k_h", "k_cp", "k_phi", "k_r",
+           "k_gamma", "k_t_from_h", "k_t_from_phi", "k_isentropic_t", "k_compress", "k_expand", "k_work_to_pr"]
 
 R_UNIVERSAL = 8.314462618  # J/(mol K)
 T_REF = 298.15  # K
@@ -78,7 +79,8 @@ _R_AIR = R_UNIVERSAL * sum(_air_moles().values())
 _R_DLT = R_UNIVERSAL * sum(_fuel_delta_moles().values())
 
 # -- compiled kernels (numba): the property arithmetic, one call each from the methods below ----
-# The coefficient sets are module constants (numba freezes them at compile time).
+# The coefficient sets are module constants (numba freezes them at compile time). The k_*
+# kernels are public for other compiled code (the engine components), which cannot call GAS.
 
 
 @njit(cache=True)
@@ -102,36 +104,36 @@ def _s(a, t: float) -> float:
 
 
 @njit(cache=True)
-def _k_h(t: float, far: float) -> float:
+def k_h(t: float, far: float) -> float:
     a, d = _sets(t)
     return (_h(a, t) + far * _h(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
-def _k_cp(t: float, far: float) -> float:
+def k_cp(t: float, far: float) -> float:
     a, d = _sets(t)
     return (_cp(a, t) + far * _cp(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
-def _k_phi(t: float, far: float) -> float:
+def k_phi(t: float, far: float) -> float:
     a, d = _sets(t)
     return (_s(a, t) + far * _s(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
-def _k_r(far: float) -> float:
+def k_r(far: float) -> float:
     return (_R_AIR + far * _R_DLT) / (1.0 + far)
 
 
 @njit(cache=True)
-def _k_gamma(t: float, far: float) -> float:
-    cp = _k_cp(t, far)
-    return cp / (cp - _k_r(far))
+def k_gamma(t: float, far: float) -> float:
+    cp = k_cp(t, far)
+    return cp / (cp - k_r(far))
 
 
 @njit(cache=True)
-def _k_t_from_h(h: float, far: float, t_guess: float) -> float:
+def k_t_from_h(h: float, far: float, t_guess: float) -> float:
     t = min(max(t_guess, _T_MIN), _T_MAX)
     inv = 1.0 / (1.0 + far)
     for _ in range(30):  # Newton on cp
@@ -144,10 +146,10 @@ def _k_t_from_h(h: float, far: float, t_guess: float) -> float:
 
 
 @njit(cache=True)
-def _k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
+def k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
     t = min(max(t_guess, _T_MIN), _T_MAX)
     for _ in range(30):  # Newton on cp/T
-        dt = (_k_phi(t, far) - phi) * t / _k_cp(t, far)
+        dt = (k_phi(t, far) - phi) * t / k_cp(t, far)
         t = min(max(t - dt, _T_MIN), _T_MAX)
         if abs(dt) < 1e-9 * t:
             return t
@@ -155,30 +157,38 @@ def _k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
 
 
 @njit(cache=True)
-def _k_isentropic_t(t1: float, p_ratio: float, far: float) -> float:
-    phi2 = _k_phi(t1, far) + _k_r(far) * math.log(p_ratio)
-    g = _k_gamma(t1, far)
-    return _k_t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
+def k_isentropic_t(t1: float, p_ratio: float, far: float) -> float:
+    phi2 = k_phi(t1, far) + k_r(far) * math.log(p_ratio)
+    g = k_gamma(t1, far)
+    return k_t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
 
 
 @njit(cache=True)
-def _k_compress(t1: float, pr: float, eff: float, far: float):
-    h1 = _k_h(t1, far)
-    dh = (_k_h(_k_isentropic_t(t1, pr, far), far) - h1) / eff
-    return _k_t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
+def k_compress(t1: float, pr: float, eff: float, far: float):
+    h1 = k_h(t1, far)
+    dh = (k_h(k_isentropic_t(t1, pr, far), far) - h1) / eff
+    return k_t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
 
 
 @njit(cache=True)
-def _k_expand(t1: float, pr: float, eff: float, far: float):
-    h1 = _k_h(t1, far)
-    dh = (h1 - _k_h(_k_isentropic_t(t1, 1.0 / pr, far), far)) * eff
-    return _k_t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
+def k_expand(t1: float, pr: float, eff: float, far: float):
+    h1 = k_h(t1, far)
+    dh = (h1 - k_h(k_isentropic_t(t1, 1.0 / pr, far), far)) * eff
+    return k_t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
 
 
 @njit(cache=True)
-def _k_work_to_pr(t1: float, dh: float, eff: float, far: float) -> float:
-    t2s = _k_t_from_h(_k_h(t1, far) - dh / eff, far, t1 * 0.8)
-    return math.exp((_k_phi(t1, far) - _k_phi(t2s, far)) / _k_r(far))
+def k_work_to_pr(t1: float, dh: float, eff: float, far: float) -> float:
+    t2s = k_t_from_h(k_h(t1, far) - dh / eff, far, t1 * 0.8)
+    return math.exp((k_phi(t1, far) - k_phi(t2s, far)) / k_r(far))
+
+
+LHV_J_KG = _LHV
+"""Lower heating value of the kerosene at 298.15 K [J/kg]."""
+H_FUEL_J_KG = _LHV + _h(_DLT[0], T_REF)
+"""Absolute enthalpy of the fuel at 298.15 K consistent with the LHV [J/kg]."""
+FAR_STOICH = -_air_moles()["O2"] / _fuel_delta_moles()["O2"]
+"""Stoichiometric fuel-air ratio of the kerosene [-]."""
 
 
 @dataclass(frozen=True)
@@ -194,15 +204,15 @@ class Gas:
     # -- properties ---------------------------------------------------------------------
     def h(self, t: float, far: float = 0.0) -> float:
         """Specific enthalpy, absolute (formation included) [J/kg]."""
-        return _k_h(float(t), float(far))
+        return k_h(float(t), float(far))
 
     def cp(self, t: float, far: float = 0.0) -> float:
         """Specific heat at constant pressure [J/(kg K)]."""
-        return _k_cp(float(t), float(far))
+        return k_cp(float(t), float(far))
 
     def phi(self, t: float, far: float = 0.0) -> float:
         """Entropy function s0(T) at fixed composition [J/(kg K)]."""
-        return _k_phi(float(t), float(far))
+        return k_phi(float(t), float(far))
 
     def r(self, far: float = 0.0) -> float:
         """Gas constant [J/(kg K)]."""
@@ -210,13 +220,12 @@ class Gas:
 
     def gamma(self, t: float, far: float = 0.0) -> float:
         """Ratio of specific heats [-]."""
-        return _k_gamma(float(t), float(far))
+        return k_gamma(float(t), float(far))
 
     @property
     def far_stoich(self) -> float:
         """Stoichiometric fuel-air ratio of the kerosene [-]."""
-        n_o2_air = _air_moles()["O2"]
-        return -n_o2_air / _fuel_delta_moles()["O2"]
+        return FAR_STOICH
 
     @property
     def h_fuel_j_kg(self) -> float:
@@ -226,33 +235,33 @@ class Gas:
     # -- inversions ---------------------------------------------------------------------
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
-        return _k_t_from_h(float(h), float(far), float(t_guess))
+        return k_t_from_h(float(h), float(far), float(t_guess))
 
     def t_from_phi(self, phi: float, far: float = 0.0, t_guess: float = 800.0) -> float:
         """Temperature with entropy function ``phi`` (Newton on cp/T) [K]."""
-        return _k_t_from_phi(float(phi), float(far), float(t_guess))
+        return k_t_from_phi(float(phi), float(far), float(t_guess))
 
     def isentropic_t(self, t1: float, p_ratio: float, far: float = 0.0) -> float:
         """Temperature after an isentropic step from t1 by p2/p1 = ``p_ratio`` [K]."""
-        return _k_isentropic_t(float(t1), float(p_ratio), float(far))
+        return k_isentropic_t(float(t1), float(p_ratio), float(far))
 
     def compress(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic compression by ``pr`` with isentropic efficiency ``eff``.
 
         Returns (t2 [K], specific work h2 - h1 [J/kg]).
         """
-        return _k_compress(float(t1), float(pr), float(eff), float(far))
+        return k_compress(float(t1), float(pr), float(eff), float(far))
 
     def expand(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic expansion by ``pr`` = p1/p2 > 1 with isentropic efficiency ``eff``.
 
         Returns (t2 [K], specific work h1 - h2 > 0 [J/kg]).
         """
-        return _k_expand(float(t1), float(pr), float(eff), float(far))
+        return k_expand(float(t1), float(pr), float(eff), float(far))
 
     def work_to_pr(self, t1: float, dh: float, eff: float, far: float = 0.0) -> float:
         """Expansion ratio p1/p2 of a turbine that delivers ``dh`` [J/kg] at ``eff``."""
-        return _k_work_to_pr(float(t1), float(dh), float(eff), float(far))
+        return k_work_to_pr(float(t1), float(dh), float(eff), float(far))
 
 
 GAS = Gas()
@@ -261,11 +270,11 @@ GAS = Gas()
 
 def _compile_now() -> None:
     """Compile (or load from the numba cache) every kernel at import, never in the middle of a realtime run."""
-    _k_compress(300.0, 2.0, 0.9, 0.0)
-    _k_expand(1500.0, 2.0, 0.9, 0.02)
-    _k_work_to_pr(1500.0, 1e5, 0.9, 0.02)
-    _k_t_from_h(1e6, 0.02, 900.0)
-    _k_gamma(300.0, 0.0)
+    k_compress(300.0, 2.0, 0.9, 0.0)
+    k_expand(1500.0, 2.0, 0.9, 0.02)
+    k_work_to_pr(1500.0, 1e5, 0.9, 0.02)
+    k_t_from_h(1e6, 0.02, 900.0)
+    k_gamma(300.0, 0.0)
 
 
 _compile_now()

@@ -53,6 +53,7 @@ def test_replay_reproduces_the_actuators_and_isolates_the_load_effect(cruise):
     for i, c in enumerate(("a8_upper", "a8_lower", "a9_upper", "a9_lower")):
         assert np.array_equal(x[:, i], res.signals[f"stroke_{c}_m"]), c
     dev = load_induced_deviation(*args)["a8_upper"]
+    assert np.array_equal(dev, load_induced_deviation(*args, logged_is_run=True)["a8_upper"])  # the runner's shortcut
     assert 1e-7 < np.max(np.abs(dev)) < 1e-3
     assert np.max(np.abs(dev)) < np.max(np.abs(x[:, 0] - x[0, 0]))  # far below the commanded motion
 

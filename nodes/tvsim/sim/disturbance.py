@@ -66,8 +66,17 @@ def replay_positions(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Sc
 
 
 def load_induced_deviation(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Scenario, dt_act_s: float,
-                           cmd_period_s: float | None, channels: tuple[int, ...] = (0,)) -> dict[str, np.ndarray]:
-    """x(recorded loads) - x(loads held at t = 0) [m] per channel name, at the signal rows."""
+                           cmd_period_s: float | None, channels: tuple[int, ...] = (0,),
+                           logged_is_run: bool = False) -> dict[str, np.ndarray]:
+    """x(recorded loads) - x(loads held at t = 0) [m] per channel name, at the signal rows.
+
+    ``logged_is_run``: the signals are the in-process run's own, so with a noiseless sensor the
+    logged positions are the first replay bit for bit (a test) and only the held-loads one runs.
+    """
     args = (signals, cfg, sc, dt_act_s, cmd_period_s, channels)
-    diff = replay_positions(*args) - replay_positions(*args, hold_loads=True)
+    if logged_is_run and cfg.sensor.noise_std_m == 0.0:
+        x = np.column_stack([signals[f"stroke_{CHANNELS[c]}_m"] for c in channels])
+    else:
+        x = replay_positions(*args)
+    diff = x - replay_positions(*args, hold_loads=True)
     return {CHANNELS[c]: diff[:, i] for i, c in enumerate(channels)}

@@ -168,7 +168,7 @@ class Runner:
                 progress(k / n_ticks)
         signals = {k: np.array(v) for k, v in log.items()}
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
-        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r)
+        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r, logged_is_run=True)
         return res
 
 
@@ -207,11 +207,12 @@ def record(log: dict, t: float, bus: _Bus) -> None:
 
 
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,
-              act_cfg: ActuatorConfig | None = None, rates: Rates | None = None) -> dict:
+              act_cfg: ActuatorConfig | None = None, rates: Rates | None = None, logged_is_run: bool = False) -> dict:
     """The run's figures (variations relative to the value at t = 0).
 
     With ``act_cfg`` and ``rates``, also the load-induced displacement of the upper A8 actuator
-    (:mod:`tvsim.sim.disturbance`: the commands replayed with the loads held).
+    (:mod:`tvsim.sim.disturbance`: the commands replayed with the loads held; ``logged_is_run``
+    when ``s`` is the in-process run's own signals).
     """
     def var_pct(key: str) -> float:
         x = s[key]
@@ -223,7 +224,8 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
     settle = s["t_s"] > 0.2
     load_dev = float("nan")
     if act_cfg is not None and rates is not None:
-        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], rates.command_rate_period(mode))["a8_upper"]
+        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], rates.command_rate_period(mode),
+                                       logged_is_run=logged_is_run)["a8_upper"]
         load_dev = float(np.max(np.abs(dev_l[settle])) / span8 * 100.0) if np.any(settle) else 0.0
     return {
         "scenario": sc.name, "controller": mode, "duration_s": sc.duration_s, "wall_s": wall_s,

@@ -229,8 +229,8 @@ _SCALARS = ("w2", "p_fan", "p_boost", "p_hpc", "p_hpt", "p_lpt", "pr_hpt", "pr_l
 
 
 @njit(cache=True)
-def _k_offdesign(k: ElementConstants, d: DesignConstants, fan, booster, hpc, hpt, lpt, has_booster: bool,
-                 nl_rel: float, nh_rel: float, z: np.ndarray, wf: float, fs2_t: FlowStation, p_amb: float, v0: float,
+def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booster: bool,
+                 nl_rel: float, nh_rel: float, z: np.ndarray, wf: float, fs2_tt: tuple, p_amb: float, v0: float,
                  a8_m2: float, a9_m2: float, c_a8e: float, c_thr: float, vec_rad: float, t7_k: float, wf_ab: float,
                  w_ext: float, full: bool):
     """One off-design evaluation (eq 24-31, 35, 37), compiled: see :meth:`CycleModel.evaluate`.
@@ -238,7 +238,10 @@ def _k_offdesign(k: ElementConstants, d: DesignConstants, fan, booster, hpc, hpt
     Returns (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order as
     FlowStation fields, scalars in _SCALARS order, nozzle tuple of k_nozzle_thrust, clamped
     lookups per map (fan, booster, HPC, HPT, LPT), clamped surge-margin lookups (fan, HPC)).
+    The constants and the inlet state come as plain tuples (the cheapest to pass in) and are
+    named again here.
     """
+    k, d, fs2_t = ElementConstants(*k_t), DesignConstants(*d_t), FlowStation(*fs2_tt)
     zf = z[0]
     if has_booster:
         zb, zc, ztl, zth = z[1], z[2], z[3], z[4]
@@ -336,6 +339,7 @@ class CycleModel:
                                                       z.tt25_des_k, z.tt41_des_k, z.tt45_des_k)))
         self._maps = (z.fan, z.booster or z.fan, z.hpc, z.hpt, z.lpt)  # the booster slot unused without one
         self._map_args = tuple(m.kernel_args for m in self._maps)
+        self._const_args = (tuple(self.k), tuple(self.d))
         self._inlet_key: tuple | None = None  # the flight condition of the last evaluation ...
         self._inlet_val: tuple = ()  # ... and its (ambient, inlet state per kg/s, flight speed)
 
@@ -488,8 +492,8 @@ class CycleModel:
         amb, fs2_t, v0 = self._freestream(op)
         nan = math.nan
         out = _k_offdesign(
-            self.k, self.d, *self._map_args, self.sizing.booster is not None, float(nl_rel), float(nh_rel),
-            np.asarray(z, dtype=float), float(wf), fs2_t, amb.p_pa, v0, float(op.a8_m2),
+            *self._const_args, *self._map_args, self.sizing.booster is not None, float(nl_rel), float(nh_rel),
+            np.asarray(z, dtype=float), float(wf), tuple(fs2_t), amb.p_pa, v0, float(op.a8_m2),
             nan if op.a9_m2 is None else float(op.a9_m2), float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad),
             nan if op.t7_k is None else float(op.t7_k), nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s),
             float(op.w_ext_w), full)

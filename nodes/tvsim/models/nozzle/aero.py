@@ -132,13 +132,8 @@ class NozzleAero:
         k = self.g.aero.turning_discharge_k
         return self.min_section_ratio(pose) * (1.0 - k * math.sin(pose.vector_geom_rad) ** 2)
 
-    def loads(self, pose: NozzlePose, inlet: NozzleInlet, with_reference: bool = True,
-              reference_pose: NozzlePose | None = None) -> FlapLoads:
-        """Wall pressures, flap resultants, coefficients and thrust at one pose.
-
-        ``reference_pose`` (the same A8 and A9 undeflected) gives C_th,axis for C_thR;
-        without it C_thR is computed against a symmetric copy of ``pose``.
-        """
+    def _wall(self, pose: NozzlePose, inlet: NozzleInlet):
+        """(c_a8e, npr, choked, wall pressures conv/upper/lower, separated upper/lower) at one pose."""
         g, gm = self.g, float(inlet.gamma)
         _check_inlet(inlet)
         w = g.width_m
@@ -152,25 +147,47 @@ class NozzleAero:
         npr = inlet.pt_pa / inlet.p_amb_pa
         choked = bool(npr >= pt_over_ps(1.0, gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
-        delta = float(pose.vector_geom_rad)
         decay = g.l_dp_m / (g.aero.turning_relaxation_throat_heights * pose.h8_m)
         p_conv, p_u, p_l, sep_u, sep_l = k_pressures(
-            h_conv, h_div, self._fd, w, float(a_star), float(a_eff), float(inlet.pt_pa), gm, choked, delta, float(decay),
-            g.aero.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa), *_tables(round(gm, 4)))
+            h_conv, h_div, self._fd, w, float(a_star), float(a_eff), float(inlet.pt_pa), gm, choked,
+            float(pose.vector_geom_rad), float(decay), g.aero.separation_pressure_ratio * float(inlet.p_amb_pa),
+            float(inlet.p_amb_pa), *_tables(round(gm, 4)))
+        return c_a8e, npr, choked, p_conv, p_u, p_l, sep_u, sep_l
+
+    def _exit_thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_u: np.ndarray, p_l: np.ndarray):
+        """(axial, normal, ideal thrust) [N] of the exit plane (eq 17)."""
+        (pux, puy), (plx, ply) = pose.p_upper, pose.p_lower
+        seg_x, seg_y = float(pux) - float(plx), float(puy) - float(ply)
+        return k_exit_thrust(float(p_u[-1]), float(p_l[-1]), float(pose.upper.ups), float(pose.lower.ups), seg_x, seg_y,
+                             self._fe, self.g.width_m, float(inlet.pt_pa), float(inlet.tt_k), float(inlet.gamma),
+                             float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
+
+    def c_th(self, pose: NozzlePose, inlet: NozzleInlet) -> float:
+        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20), without the flap resultants."""
+        _, _, _, _, p_u, p_l, _, _ = self._wall(pose, inlet)
+        fx, fz, f_ideal = self._exit_thrust(pose, inlet, p_u, p_l)
+        return math.hypot(fx, fz) / f_ideal
+
+    def loads(self, pose: NozzlePose, inlet: NozzleInlet, with_reference: bool = True,
+              reference_pose: NozzlePose | None = None) -> FlapLoads:
+        """Wall pressures, flap resultants, coefficients and thrust at one pose.
+
+        ``reference_pose`` (the same A8 and A9 undeflected) gives C_th,axis for C_thR;
+        without it C_thR is 1.
+        """
+        g = self.g
+        c_a8e, npr, choked, p_conv, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
         s_c = self._fc * g.l_ed_m
         s_d = self._fd * g.l_dp_m
-        pe, xe, f_u, xc_u, f_l, xc_l = k_resultants(p_conv, p_u, p_l, s_c, s_d, w, float(inlet.p_amb_pa))  # eq 21-23
-        seg_x, seg_y = float(pux) - float(plx), float(puy) - float(ply)
-        fx, fz, f_ideal = k_exit_thrust(float(p_u[-1]), float(p_l[-1]), float(pose.upper.ups), float(pose.lower.ups),
-                                        seg_x, seg_y, self._fe, w, float(inlet.pt_pa), float(inlet.tt_k), gm,
-                                        float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))  # eq 17
+        pe, xe, f_u, xc_u, f_l, xc_l = k_resultants(p_conv, p_u, p_l, s_c, s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
+        fx, fz, f_ideal = self._exit_thrust(pose, inlet, p_u, p_l)  # eq 17
         c_th = math.hypot(fx, fz) / f_ideal  # eq 19-20
         c_th_axis = c_th
-        if with_reference and abs(delta) > 1e-12 and reference_pose is not None:
+        if with_reference and abs(float(pose.vector_geom_rad)) > 1e-12 and reference_pose is not None:
             # same Pt, Tt; the undeflected throat passes its own (larger) flow
-            ref_inlet = NozzleInlet(inlet.pt_pa, inlet.tt_k, gm, inlet.r_j_kg_k,
+            ref_inlet = NozzleInlet(inlet.pt_pa, inlet.tt_k, float(inlet.gamma), inlet.r_j_kg_k,
                                     inlet.w_kg_s * self.c_a8e(reference_pose) / c_a8e, inlet.p_amb_pa)
-            c_th_axis = self.loads(reference_pose, ref_inlet, with_reference=False).c_th
+            c_th_axis = self.c_th(reference_pose, ref_inlet)
         c_thr = c_th / c_th_axis  # eq 36
         return FlapLoads(
             conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(f_u, f_l),

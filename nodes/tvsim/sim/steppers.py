@@ -158,6 +158,7 @@ class ActuatorStepper:
                  cmd_period: float | None = None) -> None:
         self.bank, self.sc, self.state, self.dt = bank, sc, state, dt
         self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
+        self._sel = None if bank.channels == tuple(range(len(CHANNELS))) else list(bank.channels)  # a subset of the four
         self.cmd_period = cmd_period
         self._last_cmd: np.ndarray | None = None
         self._t_change = -math.inf
@@ -177,13 +178,14 @@ class ActuatorStepper:
 
     def inputs(self, t: float, cmd: StrokesOut, loads: LoadsOut):
         """(commands [m], loads [N], faults, command rates [m/s] or None) of the bank's channels at ``t``."""
-        sel = list(self.bank.channels)
         f = np.array(loads.actuator_force_n, dtype=float)
         if self._test_ch >= 0:
             f[self._test_ch] = self.sc.actuator_test.load_n
-        c = np.array(cmd.strokes_m, dtype=float)[sel]
+        c = np.array(cmd.strokes_m, dtype=float)
+        if self._sel is not None:
+            c, f = c[self._sel], f[self._sel]
         faults = actuator_faults_at(self.sc.faults, t) if self.sc.faults else None
-        return c, f[sel], faults or NO_FAULTS, self._command_rate(t, c)
+        return c, f, faults or NO_FAULTS, self._command_rate(t, c)
 
     def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
         c, f, faults, rate = self.inputs(t, cmd, loads)

@@ -36,7 +36,7 @@ from tvsim.models.engine.turbine import expand
 from tvsim.models.gas import GAS, area_ratio, pt_over_ps
 from tvsim.errors import TvsimError
 
-__all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "DesignError"]
+__all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "RawEvaluation", "DesignError"]
 
 
 class DesignError(TvsimError, ValueError):
@@ -487,27 +487,29 @@ class CycleModel:
         zs = [z.fan.z_design] + ([z.booster.z_design] if z.booster else []) + [z.hpc.z_design, z.lpt.z_design, z.hpt.z_design]
         return tuple(zs)
 
-    def _offdesign(self, nl_rel: float, nh_rel: float, z, wf: float, op: OperatingInputs, full: bool):
-        """The compiled evaluation at these unknowns, and the free stream it used."""
+    def evaluate_raw(self, nl_rel: float, nh_rel: float, z, wf: float, op: OperatingInputs, full: bool = True) -> "RawEvaluation":
+        """The compiled evaluation at these unknowns as arrays (what :meth:`point_of` names)."""
         amb, fs2_t, v0 = self._freestream(op)
         nan = math.nan
-        out = _k_offdesign(
+        res, stations, scalars, noz, off, sm_off = _k_offdesign(
             *self._const_args, *self._map_args, self.sizing.booster is not None, float(nl_rel), float(nh_rel),
             np.asarray(z, dtype=float), float(wf), tuple(fs2_t), amb.p_pa, v0, float(op.a8_m2),
             nan if op.a9_m2 is None else float(op.a9_m2), float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad),
             nan if op.t7_k is None else float(op.t7_k), nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s),
             float(op.w_ext_w), full)
-        for m, o in zip(self._maps, out[4]):  # the off-map counters (the booster slot is never clamped without one)
+        for m, o in zip(self._maps, off):  # the off-map counters (the booster slot is never clamped without one)
             m.count(o)
         if full:
-            self.sizing.fan.count(out[5][0])
-            self.sizing.hpc.count(out[5][1])
-        return out, amb
+            self.sizing.fan.count(sm_off[0])
+            self.sizing.hpc.count(sm_off[1])
+        if self.sizing.booster is None:
+            res = res[:6]
+        return RawEvaluation(res, stations, scalars, noz, bool(off.any()), float(nl_rel), float(nh_rel), float(wf),
+                             amb.p_pa, full)
 
     def residuals(self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs) -> np.ndarray:
         """The residuals of :meth:`evaluate` alone, (e1, ..., e6[, e_b]) as an array: what Newton iterates on."""
-        res = self._offdesign(nl_rel, nh_rel, z, wf, op, False)[0][0]
-        return res if self.sizing.booster is not None else res[:6]
+        return self.evaluate_raw(nl_rel, nh_rel, z, wf, op, False).residuals
 
     def evaluate(
         self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs, full: bool = True
@@ -519,17 +521,34 @@ class CycleModel:
         matches (eq 28-31). With ``full`` False, thrust and margins are not computed. The
         arithmetic is one compiled call (:func:`_k_offdesign`).
         """
-        (res, stations, sc, noz, off, _), amb = self._offdesign(nl_rel, nh_rel, z, wf, op, full)
-        v = dict(zip(_SCALARS, sc.tolist()))
+        return self.point_of(self.evaluate_raw(nl_rel, nh_rel, z, wf, op, full))
+
+    def point_of(self, raw: "RawEvaluation") -> CyclePoint:
+        """The :class:`CyclePoint` of an evaluation."""
+        v = dict(zip(_SCALARS, raw.scalars.tolist()))
         sz = self.sizing
-        st = {name: FlowStation(*row) for name, row in zip(OFFDESIGN_STATIONS, stations.tolist())}
-        res_t = tuple(res.tolist()) if sz.booster is not None else tuple(res[:6].tolist())
+        st = {name: FlowStation(*row) for name, row in zip(OFFDESIGN_STATIONS, raw.stations.tolist())}
         return CyclePoint(
-            stations=st, residuals=res_t, nl_rpm=nl_rel * sz.nl_des_rpm, nh_rpm=nh_rel * sz.nh_des_rpm,
-            wf_kg_s=wf, wf_ab_kg_s=v["wf_ab"], p_fan_w=v["p_fan"], p_booster_w=v["p_boost"], p_hpc_w=v["p_hpc"],
-            p_hpt_w=v["p_hpt"], p_lpt_w=v["p_lpt"], hpt_pr=v["pr_hpt"], lpt_pr=v["pr_lpt"], fan_pr=v["pr_fan"],
-            hpc_pr=v["pr_hpc"], sm_fan_pct=v["sm_fan"], sm_hpc_pct=v["sm_hpc"],
-            nozzle=nozzle_result(noz) if full else None, thrust_gross_n=v["fg"], thrust_net_n=v["fn"],
+            stations=st, residuals=tuple(raw.residuals.tolist()), nl_rpm=raw.nl_rel * sz.nl_des_rpm,
+            nh_rpm=raw.nh_rel * sz.nh_des_rpm, wf_kg_s=raw.wf_kg_s, wf_ab_kg_s=v["wf_ab"], p_fan_w=v["p_fan"],
+            p_booster_w=v["p_boost"], p_hpc_w=v["p_hpc"], p_hpt_w=v["p_hpt"], p_lpt_w=v["p_lpt"], hpt_pr=v["pr_hpt"],
+            lpt_pr=v["pr_lpt"], fan_pr=v["pr_fan"], hpc_pr=v["pr_hpc"], sm_fan_pct=v["sm_fan"], sm_hpc_pct=v["sm_hpc"],
+            nozzle=nozzle_result(raw.nozzle) if raw.full else None, thrust_gross_n=v["fg"], thrust_net_n=v["fn"],
             thrust_axial_n=v["fax"], thrust_normal_n=v["fnorm"], ram_drag_n=v["ram"], a8_eff_m2=v["a8_eff"],
-            a9_m2=v["a9"], p_amb_pa=amb.p_pa, off_map=bool(off.any()),
+            a9_m2=v["a9"], p_amb_pa=raw.p_amb_pa, off_map=raw.off_map,
         )
+
+
+class RawEvaluation(NamedTuple):
+    """One off-design evaluation as the compiled kernel returns it (:meth:`CycleModel.evaluate_raw`)."""
+
+    residuals: np.ndarray  # e1..e6[, e_b]
+    stations: np.ndarray  # (14, 5): OFFDESIGN_STATIONS x FlowStation fields
+    scalars: np.ndarray  # in _SCALARS order
+    nozzle: tuple  # k_nozzle_thrust's values (zeros when not full)
+    off_map: bool
+    nl_rel: float
+    nh_rel: float
+    wf_kg_s: float
+    p_amb_pa: float
+    full: bool

@@ -88,15 +88,24 @@ class Engine:
         m, sz = self.model, self.model.sizing
         nl, nh = nl_rpm / sz.nl_des_rpm, nh_rpm / sz.nh_des_rpm
 
+        seen: dict[bytes, object] = {}  # the full evaluations of this solve: the point is the last one's
+
         def fun(z: np.ndarray) -> np.ndarray:
-            return m.residuals(nl, nh, z, inputs.wf_kg_s, inputs.op)[2:]
+            raw = m.evaluate_raw(nl, nh, z, inputs.wf_kg_s, inputs.op, full=True)
+            if len(seen) > 16:
+                seen.clear()
+            seen[z.tobytes()] = raw
+            return raw.residuals[2:]
 
         res = newton(fun, np.array(z0), tol=self.tol, max_iter=30, jacobian=jac, max_step=0.05)
         if not res.success:  # a cold retry: fresh Jacobian, more iterations
             res = newton(fun, np.array(z0), tol=self.tol, max_iter=80, jacobian=None, max_step=0.1)
         if not res.success:
             return res, None
-        return res, m.evaluate(nl, nh, tuple(res.x), inputs.wf_kg_s, inputs.op, full=True)  # the point, once
+        raw = seen.get(np.asarray(res.x, dtype=float).tobytes())
+        if raw is None:  # the solution was not among the evaluations kept
+            raw = m.evaluate_raw(nl, nh, tuple(res.x), inputs.wf_kg_s, inputs.op, full=True)
+        return res, m.point_of(raw)
 
     def _derivatives(self, p: CyclePoint, inputs: EngineInputs) -> tuple[float, float]:
         s = self.model.spec

@@ -245,6 +245,7 @@ class ActuatorBank:
         self._no_fault_arrays = None
         self._zero_noise: np.ndarray | None = None
         self._no_fault_rows: dict[int, tuple] = {}
+        self._zero_rates = np.zeros((0, 0))  # command-rate feed-forward off (the kernel only reads it)
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
@@ -319,8 +320,12 @@ class ActuatorBank:
             if self._zero_noise is None or self._zero_noise.shape != (n_steps, n_sub, n):
                 self._zero_noise = np.zeros((n_steps, n_sub, n))
             noise = self._zero_noise
-        rates = (np.zeros((n_steps, n)) if command_rates_m_s is None
-                 else np.asarray(command_rates_m_s, dtype=float).reshape(n_steps, n))
+        if command_rates_m_s is None:
+            if self._zero_rates.shape != (n_steps, n):
+                self._zero_rates = np.zeros((n_steps, n))
+            rates = self._zero_rates
+        else:
+            rates = np.asarray(command_rates_m_s, dtype=float).reshape(n_steps, n)
         x_out = np.empty((n_steps, n))
         _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params, cmd, load, n_sub, self.h,
                     *self._faults_per_step(faults, n_steps), noise, rates, x_out)

@@ -146,7 +146,9 @@ def k_pressures(h_conv, h_div, fd, width: float, a_star: float, a_eff: float, pt
     p_u = np.empty(h_div.size)
     p_l = np.empty(h_div.size)
     for i in range(h_div.size):
-        if choked:
+        if choked and delta == 0.0:  # no turning: the quasi-1D Mach itself, on both walls
+            p_u[i] = p_l[i] = pt / pt_over_ps(_m_from_area(max(h_div[i] * width / a_eff, 1.0), g, True, sup_ar, sup_m), g)
+        elif choked:
             nu = _pm(_m_from_area(max(h_div[i] * width / a_eff, 1.0), g, True, sup_ar, sup_m), g)
             turn = delta * math.exp(-fd[i] * decay)
             p_u[i] = pt / pt_over_ps(_m_from_pm(nu - turn, g, pm_nu, pm_m), g)

@@ -100,7 +100,7 @@ class Kinematics:
         k = k._replace(x_a0=self._a9_stroke(k, (dx, dy), ups0))
         k = k._replace(sign_b=lk.side_of(k.x_a0, k.r_a, dx, dy, bx, by))
         self.k = k
-        self._kt = tuple(k)  # what the kernels take (a plain tuple: the cheapest to pass in)
+        self.kt = tuple(k)  # the linkage constants as the compiled kernels take them (a plain tuple: the cheapest to pass in)
         # convergent angles the forward solve searches: the envelope's, 10 deg either side
         env = g.envelope
         self._eps_bracket = (self._eps_for_half_height(env.a8_m2[1] / g.width_m / 2) - math.radians(10.0),
@@ -159,19 +159,15 @@ class Kinematics:
     # -- global assembly ----------------------------------------------------------------
     def side_points(self, side: SideAngles, upper: bool) -> dict[str, tuple[float, float]]:
         """Side-local points E, G, D, P, B, H, K, N, M, A of one side."""
-        k = self.k
-        d = lk.d_point(k, side.eps)
-        h = self._h_point(side.eps)
-        return {
-            "E": self._e, "G": lk.g_point(k, side.eps), "D": d,
-            "P": (d[0] + self.g.l_dp_m * math.cos(side.ups), d[1] + self.g.l_dp_m * math.sin(side.ups)),
-            "B": lk.b_point(k, d[0], d[1], side.ups), "H": h, "K": lk.k_point_from_h(k, h[0], h[1]), "N": self._n,
-            "M": self._m, "A": (self._a9_stroke(self.k, d, side.ups) + self.k.x_a0, self.g.r_a_m),
-        }
+        ok, *pts = lk.side_point_values(self.kt, float(side.eps), float(side.ups))
+        if not ok:  # name the chain that cannot close
+            self._h_point(side.eps)
+            self._a9_stroke(self.k, lk.d_point(self.k, side.eps), side.ups)
+        return dict(zip(("E", "G", "D", "P", "B", "H", "K", "N", "M", "A"), pts))
 
     def pose_from_angles(self, upper: SideAngles, lower: SideAngles) -> NozzlePose:
         """Pose (areas, tilt, vector angle, strokes) from the four flap angles."""
-        strokes, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl = lk.pose_values(self._kt, upper.eps, upper.ups, lower.eps,
+        strokes, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl = lk.pose_values(self.kt, upper.eps, upper.ups, lower.eps,
                                                                             lower.ups)
         if not all(math.isfinite(s) for s in strokes):  # name the chain that cannot close
             self._a8_stroke(self.k, upper.eps)
@@ -185,7 +181,7 @@ class Kinematics:
         if not all(math.isfinite(s) for s in strokes_m):
             raise KinematicsError(f"strokes {tuple(strokes_m)} m must be finite")
         s = tuple(float(x) for x in strokes_m)
-        eu, uu, el, ul, status, chain = lk.forward_angles(self._kt, *self._eps_table, *self._eps_bracket, *s)
+        eu, uu, el, ul, status, chain = lk.forward_angles(self.kt, *self._eps_table, *self._eps_bracket, *s)
         if status != lk.OK:
             self._raise_forward(status, chain, s, eu if chain != 1 else el)
         return self.pose_from_angles(SideAngles(eu, uu), SideAngles(el, ul))
@@ -197,7 +193,7 @@ class Kinematics:
             raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         eps0 = self._eps_for_half_height(a8_m2 / g.width_m / 2)
         tilt = math.radians(g.throat_tilt_per_deg * vector_deg)
-        eu, uu, el, ul, status = lk.inverse_angles(self._kt, eps0, float(a8_m2), float(a9_m2), math.radians(vector_deg), tilt)
+        eu, uu, el, ul, status = lk.inverse_angles(self.kt, eps0, float(a8_m2), float(a9_m2), math.radians(vector_deg), tilt)
         if status == lk.NO_SOLUTION:
             raise KinematicsError(f"no throat of A8 {a8_m2:g} m^2 at a tilt of {math.degrees(tilt):g} deg")
         if status != lk.OK:

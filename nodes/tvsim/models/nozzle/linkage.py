@@ -1,8 +1,8 @@
 """The 2DCD linkage's closures, compiled (numba): the arithmetic behind :mod:`kinematics`.
 
 Each function takes the linkage constants as a :class:`Linkage` (side-local frame, SI units)
-and plain floats, and returns floats; the three per-pose entry points (:func:`pose_values`,
-:func:`forward_angles`, :func:`inverse_angles`) take them as a plain tuple, ``tuple(linkage)``,
+and plain floats, and returns floats; the per-pose entry points (:func:`pose_values`,
+:func:`forward_angles`, :func:`inverse_angles`, :func:`side_point_values`) take them as a plain tuple, ``tuple(linkage)``,
 which numba types fastest, and name them again inside; a closure that cannot be made returns NaN (or a
 status code) and the caller in :mod:`kinematics` raises the :class:`KinematicsError` that names
 it. Equation numbers are the paper's (section II): the A8 chain M-K-N-H-G-E (eq 9-16) and the
@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["Linkage", "circle_intersections", "side_of", "g_point", "d_point", "h_point", "k_point_from_h",
-           "actuator_length", "eps_from_a8_stroke", "b_point", "x_a", "ups_from_a9_stroke", "pose_values",
+           "actuator_length", "eps_from_a8_stroke", "b_point", "x_a", "ups_from_a9_stroke", "side_point_values", "pose_values",
            "forward_angles", "throat_angles", "inverse_angles", "OK", "OUT_OF_REACH", "NO_CLOSURE", "NO_SOLUTION"]
 
 OK, OUT_OF_REACH, NO_CLOSURE, NO_SOLUTION = 0, 1, 2, 3  # status codes of the solves
@@ -186,6 +186,21 @@ def ups_from_a9_stroke(k: Linkage, dx: float, dy: float, stroke: float) -> float
     if not ok:
         return math.nan
     return math.atan2(by - dy, bx - dx) - k.b_off
+
+
+@njit(cache=True)
+def side_point_values(kt: tuple, eps: float, ups: float):
+    """(found, E, G, D, P, B, H, K, N, M, A) of one side (side-local points); found False when
+    rod G-H or rod A-B cannot close (the caller names which)."""
+    k = Linkage(*kt)
+    gx, gy = g_point(k, eps)
+    dx, dy = d_point(k, eps)
+    ok, hx, hy = h_point(k, eps)
+    kx, ky = k_point_from_h(k, hx, hy)
+    xa = x_a(k, dx, dy, ups)
+    return (ok and not math.isnan(xa), (k.e_x, k.e_y), (gx, gy), (dx, dy),
+            (dx + k.l_dp * math.cos(ups), dy + k.l_dp * math.sin(ups)), b_point(k, dx, dy, ups), (hx, hy), (kx, ky),
+            (k.n_x, k.n_y), (k.m_x, k.m_y), (xa + k.x_a0, k.r_a))
 
 
 # -- the whole nozzle -----------------------------------------------------------------------

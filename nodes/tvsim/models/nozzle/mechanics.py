@@ -21,7 +21,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from numba import njit
+
 from tvsim.models.nozzle.kinematics import Kinematics, NozzlePose, SideAngles
+from tvsim.models.nozzle.linkage import side_point_values
 
 __all__ = ["SideForces", "actuator_forces", "side_forces"]
 
@@ -41,26 +44,29 @@ class SideForces:
     d3_m: float  # eq 13
 
 
+@njit(cache=True)
 def _cross(a, b) -> float:
     return a[0] * b[1] - a[1] * b[0]
 
 
+@njit(cache=True)
 def _sub(a, b):
     return (a[0] - b[0], a[1] - b[1])
 
 
+@njit(cache=True)
 def _unit(a):
     n = math.hypot(a[0], a[1])
     return (a[0] / n, a[1] / n)
 
 
-def side_forces(kin: Kinematics, side: SideAngles, p_e: float, x_e: float, f: float, x_c: float) -> SideForces:
-    """Actuator forces of one side from its flap resultants (side-local frame)."""
-    pts = kin.side_points(side, upper=True)
-    e, gp, d, b, h, k, n, m, a = (pts[q] for q in ("E", "G", "D", "B", "H", "K", "N", "M", "A"))
-    t_div = (math.cos(side.ups), math.sin(side.ups))
+@njit(cache=True)
+def _statics(kt: tuple, eps: float, ups: float, p_e: float, x_e: float, f: float, x_c: float):
+    """(found, f_ab, f_a9, f_t, f_gh, f_a8, d, d1, d2, d3) of one side: the free bodies of the module docstring."""
+    ok, e, gp, d, _, b, h, k, n, m, a = side_point_values(kt, eps, ups)
+    t_div = (math.cos(ups), math.sin(ups))
     n_div = (-t_div[1], t_div[0])  # outward normal of the divergent flap
-    t_conv = (math.cos(side.eps), -math.sin(side.eps))
+    t_conv = (math.cos(eps), -math.sin(eps))
     n_conv = (-t_conv[1], t_conv[0])  # outward normal of the convergent flap
     # divergent flap about D (eq 1-3): F X_C (t x n) + (B - D) x (F_AB u_BA) = 0
     u_ba = _unit(_sub(a, b))
@@ -80,7 +86,15 @@ def side_forces(kin: Kinematics, side: SideAngles, p_e: float, x_e: float, f: fl
     d3 = _cross(_sub(h, n), u_hg)  # eq 13 (signed)
     d2 = _cross(_sub(k, n), u_km)  # eq 9 (signed)
     f_a8 = -f_gh * d3 / d2
-    return SideForces(f_ab, f_a9, f_t, f_gh, f_a8, abs(d_arm), abs(d1), abs(d2), abs(d3))
+    return ok, f_ab, f_a9, f_t, f_gh, f_a8, abs(d_arm), abs(d1), abs(d2), abs(d3)
+
+
+def side_forces(kin: Kinematics, side: SideAngles, p_e: float, x_e: float, f: float, x_c: float) -> SideForces:
+    """Actuator forces of one side from its flap resultants (side-local frame); compiled statics."""
+    ok, *values = _statics(kin.kt, float(side.eps), float(side.ups), float(p_e), float(x_e), float(f), float(x_c))
+    if not ok:
+        kin.side_points(side, upper=True)  # raises the error that names the chain
+    return SideForces(*values)
 
 
 def actuator_forces(kin: Kinematics, pose: NozzlePose, loads) -> tuple[SideForces, SideForces]:

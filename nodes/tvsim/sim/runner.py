@@ -193,17 +193,23 @@ def record(log: dict, t: float, bus: _Bus) -> None:
         "airflow_kg_s": e.airflow_kg_s, "p3_pa": e.station("3")[1], "engine_converged": float(e.solver_converged),
         "limit_flags": float(f.flags), "in_control": f.in_control,
     }
-    for i, c in enumerate(CHANNELS):
-        row[f"stroke_cmd_{c}_m"] = bus.strokes.strokes_m[i]
-        row[f"stroke_{c}_m"] = a.position_m[i]
-        row[f"load_{c}_n"] = ld.actuator_force_n[i]
-        row[f"p_a_{c}_pa"] = a.p_a_pa[i]
-        row[f"p_b_{c}_pa"] = a.p_b_pa[i]
-    for j, side in enumerate(("upper", "lower")):
-        row[f"flap_conv_{side}_n"] = ld.conv_force_n[j]
-        row[f"flap_div_{side}_n"] = ld.div_force_n[j]
+    for i, (k_cmd, k_x, k_load, k_pa, k_pb) in enumerate(_CHANNEL_KEYS):
+        row[k_cmd] = bus.strokes.strokes_m[i]
+        row[k_x] = a.position_m[i]
+        row[k_load] = ld.actuator_force_n[i]
+        row[k_pa] = a.p_a_pa[i]
+        row[k_pb] = a.p_b_pa[i]
+    for j, (k_conv, k_div) in enumerate(_SIDE_KEYS):
+        row[k_conv] = ld.conv_force_n[j]
+        row[k_div] = ld.div_force_n[j]
+    if not log:
+        log.update((key, []) for key in row)
     for key, val in row.items():
-        log.setdefault(key, []).append(val)
+        log[key].append(val)
+
+
+_CHANNEL_KEYS = tuple((f"stroke_cmd_{c}_m", f"stroke_{c}_m", f"load_{c}_n", f"p_a_{c}_pa", f"p_b_{c}_pa") for c in CHANNELS)
+_SIDE_KEYS = tuple((f"flap_conv_{side}_n", f"flap_div_{side}_n") for side in ("upper", "lower"))
 
 
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,

@@ -101,18 +101,23 @@ class Fadec:
         self.cfg = cfg
         self.mode = mode
         self.c_a8e_of = c_a8e_of
+        arr = lambda v: np.asarray(v, dtype=float)  # noqa: E731 - the schedule tables as arrays, once
+        s, ab, a8 = cfg.schedules, cfg.afterburner, cfg.a8_schedule
+        self._nh_tab = (arr(s.pla_deg), arr(s.nh_corr_rpm))
+        self._nl_tab = (arr(s.pla_deg), arr(s.nl_corr_rpm))
+        self._a8_tab = (arr(a8.wf_ab_over_p3), arr(a8.a8_m2))
+        self._ab_tab = (arr(ab.pla_deg), arr(ab.wf_over_p3))
 
     def demands(self, pla_deg: float, tt2_k: float) -> tuple[float, float]:
         """(NH, NL) physical demands [rpm] from the corrected schedules."""
         s = self.cfg.schedules
         pla = min(pla_deg, s.pla_deg[-1])
         th = math.sqrt(tt2_k / 288.15)
-        return float(np.interp(pla, s.pla_deg, s.nh_corr_rpm)) * th, float(np.interp(pla, s.pla_deg, s.nl_corr_rpm)) * th
+        return float(np.interp(pla, *self._nh_tab)) * th, float(np.interp(pla, *self._nl_tab)) * th
 
     def a8_scheduled(self, wf_ab_kg_s: float, p3_pa: float) -> float:
         """Open-loop A8 for the afterburner fuel being delivered [m^2]."""
-        sch = self.cfg.a8_schedule
-        return float(np.interp(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), sch.wf_ab_over_p3, sch.a8_m2))
+        return float(np.interp(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), *self._a8_tab))
 
     def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
                       sensed: Sensed | None = None) -> FadecState:
@@ -162,7 +167,7 @@ class Fadec:
         # afterburner
         ab = cfg.afterburner
         lit = s.pla_deg > ab.pla_light_deg
-        wf_ab_target = float(np.interp(s.pla_deg, ab.pla_deg, ab.wf_over_p3)) * s.p3_pa * 1e-6 if lit else 0.0
+        wf_ab_target = float(np.interp(s.pla_deg, *self._ab_tab)) * s.p3_pa * 1e-6 if lit else 0.0
         step_ab = ab.rate_kg_s2 * dt
         wf_ab = state.wf_ab_kg_s + min(max(wf_ab_target - state.wf_ab_kg_s, -step_ab), step_ab)
         # NL by A8: scheduled A8 with a PI trim (velocity form), then range and rate limits

@@ -191,6 +191,18 @@ def _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, c
             x_out[j, ch] = y[ch, 0]
 
 
+@njit(cache=True)
+def _all_finite(a, b) -> bool:
+    """Every element of both arrays finite (cheaper than two numpy reductions for a few values)."""
+    for x in a.flat:
+        if not math.isfinite(x):
+            return False
+    for x in b.flat:
+        if not math.isfinite(x):
+            return False
+    return True
+
+
 def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
     """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK4 margin.
 
@@ -304,7 +316,7 @@ class ActuatorBank:
         """
         cmd, load = np.atleast_2d(np.asarray(commands_m, dtype=float)), np.atleast_2d(np.asarray(loads_n, dtype=float))
         n_steps, n = cmd.shape[0], len(self.channels)
-        if not (math.isfinite(dt_s) and dt_s > 0.0 and math.isfinite(cmd.sum()) and math.isfinite(load.sum())):
+        if not (math.isfinite(dt_s) and dt_s > 0.0 and _all_finite(cmd, load)):
             raise DomainError(f"actuator bank step: dt {dt_s!r} s, commands {cmd.tolist()} m and loads {load.tolist()} N "
                               "must be finite (dt > 0)")
         if cmd.shape != (n_steps, n) or load.shape != (n_steps, n):

@@ -6,6 +6,14 @@
 # Validated at load: ./tvsim icd fails with FILE: KEY: allowed (got VALUE) on a bad entry.
 version: 1
 
+# Lockstep pacing: the supervisor announces tick k as "every node may step its due ticks up to k".
+# lead_ticks 0 is the strict protocol (tick k announced once every node due at k-1 answered); with
+# lead_ticks N it runs N ticks ahead of the last completed one, and each node steps as soon as the
+# samples it needs have arrived (their stamps say which), so the nodes overlap. The results are the
+# same bits either way (a test). An external node in the graph switches it to 0.
+lockstep:
+  lead_ticks: 8  # 0-9: below the depth (10) of the control QoS, so no sample in flight is dropped
+
 qos_profiles:
   control:            # periodic control signals: subscribers use the latest sample; the short
     reliability: reliable   # history lets a lockstep subscriber pick the exact tick's sample
@@ -130,7 +138,7 @@ topics:
     subscribers: [flight_conditions, controller, nozzle_kinematics, actuators, load_estimator, engine, recorder]
     rate_hz: 200
     qos: lockstep
-    description: lockstep mode only, the supervisor announces each tick of simulated time
+    description: lockstep mode only, the supervisor announces the horizon tick; nodes step their due ticks up to it
   - name: /tvsim/tick_done
     type: tvsim_msgs/msg/LockstepTick
     publisher: all

@@ -1,4 +1,4 @@
-# Lockstep clock protocol: the supervisor announces tick k; every node answers when done.
+# Lockstep clock protocol: the supervisor announces horizon tick k (step every due tick up to k); a node answers each tick it steps.
 std_msgs/Header header   # stamp: the tick's simulation time
 uint64 seq               # publisher sequence number, +1 per message [-]
 

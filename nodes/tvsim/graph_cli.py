@@ -99,14 +99,15 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[str]
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
                replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False,
-               external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = ()):
+               external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = (),
+               lockstep_lead: Optional[int] = None):
     from tvsim.graph.supervisor import run
 
     from tvsim.domains import DomainInUse
 
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
-                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults)
+                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults, lockstep_lead)
     except (ValueError, DomainInUse) as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
@@ -133,11 +134,12 @@ def run_cmd(
     ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and external one) to be up."),
     fault: list[str] = typer.Option([], "--fault", help="Inject KIND:TARGET@T[,param=value] (repeatable; docs/FAULTS.md), e.g. drop:/engine/state@2,probability=0.5,duration=1 or kill:engine@3 or stuck_spool:a8_upper@2."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, docs/GRAPH.md)."),
+    lockstep_lead: Optional[int] = typer.Option(None, "--lockstep-lead", min=0, help="Lockstep: ticks announced ahead of the last completed one (default: config/bus.yaml lockstep.lead_ticks; 0: the strict one-tick protocol)."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
 
-    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators  |  ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1
+    Examples: ./tvsim run cruise_vector_20  |  ./tvsim run cruise_vector_20 --clock realtime --record bags/rt1  |  ./tvsim run pla_transient --no-record --duration 3  |  ./tvsim run cruise_vector_20 --clock realtime --restart engine  |  ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |  ./tvsim run cruise_vector_20 --clock realtime --external actuators  |  ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1  |  ./tvsim run cruise_vector_20 --lockstep-lead 0
     """
     held = _check_run_args(clock, controller, domain)  # noqa: F841 - a --domain auto claim, held until the run ends
     _set_peers(peer)
@@ -148,7 +150,7 @@ def run_cmd(
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
                      replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve, external=tuple(external),
-                     ready_timeout=ready_timeout, faults=tuple(fault))
+                     ready_timeout=ready_timeout, faults=tuple(fault), lockstep_lead=lockstep_lead)
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)

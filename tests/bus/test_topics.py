@@ -73,6 +73,10 @@ BAD = [
      r"topics\[0\] \(/fcc/flight_condition\)\.rate_hz: Input should be a valid number.*\(got 'fast'\)"),
     ("bad topic name", _set(["topics", 0, "name"], "fcc flight"),
      r"topics\[0\] \(fcc flight\)\.name: String should match pattern"),
+    ("lockstep lead beyond the history depth", _set(["lockstep", "lead_ticks"], 12),
+     r"lockstep\.lead_ticks: must be at most 9, below the history depth .* \(got 12\)"),
+    ("negative lockstep lead", _set(["lockstep", "lead_ticks"], -1),
+     r"lockstep\.lead_ticks: Input should be greater than or equal to 0 \(got -1\)"),
 ]
 
 

@@ -23,11 +23,13 @@ pytestmark = pytest.mark.ros
 RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
 
 
-def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env, run_cli):
+@pytest.mark.parametrize("lead", ["0", "8"])  # the strict one-tick protocol and the pipelined one
+def test_lockstep_equals_the_inprocess_runner(tmp_path, ros_env, run_cli, lead):
     from tvsim.sim_cli import build_runner
 
     bag = tmp_path / "bag"
-    proc = run_cli("run", "cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", "--record", str(bag), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
+    proc = run_cli("run", "cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", "--record", str(bag), "--quiet",
+                   "--lockstep-lead", lead, env=ros_env(), timeout=RUN_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr[-2000:]
     runner = build_runner("cruise_vector_20", None)
     runner.sc = runner.sc.model_copy(update={"duration_s": 1.5})

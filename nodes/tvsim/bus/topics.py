@@ -78,10 +78,17 @@ class TopicSpec(StrictModel):
         return value
 
 
+class LockstepSpec(StrictModel):
+    """How the supervisor paces the lockstep graph (docs/GRAPH.md)."""
+
+    lead_ticks: int = Field(default=0, ge=0, le=16)  # ticks announced ahead of the last one every node finished
+
+
 class BusConfig(StrictModel):
     """The whole topic table."""
 
     version: Literal[1]
+    lockstep: LockstepSpec = LockstepSpec()
     qos_profiles: dict[str, QosSpec]
     nodes: dict[str, NodeSpec]
     topics: tuple[TopicSpec, ...]
@@ -111,7 +118,16 @@ class BusConfig(StrictModel):
                     if path not in paths:
                         raise ValueError(f"{where}.valid.{path}: must be a numeric field of {t.type} "
                                          f"({', '.join(sorted(paths))})")
+        if self.lockstep.lead_ticks > self.max_lead_ticks():
+            raise ValueError(f"lockstep.lead_ticks: must be at most {self.max_lead_ticks()}, below the history depth of "
+                             f"every stepped topic's QoS, or a sample in flight can be dropped (got {self.lockstep.lead_ticks})")
         return self
+
+    def max_lead_ticks(self) -> int:
+        """The largest lockstep lead: a producer may run that many samples ahead of a reader that is
+        busy stepping, so it must stay below the history depth of every topic a node steps out."""
+        depths = [self.qos_of(t).depth for t in self.topics if t.publisher in self.nodes and self.nodes[t.publisher].step_rate_hz]
+        return min(depths, default=1) - 1
 
     def qos_of(self, topic: TopicSpec) -> QosSpec:
         """The resolved QoS of a topic."""

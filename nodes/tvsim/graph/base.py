@@ -4,10 +4,13 @@ lockstep ticks or realtime deadlines, health and input validation.
 A subclass names its inputs and outputs (topics of ``config/bus.yaml``) and implements
 ``compute(tick, t_s)``, which calls its stepper on the held inputs and returns the outputs.
 
-Lockstep: on ``/tvsim/tick`` k the node, if due (k a multiple of its period in ticks), waits
-until it holds, for every input topic, the message its publisher produced at the last tick
-j < k it was due (exactly what the in-process runner hands over), steps, publishes with
-stamp t_k, then answers on ``/tvsim/tick_done``. Realtime: a loop to absolute deadlines at
+Lockstep: ``/tvsim/tick`` k announces a horizon: the node steps each of its due ticks (multiples
+of its period in ticks) up to k, in order. For each it waits until it holds, for every input
+topic, the message its publisher produced at the last tick j < k it was due (exactly what the
+in-process runner hands over), steps, publishes with stamp t_k, then answers on
+``/tvsim/tick_done``. With the supervisor's strict pacing the horizon is one tick; with a lead
+(``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the same steps on the same
+samples. Realtime: a loop to absolute deadlines at
 the node's period, stepping on the latest inputs, stamping with wall time.
 
 Faults (realtime; docs/FAULTS.md): the node injects the scenario's and the command line's
@@ -80,7 +83,8 @@ class BusNode(Node):
         self.history: dict[str, dict[int, Any]] = {}
         self.latest: dict[str, Any] = {}
         self._pubs: dict[str, Any] = {}
-        self._pending: int | None = None
+        self._pending: int | None = None  # realtime: the start tick
+        self._horizon: int | None = None  # lockstep: the last tick announced
         self.stopped = False
         self.final_tick: int | None = None
         self.state_code = 0
@@ -188,6 +192,7 @@ class BusNode(Node):
             self.final_tick = int(msg.tick) or None  # realtime end of run: finish the steps scheduled before it
             return
         self._pending = int(msg.tick)
+        self._horizon = max(self._horizon if self._horizon is not None else -1, int(msg.tick))
 
     def flush(self, timeout_s: float = 2.0) -> None:
         """Before exiting: wait until every reliable reader has acknowledged what was published
@@ -372,30 +377,29 @@ class BusNode(Node):
         self.last_step_s, self.max_step_s = dt, max(self.max_step_s, dt)
 
     def spin_lockstep(self) -> None:
-        """Serve ticks until the supervisor's stop (or shutdown)."""
+        """Step the due ticks up to the announced horizon, each once its inputs are held, until the stop."""
         from tvsim_msgs.msg import LockstepTick
 
         health_every = max(1, int(round(HEALTH_PERIOD_S / self.rates.base_s)))
         self.health(0)
         last_health = time.monotonic()
+        k = 0  # the next due tick
         while rclpy.ok() and not self.stopped:
-            self._ex.spin_once(timeout_sec=0.001 if self._pending is not None else 0.05)
-            if self._pending is None:
+            ready = self._horizon is not None and k <= self._horizon
+            self._ex.spin_once(timeout_sec=0.001 if ready else 0.05)
+            if self._horizon is None:
                 if time.monotonic() - last_health > HEALTH_PERIOD_S:  # alive while waiting for the start
                     self.health(0)
                     last_health = time.monotonic()
                 continue
-            k = self._pending
-            stamp = int(round(k * self.rates.base_s * 1e9))
-            if k % self.every == 0:  # only a node due at tick k steps and answers it
-                if not self._inputs_ready(k):
-                    continue
+            while k <= self._horizon and self._inputs_ready(k):
+                stamp = int(round(k * self.rates.base_s * 1e9))
                 self._step(k, k * self.rates.base_s, stamp)
                 self.publish("/tvsim/tick_done", LockstepTick(tick=k, node_name=self.get_name()), stamp)
-            self._pending = None
-            if k % health_every == 0:
-                self.health(stamp)
-                last_health = time.monotonic()
+                if k // health_every > (k - self.every) // health_every:  # the first step of each health period
+                    self.health(stamp)
+                    last_health = time.monotonic()
+                k += self.every
 
     def spin_realtime(self) -> None:
         """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""

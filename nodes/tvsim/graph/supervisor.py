@@ -1,8 +1,10 @@
 """The supervisor: launches the nodes and the recorder as processes, drives the clock, watches.
 
-``run(...)`` returns (exit code, one-line reason). Lockstep: announce tick k on /tvsim/tick,
-wait for the answer of every node due at k (the others do not step and do not answer), advance. Realtime: announce the start, then watch for the
-duration. Any child process exit, a node that stops answering, or SIGINT/SIGTERM ends the
+``run(...)`` returns (exit code, one-line reason). Lockstep: announce a horizon tick on
+/tvsim/tick, ``lockstep.lead_ticks`` (config/bus.yaml) ahead of the last tick every due node
+answered (the nodes not due at a tick do not step and do not answer), and advance it as the
+answers come in; lead 0 is the strict one-tick-at-a-time protocol. Realtime: announce the start,
+then watch for the duration. Any child process exit, a node that stops answering, or SIGINT/SIGTERM ends the
 run; everything started is stopped (SIGINT, then SIGKILL after a grace period) and the bag is
 closed by the recorder on its SIGINT.
 """
@@ -236,7 +238,7 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
         replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
         rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S,
-        faults: tuple[str, ...] = ()) -> RunResult:
+        faults: tuple[str, ...] = (), lockstep_lead: int | None = None) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
@@ -245,7 +247,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both);
     ``external`` names nodes provided by a process outside this run (a rig): not started, waited
     for, checked against the bus table (types, QoS) and watched. ``faults`` are --fault specs
-    (tvsim/sim/faults.py), added to the scenario's own ``faults:``. The run holds its ROS domain
+    (tvsim/sim/faults.py), added to the scenario's own ``faults:``. ``lockstep_lead`` overrides
+    ``lockstep.lead_ticks`` of config/bus.yaml (0: the strict protocol). The run holds its ROS domain
     (tvsim/domains.py): a second run on the same domain is refused (DomainInUse).
     """
     from tvsim.bus.topics import load_bus
@@ -266,11 +269,15 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     if unknown:
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
     _check_faults(sc, faults, bus, launched, clock)
+    if lockstep_lead is not None and not 0 <= lockstep_lead <= bus.max_lead_ticks():
+        raise ValueError(f"--lockstep-lead: must be 0-{bus.max_lead_ticks()} (below the control QoS history depth; "
+                         f"got {lockstep_lead})")
+    lead = bus.lockstep.lead_ticks if lockstep_lead is None else lockstep_lead
     from tvsim.domains import HELD_ENV, claim
 
     plan = _Plan(scenario, sc, sc_path, bus, clock, record, duration or sc.duration_s, controller, quiet, tuple(restart),
                  replay, tuple(replay_topics), rerun, rerun_serve, tuple(external), ready_timeout_s, tuple(faults),
-                 tuple(absent), live, launched)
+                 tuple(absent), live, launched, 0 if external else lead)
     domain = claim(int(os.environ.get("ROS_DOMAIN_ID", "0")))  # DomainInUse: another run is on this domain
     os.environ[HELD_ENV] = str(domain.domain)
     try:
@@ -303,6 +310,7 @@ class _Plan:
     absent: tuple[str, ...]
     live: tuple[str, ...]
     launched: tuple[str, ...]
+    lead: int  # lockstep ticks announced ahead (0 with an external node: it follows the strict protocol)
 
 
 def _run(plan: _Plan, progress) -> RunResult:
@@ -391,26 +399,35 @@ def _run(plan: _Plan, progress) -> RunResult:
         if clock == "lockstep":
             cycle = math.lcm(*(rates.every(n) for n in live))
             due_at = [{n for n in live if j % rates.every(n) == 0} for j in range(cycle)]  # who steps (and answers) at tick k
-            for k in range(n_ticks):
-                t_ns = int(round(k * rates.base_s * 1e9))
-                tick = LockstepTick(tick=k)
-                tick.header.stamp.sec, tick.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
-                if rp is not None:
-                    rp.publish_tick(t_ns)
-                tick_pub.publish(tick)
-                cl = Clock()
-                cl.clock = tick.header.stamp
-                clock_pub.publish(cl)
-                t_ask = time.monotonic()
-                due = due_at[k % len(due_at)]
-                while not due <= answers.get(k, set()):
-                    ex.spin_once(timeout_sec=0.01)
-                    g.check(stop_reason)
-                    if time.monotonic() - t_ask > ANSWER_TIMEOUT_S:
-                        late = sorted(due - answers.get(k, set()))
-                        raise _Stop(f"no answer to tick {k} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
-                answers.pop(k, None)
-                report(k * rates.base_s, time.monotonic() - t_run0)
+            lead = plan.lead
+            done, announced, t_wait = -1, -1, time.monotonic()  # every answer for ticks <= done is in
+            while done < n_ticks - 1:
+                target = min(done + 1 + lead, n_ticks - 1)
+                if target > announced and (target - announced >= max(1, lead // 2) or announced <= done):
+                    for j in range(announced + 1, target + 1):
+                        if rp is not None:
+                            rp.publish_tick(int(round(j * rates.base_s * 1e9)))
+                    announced = target
+                    t_ns = int(round(announced * rates.base_s * 1e9))
+                    tick = LockstepTick(tick=announced)
+                    tick.header.stamp.sec, tick.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
+                    tick_pub.publish(tick)
+                    cl = Clock()
+                    cl.clock = tick.header.stamp
+                    clock_pub.publish(cl)
+                ex.spin_once(timeout_sec=0.01)
+                g.check(stop_reason)
+                advanced = False
+                while done + 1 < n_ticks and due_at[(done + 1) % cycle] <= answers.get(done + 1, set()):
+                    answers.pop(done + 1, None)
+                    done += 1
+                    advanced = True
+                if advanced:
+                    t_wait = time.monotonic()
+                    report(done * rates.base_s, time.monotonic() - t_run0)
+                elif time.monotonic() - t_wait > ANSWER_TIMEOUT_S:
+                    late = sorted(due_at[(done + 1) % cycle] - answers.get(done + 1, set()))
+                    raise _Stop(f"no answer to tick {done + 1} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
         else:
             tick_pub.publish(LockstepTick(tick=0))
             while time.monotonic() - t_run0 < sim_s:

@@ -7,10 +7,11 @@ A subclass names its inputs and outputs (topics of ``config/bus.yaml``) and impl
 Lockstep: ``/tvsim/tick`` k announces a horizon: the node steps each of its due ticks (multiples
 of its period in ticks) up to k, in order. For each it waits until it holds, for every input
 topic, the message its publisher produced at the last tick j < k it was due (exactly what the
-in-process runner hands over), steps, publishes with stamp t_k, then answers on
-``/tvsim/tick_done``. With the supervisor's strict pacing the horizon is one tick; with a lead
-(``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the same steps on the same
-samples. Realtime: a loop to absolute deadlines at
+in-process runner hands over), steps and publishes with stamp t_k; after a run of steps it
+answers the last one on ``/tvsim/tick_done`` (the steps go in order, so that answer covers the
+earlier ones). With the supervisor's strict pacing the horizon is one tick and every step is
+answered; with a lead (``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the
+same steps on the same samples. Realtime: a loop to absolute deadlines at
 the node's period, stepping on the latest inputs, stamping with wall time.
 
 Faults (realtime; docs/FAULTS.md): the node injects the scenario's and the command line's
@@ -392,14 +393,17 @@ class BusNode(Node):
                     self.health(0)
                     last_health = time.monotonic()
                 continue
+            done = None
             while k <= self._horizon and self._inputs_ready(k):
                 stamp = int(round(k * self.rates.base_s * 1e9))
                 self._step(k, k * self.rates.base_s, stamp)
-                self.publish("/tvsim/tick_done", LockstepTick(tick=k, node_name=self.get_name()), stamp)
+                done = (k, stamp)
                 if k // health_every > (k - self.every) // health_every:  # the first step of each health period
                     self.health(stamp)
                     last_health = time.monotonic()
                 k += self.every
+            if done is not None:  # one answer per run of steps: the steps go in order, so it covers the earlier ones
+                self.publish("/tvsim/tick_done", LockstepTick(tick=done[0], node_name=self.get_name()), done[1])
 
     def spin_realtime(self) -> None:
         """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""

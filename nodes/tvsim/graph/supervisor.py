@@ -2,8 +2,8 @@
 
 ``run(...)`` returns (exit code, one-line reason). Lockstep: announce a horizon tick on
 /tvsim/tick, ``lockstep.lead_ticks`` (config/bus.yaml) ahead of the last tick every due node
-answered (the nodes not due at a tick do not step and do not answer), and advance it as the
-answers come in; lead 0 is the strict one-tick-at-a-time protocol. Realtime: announce the start,
+has stepped (a node's answer of tick k covers its earlier steps; the nodes not due at a tick
+do not step), and advance it as the answers come in; lead 0 is the strict one-tick-at-a-time protocol. Realtime: announce the start,
 then watch for the duration. Any child process exit, a node that stops answering, or SIGINT/SIGTERM ends the
 run; everything started is stopped (SIGINT, then SIGKILL after a grace period) and the bag is
 closed by the recorder on its SIGINT.
@@ -359,9 +359,12 @@ def _run(plan: _Plan, progress) -> RunResult:
     g = _Graph(node, bus, cmds, quiet, clock, set(restart), live, set(external))
     tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
     clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
-    answers: dict[int, set] = {}
-    node.create_subscription(LockstepTick, "/tvsim/tick_done", lambda m: answers.setdefault(int(m.tick), set()).add(m.node_name),
-                             qos_profile(bus.qos_of(bus.topic("/tvsim/tick_done"))))
+    answered: dict[str, int] = {}  # node -> the last tick it answered (it has stepped every due tick up to it)
+
+    def on_done(m) -> None:
+        answered[m.node_name] = max(answered.get(m.node_name, -1), int(m.tick))
+
+    node.create_subscription(LockstepTick, "/tvsim/tick_done", on_done, qos_profile(bus.qos_of(bus.topic("/tvsim/tick_done"))))
     last_progress = 0.0
 
     def report(t_sim: float, wall: float) -> None:
@@ -418,15 +421,14 @@ def _run(plan: _Plan, progress) -> RunResult:
                 ex.spin_once(timeout_sec=0.01)
                 g.check(stop_reason)
                 advanced = False
-                while done + 1 < n_ticks and due_at[(done + 1) % cycle] <= answers.get(done + 1, set()):
-                    answers.pop(done + 1, None)
+                while done + 1 < n_ticks and all(answered.get(n, -1) >= done + 1 for n in due_at[(done + 1) % cycle]):
                     done += 1
                     advanced = True
                 if advanced:
                     t_wait = time.monotonic()
                     report(done * rates.base_s, time.monotonic() - t_run0)
                 elif time.monotonic() - t_wait > ANSWER_TIMEOUT_S:
-                    late = sorted(due_at[(done + 1) % cycle] - answers.get(done + 1, set()))
+                    late = sorted(n for n in due_at[(done + 1) % cycle] if answered.get(n, -1) < done + 1)
                     raise _Stop(f"no answer to tick {done + 1} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
         else:
             tick_pub.publish(LockstepTick(tick=0))

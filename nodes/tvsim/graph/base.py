@@ -8,9 +8,9 @@ Lockstep: ``/tvsim/tick`` k announces a horizon: the node steps each of its due 
 of its period in ticks) up to k, in order. For each it waits until it holds, for every input
 topic, the message its publisher produced at the last tick j < k it was due (exactly what the
 in-process runner hands over), steps and publishes with stamp t_k; after a run of steps it
-answers the last one on ``/tvsim/tick_done`` (the steps go in order, so that answer covers the
-earlier ones). With the supervisor's strict pacing the horizon is one tick and every step is
-answered; with a lead (``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the
+answers the last one on ``/tvsim/tick_done`` when it has reached the horizon or entered a new
+block of ``ANSWER_BLOCK_TICKS`` (the steps go in order, so an answer covers the earlier ones).
+With the supervisor's strict pacing the horizon is one tick and every step is answered; with a lead (``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the
 same steps on the same samples. Realtime: a loop to absolute deadlines at
 the node's period, stepping on the latest inputs, stamping with wall time.
 
@@ -49,6 +49,7 @@ __all__ = ["BusNode", "run_node"]
 HEALTH_PERIOD_S = 0.1
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 REJECT_KINDS = ("nan_input", "range_input", "rejected_input", "late_input")
+ANSWER_BLOCK_TICKS = 4  # lockstep with a lead: a node answers at most once per block of this many ticks (or at the horizon)
 STARTUP_GRACE_S = 1.0  # realtime: no late-sample rejection while the endpoints settle (first-second latencies)
 
 
@@ -385,6 +386,7 @@ class BusNode(Node):
         self.health(0)
         last_health = time.monotonic()
         k = 0  # the next due tick
+        answered = -ANSWER_BLOCK_TICKS  # the last tick answered
         while rclpy.ok() and not self.stopped:
             ready = self._horizon is not None and k <= self._horizon
             self._ex.spin_once(timeout_sec=0.001 if ready else 0.05)
@@ -402,8 +404,11 @@ class BusNode(Node):
                     self.health(stamp)
                     last_health = time.monotonic()
                 k += self.every
-            if done is not None:  # one answer per run of steps: the steps go in order, so it covers the earlier ones
+            # one answer covers the earlier steps (they go in order): after a run of steps, answer when the
+            # horizon is reached (every step under the strict protocol) or a new block of ticks was entered
+            if done is not None and (k > self._horizon or done[0] // ANSWER_BLOCK_TICKS > answered // ANSWER_BLOCK_TICKS):
                 self.publish("/tvsim/tick_done", LockstepTick(tick=done[0], node_name=self.get_name()), done[1])
+                answered = done[0]
 
     def spin_realtime(self) -> None:
         """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""

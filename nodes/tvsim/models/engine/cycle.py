@@ -497,15 +497,16 @@ class CycleModel:
             nan if op.a9_m2 is None else float(op.a9_m2), float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad),
             nan if op.t7_k is None else float(op.t7_k), nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s),
             float(op.w_ext_w), full)
-        for m, o in zip(self._maps, off):  # the off-map counters (the booster slot is never clamped without one)
-            m.count(o)
-        if full:
+        any_off = bool(off.any())
+        if any_off:
+            for m, o in zip(self._maps, off):  # the off-map counters (the booster slot is never clamped without one)
+                m.count(o)
+        if full and (sm_off[0] or sm_off[1]):
             self.sizing.fan.count(sm_off[0])
             self.sizing.hpc.count(sm_off[1])
         if self.sizing.booster is None:
             res = res[:6]
-        return RawEvaluation(res, stations, scalars, noz, bool(off.any()), float(nl_rel), float(nh_rel), float(wf),
-                             amb.p_pa, full)
+        return RawEvaluation(res, stations, scalars, noz, any_off, float(nl_rel), float(nh_rel), float(wf), amb.p_pa, full)
 
     def residuals(self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs) -> np.ndarray:
         """The residuals of :meth:`evaluate` alone, (e1, ..., e6[, e_b]) as an array: what Newton iterates on."""

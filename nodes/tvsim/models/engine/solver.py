@@ -62,6 +62,18 @@ def _back(m: np.ndarray) -> np.ndarray:
     return x
 
 
+@njit(cache=True)
+def _max_abs(v: np.ndarray) -> float:
+    """max |v_i|, NaN when any element is not finite (one compiled pass: numpy's reductions cost more
+    than the arithmetic on a handful of residuals)."""
+    big = 0.0
+    for x in v:
+        if not np.isfinite(x):
+            return np.nan
+        big = max(big, abs(x))
+    return big
+
+
 def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Gaussian elimination with partial pivoting, compiled (numba), in a fixed order of operations.
 
@@ -124,7 +136,7 @@ def newton(
     x = np.array(x0, dtype=float)
     r = fun(x)
     evals = 1
-    norm = float(np.max(np.abs(r)))
+    norm = float(np.max(np.abs(r)))  # NaN-propagating like numpy's, also for a non-finite start
     jac = None if jacobian is None else np.array(jacobian, dtype=float)
     fresh = False
     best = (norm, x.copy(), r.copy())
@@ -142,7 +154,7 @@ def newton(
                 break
             jac = None
             continue
-        biggest = float(np.max(np.abs(dx)))
+        biggest = _max_abs(dx)
         if biggest > max_step:
             dx *= max_step / biggest
         lam = 1.0
@@ -150,7 +162,8 @@ def newton(
             x_new = x + lam * dx
             r_new = fun(x_new)
             evals += 1
-            if np.all(np.isfinite(r_new)) and float(np.max(np.abs(r_new))) < norm * (1.0 - 1e-4 * lam) + 1e-300:
+            n_new = _max_abs(r_new)  # NaN when not finite: never accepted
+            if n_new < norm * (1.0 - 1e-4 * lam) + 1e-300:
                 break
             lam *= 0.5
         else:
@@ -162,7 +175,7 @@ def newton(
         if broyden:
             jstep = np.sum(jac * step, axis=1)  # element-wise, not BLAS: reproducible bits
             jac = jac + np.multiply.outer((r_new - r) - jstep, step) / float(np.sum(step * step))
-        new_norm = float(np.max(np.abs(r_new)))
+        new_norm = _max_abs(r_new)
         if new_norm > 0.5 * norm and not fresh:
             jac = None  # Broyden is not converging fast: recompute next time
         fresh = False
@@ -175,3 +188,4 @@ def newton(
 
 
 _solve(np.eye(2), np.ones(2))  # compile (or load from the numba cache) at import, not in a realtime step
+_max_abs(np.ones(2))

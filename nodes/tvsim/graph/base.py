@@ -10,9 +10,10 @@ topic, the message its publisher produced at the last tick j < k it was due (exa
 in-process runner hands over), steps and publishes with stamp t_k; after a run of steps it
 answers the last one on ``/tvsim/tick_done`` when it has reached the horizon or entered a new
 block of ``ANSWER_BLOCK_TICKS`` (the steps go in order, so an answer covers the earlier ones).
-With the supervisor's strict pacing the horizon is one tick and every step is answered; with a lead (``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the
-same steps on the same samples. Realtime: a loop to absolute deadlines at
-the node's period, stepping on the latest inputs, stamping with wall time.
+With the supervisor's strict pacing the horizon is one tick and every step is answered; with a
+lead (``lockstep.lead_ticks``) the nodes run ahead as their inputs arrive, the same steps on the
+same samples. Realtime: a loop to absolute deadlines at the node's period, stepping on the
+latest inputs, stamping with wall time.
 
 Faults (realtime; docs/FAULTS.md): the node injects the scenario's and the command line's
 faults on the topics it publishes (drop, delay, freeze, bias, noise, NaN) and on itself (kill,

@@ -3,10 +3,10 @@
 ``run(...)`` returns (exit code, one-line reason). Lockstep: announce a horizon tick on
 /tvsim/tick, ``lockstep.lead_ticks`` (config/bus.yaml) ahead of the last tick every due node
 has stepped (a node's answer of tick k covers its earlier steps; the nodes not due at a tick
-do not step), and advance it as the answers come in; lead 0 is the strict one-tick-at-a-time protocol. Realtime: announce the start,
-then watch for the duration. Any child process exit, a node that stops answering, or SIGINT/SIGTERM ends the
-run; everything started is stopped (SIGINT, then SIGKILL after a grace period) and the bag is
-closed by the recorder on its SIGINT.
+do not step), and advance it as the answers come in; lead 0 is the strict one-tick-at-a-time
+protocol. Realtime: announce the start, then watch for the duration. Any child process exit, a
+node that stops answering, or SIGINT/SIGTERM ends the run; everything started is stopped
+(SIGINT, then SIGKILL after a grace period) and the bag is closed by the recorder on its SIGINT.
 """
 
 from __future__ import annotations
@@ -270,8 +270,8 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         raise ValueError(f"--restart: unknown node(s) {', '.join(unknown)} (nodes: {', '.join(GRAPH_NODES)})")
     _check_faults(sc, faults, bus, launched, clock)
     if lockstep_lead is not None and not 0 <= lockstep_lead <= bus.max_lead_ticks():
-        raise ValueError(f"--lockstep-lead: must be 0-{bus.max_lead_ticks()} (below the control QoS history depth; "
-                         f"got {lockstep_lead})")
+        raise ValueError(f"--lockstep-lead: must be 0-{bus.max_lead_ticks()} (below the history depth of every stepped "
+                         f"topic's QoS; got {lockstep_lead})")
     lead = bus.lockstep.lead_ticks if lockstep_lead is None else lockstep_lead
     from tvsim.domains import HELD_ENV, claim
 

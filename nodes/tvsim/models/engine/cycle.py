@@ -353,10 +353,6 @@ class CycleModel:
             self._inlet_key, self._inlet_val = key, (amb, fs2_t, v0)
         return self._inlet_val
 
-    def _design_exhaust_of(self, fs6: FlowStation, fs16: FlowStation, a6: float, a16: float, t7: float | None):
-        st6, st16 = static_state(fs6, a6), static_state(fs16, a16)
-        return _exhaust(self.k, fs6, fs16, a6, a16, st6, st16, math.nan if t7 is None else float(t7), math.nan)
-
     # -- design point -------------------------------------------------------------------
     def _design_cycle(self, w2: float, bpr: float):
         s, L, d = self.spec, self.spec.losses, self.spec.design
@@ -396,7 +392,8 @@ class CycleModel:
         d, s = self.spec.design, self.spec
         fs6, fs16 = st["6"], st["16"]
         a6 = area_for_mach(fs6, d.mixer_core_mach)
-        ps6, _, _ = static_state(fs6, a6)
+        st6 = static_state(fs6, a6)
+        ps6 = st6[0]
         g16 = GAS.gamma(fs16.tt)
         if fs16.pt <= ps6 * 1.0001:
             raise DesignError(
@@ -407,7 +404,8 @@ class CycleModel:
         if m16 >= 1.0:
             raise DesignError(f"design: bypass Mach at the mixer would be {m16:.2f} >= 1 (lower mixer_core_mach)")
         a16 = area_for_mach(fs16, m16)
-        fs64, fs7, wfab = self._design_exhaust_of(fs6, fs16, a6, a16, d.t7_k)
+        t7 = math.nan if d.t7_k is None else float(d.t7_k)
+        fs64, fs7, wfab = _exhaust(self.k, fs6, fs16, a6, a16, st6, static_state(fs16, a16), t7, math.nan)
         # throat and exit: choked throat at design; A9 for full expansion (or a fixed ratio)
         g7 = GAS.gamma(fs7.tt, fs7.far)
         a8_eff = fs7.w / throat_capacity(fs7, 1.0, amb.p_pa)[0]
@@ -507,10 +505,6 @@ class CycleModel:
         if self.sizing.booster is None:
             res = res[:6]
         return RawEvaluation(res, stations, scalars, noz, any_off, float(nl_rel), float(nh_rel), float(wf), amb.p_pa, full)
-
-    def residuals(self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs) -> np.ndarray:
-        """The residuals of :meth:`evaluate` alone, (e1, ..., e6[, e_b]) as an array: what Newton iterates on."""
-        return self.evaluate_raw(nl_rel, nh_rel, z, wf, op, False).residuals
 
     def evaluate(
         self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs, full: bool = True

@@ -2,8 +2,8 @@
 
 The engine's element functions are compiled (numba) and take and return :class:`FlowStation`
 tuples, so the whole off-design cycle runs as one compiled call (:mod:`cycle`). Compiled code
-cannot call the methods of a tuple class: it uses :func:`split` and :func:`at_pt`, of which
-the methods ``with_w`` and ``with_pt`` are the Python face.
+cannot call the methods of a tuple class: it uses :func:`split`, :func:`at_pt` and
+:func:`air_flow`, which the methods ``with_w``, ``with_pt`` and ``w_air`` call in turn.
 """
 
 from __future__ import annotations
@@ -32,33 +32,33 @@ class FlowStation(NamedTuple):
 
     def with_w(self, w: float) -> "FlowStation":
         """The same stream state at mass flow ``w`` (a split or a bleed) [kg/s]."""
-        return FlowStation(w, self.tt, self.pt, self.far, self.h)
+        return split(self, float(w))
 
     def with_pt(self, pt: float) -> "FlowStation":
         """The same stream at total pressure ``pt`` (after a loss) [Pa]."""
-        return FlowStation(self.w, self.tt, pt, self.far, self.h)
+        return at_pt(self, float(pt))
 
     @property
     def w_air(self) -> float:
         """Air part of the mass flow [kg/s]."""
-        return self.w / (1.0 + self.far)
+        return air_flow(self)
 
 
 @njit(cache=True)
 def split(fs: FlowStation, w: float) -> FlowStation:
-    """``fs.with_w(w)`` for compiled code."""
+    """The same stream state at mass flow ``w``: ``fs.with_w(w)``, callable from compiled code."""
     return FlowStation(w, fs.tt, fs.pt, fs.far, fs.h)
 
 
 @njit(cache=True)
 def at_pt(fs: FlowStation, pt: float) -> FlowStation:
-    """``fs.with_pt(pt)`` for compiled code."""
+    """The same stream at total pressure ``pt``: ``fs.with_pt(pt)``, callable from compiled code."""
     return FlowStation(fs.w, fs.tt, pt, fs.far, fs.h)
 
 
 @njit(cache=True)
 def air_flow(fs: FlowStation) -> float:
-    """``fs.w_air`` for compiled code [kg/s]."""
+    """Air part of the mass flow, ``fs.w_air``, callable from compiled code [kg/s]."""
     return fs.w / (1.0 + fs.far)
 
 

@@ -136,7 +136,7 @@ def newton(
     x = np.array(x0, dtype=float)
     r = fun(x)
     evals = 1
-    norm = float(np.max(np.abs(r)))  # NaN-propagating like numpy's, also for a non-finite start
+    norm = float(np.max(np.abs(r)))  # numpy's, not _max_abs: an infinite start stays inf, so any finite step improves on it
     jac = None if jacobian is None else np.array(jacobian, dtype=float)
     fresh = False
     best = (norm, x.copy(), r.copy())

@@ -199,7 +199,10 @@ class Gas:
     above (numba); the methods are the API.
     """
 
-    lhv_j_kg: float = _LHV
+    @property
+    def lhv_j_kg(self) -> float:
+        """Lower heating value of the kerosene at 298.15 K [J/kg] (the compiled burner's ``LHV_J_KG``)."""
+        return LHV_J_KG
 
     # -- properties ---------------------------------------------------------------------
     def h(self, t: float, far: float = 0.0) -> float:
@@ -216,7 +219,7 @@ class Gas:
 
     def r(self, far: float = 0.0) -> float:
         """Gas constant [J/(kg K)]."""
-        return (_R_AIR + far * _R_DLT) / (1.0 + far)
+        return k_r(float(far))
 
     def gamma(self, t: float, far: float = 0.0) -> float:
         """Ratio of specific heats [-]."""
@@ -230,7 +233,7 @@ class Gas:
     @property
     def h_fuel_j_kg(self) -> float:
         """Absolute enthalpy of the fuel at 298.15 K consistent with the LHV [J/kg]."""
-        return self.lhv_j_kg + _h(_DLT[0], T_REF)
+        return H_FUEL_J_KG
 
     # -- inversions ---------------------------------------------------------------------
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:

@@ -2,9 +2,9 @@
 
 ``ActuatorBank.step(state, dt, commands, loads, faults)`` advances ``dt`` (the bus period,
 e.g. 5 ms) in substeps of the configured size (50 us by default; see :func:`stiffness` for
-why); ``run`` does n periods, one row of inputs each, in one compiled call. Per substep: sensor reading -> PID (zero-order hold over the
-substep) -> RK4 of [x, v, Pa, Pb, spool, spool rate, sensor filter] -> end stops and spool
-limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
+why); ``run`` does n periods, one row of inputs each, in one compiled call. Per substep:
+sensor reading -> PID (zero-order hold over the substep) -> RK4 of [x, v, Pa, Pb, spool,
+spool rate, sensor filter] -> end stops and spool limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
 seeded by the config and advanced once per period.
 
 Command-rate feed-forward (optional, per channel): the valve current of the commanded

@@ -82,9 +82,6 @@ class Kinematics:
                        math.hypot(g.l_dc_m, g.l_h_m), math.atan2(g.l_h_m, g.l_dc_m), g.l_eg_m, g.l_ed_m, g.l_nh_m,
                        g.l_gh_m, g.l_kn_m, g.l_dp_m, g.r_a_m, g.l_ab_m, g.width_m, 0.0, 0.0, 0.0, 0.0)
         k = lk.Linkage(*(float(v) for v in k))
-        self._e = (k.e_x, k.e_y)
-        self._n = (k.n_x, k.n_y)
-        self._m = (k.m_x, k.m_y)
         h8 = g.reference.a8_m2 / g.width_m
         eps0 = self._eps_for_half_height(h8 / 2)
         ups0 = math.asin(min((g.reference.a9_over_a8 - 1.0) * h8 / (2 * g.l_dp_m), 0.99))
@@ -135,11 +132,10 @@ class Kinematics:
             raise KinematicsError(f"pull rod A-B cannot reach the square ring at divergent angle {math.degrees(ups):.2f} deg")
         return s
 
-    def _h_point(self, eps: float):
-        ok, hx, hy = lk.h_point(self.k, eps)
-        if not ok:
-            raise KinematicsError(f"rod G-H cannot reach the rocker at convergent angle {math.degrees(eps):.2f} deg")
-        return hx, hy
+    def _check_side(self, side: SideAngles) -> None:
+        """Raise the error that names the chain of ``side`` that cannot close (after a kernel said one cannot)."""
+        self._a8_stroke(self.k, side.eps)
+        self._a9_stroke(self.k, lk.d_point(self.k, side.eps), side.ups)
 
     def _raise_forward(self, status: int, chain: int, strokes, eps: float) -> None:
         name = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")[chain]
@@ -160,20 +156,17 @@ class Kinematics:
     def side_points(self, side: SideAngles, upper: bool) -> dict[str, tuple[float, float]]:
         """Side-local points E, G, D, P, B, H, K, N, M, A of one side."""
         ok, *pts = lk.side_point_values(self.kt, float(side.eps), float(side.ups))
-        if not ok:  # name the chain that cannot close
-            self._h_point(side.eps)
-            self._a9_stroke(self.k, lk.d_point(self.k, side.eps), side.ups)
+        if not ok:
+            self._check_side(side)
         return dict(zip(("E", "G", "D", "P", "B", "H", "K", "N", "M", "A"), pts))
 
     def pose_from_angles(self, upper: SideAngles, lower: SideAngles) -> NozzlePose:
         """Pose (areas, tilt, vector angle, strokes) from the four flap angles."""
         strokes, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl = lk.pose_values(self.kt, upper.eps, upper.ups, lower.eps,
                                                                             lower.ups)
-        if not all(math.isfinite(s) for s in strokes):  # name the chain that cannot close
-            self._a8_stroke(self.k, upper.eps)
-            self._a8_stroke(self.k, lower.eps)
-            self._a9_stroke(self.k, lk.d_point(self.k, upper.eps), upper.ups)
-            self._a9_stroke(self.k, lk.d_point(self.k, lower.eps), lower.ups)
+        if not all(math.isfinite(s) for s in strokes):
+            self._check_side(upper)
+            self._check_side(lower)
         return NozzlePose(strokes, upper, lower, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl)
 
     def forward(self, strokes_m: tuple[float, float, float, float]) -> NozzlePose:

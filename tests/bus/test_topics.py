@@ -77,6 +77,10 @@ BAD = [
      r"lockstep\.lead_ticks: must be at most 9, below the history depth .* \(got 12\)"),
     ("negative lockstep lead", _set(["lockstep", "lead_ticks"], -1),
      r"lockstep\.lead_ticks: Input should be greater than or equal to 0 \(got -1\)"),
+    ("phase beyond the node's period", _set(["nodes", "actuators", "phase_ms"], 5.0),
+     r"nodes\.actuators\.phase_ms: must be below the node's period of 5 ms \(got 5\)"),
+    ("negative phase", _set(["nodes", "engine", "phase_ms"], -1.0),
+     r"nodes\.engine\.phase_ms: Input should be greater than or equal to 0 \(got -1\.0\)"),
 ]
 
 

@@ -58,6 +58,8 @@ def test_realtime_rates_sequences_and_stamps(tmp_path, ros_env, run_cli):
     assert proc.returncode == 0, proc.stderr[-2000:]
     bus = load_bus()
     msgs = read_messages(bag)
+    frame0 = stamp_of(msgs["/tvsim/tick"][0][1])
+    assert frame0 > 0
     for t in bus.topics:
         if t.publisher not in ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine"):
             continue
@@ -69,6 +71,10 @@ def test_realtime_rates_sequences_and_stamps(tmp_path, ros_env, run_cli):
         seqs = [m.seq for _, m in got]
         assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), f"{t.name}: sequence gap"
         assert all(b > a for a, b in zip(stamps, stamps[1:])), f"{t.name}: stamps not monotonic"
+        # the bus frame: each node steps at tick-0 wall time (the start tick's stamp) + its phase + n periods
+        period_ns = 1e9 / bus.nodes[t.publisher].step_rate_hz
+        into = [((st - frame0) - bus.nodes[t.publisher].phase_ms * 1e6) % period_ns for st in stamps]
+        assert 0.0 <= float(np.median(into)) < 1.0e6, (t.name, "steps not at their frame phase", float(np.median(into)) / 1e6)
 
 
 def _start(args: list[str], env: dict) -> subprocess.Popen:

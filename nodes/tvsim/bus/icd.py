@@ -70,14 +70,18 @@ def render_icd(bus: BusConfig, source: str = "config/bus.yaml") -> str:
         "",
         "## Nodes",
         "",
-        "| node | step rate | publishes | subscribes | role |",
-        "|---|---|---|---|---|",
+        "Realtime, a node steps at the wall time of tick 0 (the stamp of the supervisor's start tick) plus its",
+        "phase plus whole periods: the bus frame schedule.",
+        "",
+        "| node | step rate | phase | publishes | subscribes | role |",
+        "|---|---|---|---|---|---|",
     ]
     for name, node in bus.nodes.items():
         rate = f"{node.step_rate_hz:g} Hz" if node.step_rate_hz else "-"
+        phase = f"{node.phase_ms:g} ms" if node.step_rate_hz else "-"
         pubs = ", ".join(f"`{t.name}`" for t in bus.published_by(name)) or "-"
         subs = ", ".join(f"`{t.name}`" for t in bus.subscribed_by(name)) or "-"
-        lines.append(f"| `{name}` | {rate} | {pubs} | {subs} | {_cell(node.description)} |")
+        lines.append(f"| `{name}` | {rate} | {phase} | {pubs} | {subs} | {_cell(node.description)} |")
     lines += [
         "",
         "## Topics",

@@ -47,6 +47,7 @@ class NodeSpec(StrictModel):
     safe_after_s: float = Field(default=0.5, ge=0.05, le=60.0)  # an input stale this long (realtime): safe mode
     cpu_affinity: tuple[int, ...] | None = None  # realtime host: CPUs the process may run on (docs/REALTIME.md)
     sched_fifo_priority: int | None = Field(default=None, ge=1, le=99)  # realtime host: SCHED_FIFO priority
+    phase_ms: float = Field(default=0.0, ge=0.0, le=1000.0)  # realtime: step instants offset into the bus frame
 
 
 class TopicSpec(StrictModel):
@@ -118,6 +119,10 @@ class BusConfig(StrictModel):
                     if path not in paths:
                         raise ValueError(f"{where}.valid.{path}: must be a numeric field of {t.type} "
                                          f"({', '.join(sorted(paths))})")
+        for name, n in self.nodes.items():
+            if n.step_rate_hz and not n.phase_ms < 1000.0 / n.step_rate_hz:
+                raise ValueError(f"nodes.{name}.phase_ms: must be below the node's period of {1000.0 / n.step_rate_hz:g} ms "
+                                 f"(got {n.phase_ms:g})")
         if self.lockstep.lead_ticks > self.max_lead_ticks():
             raise ValueError(f"lockstep.lead_ticks: must be at most {self.max_lead_ticks()}, below the history depth of "
                              f"every stepped topic's QoS, or a sample in flight can be dropped (got {self.lockstep.lead_ticks})")

@@ -48,6 +48,8 @@ from tvsim.sim.runner import Rates
 __all__ = ["BusNode", "run_node"]
 
 HEALTH_PERIOD_S = 0.1
+HEALTH_GUARD_S = 0.002  # realtime: a heartbeat due this close to a step waits until after it
+SPIN_GUARD_S = 0.001  # realtime: the last this-long before a deadline is slept, not waited on the executor
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 REJECT_KINDS = ("nan_input", "range_input", "rejected_input", "late_input")
 ANSWER_BLOCK_TICKS = 4  # lockstep with a lead: a node answers at most once per block of this many ticks (or at the horizon)
@@ -87,6 +89,8 @@ class BusNode(Node):
         self.latest: dict[str, Any] = {}
         self._pubs: dict[str, Any] = {}
         self._pending: int | None = None  # realtime: the start tick
+        self._frame0_ns = 0  # realtime: wall time of tick 0 [ns], from the start tick's stamp (0: not given)
+        self.phase_s = self.bus.nodes[name].phase_ms / 1000.0  # realtime: offset of the steps into the frame
         self._horizon: int | None = None  # lockstep: the last tick announced
         self.stopped = False
         self.final_tick: int | None = None
@@ -195,6 +199,7 @@ class BusNode(Node):
             self.final_tick = int(msg.tick) or None  # realtime end of run: finish the steps scheduled before it
             return
         self._pending = int(msg.tick)
+        self._frame0_ns = stamp_of(msg)
         self._horizon = max(self._horizon if self._horizon is not None else -1, int(msg.tick))
 
     def flush(self, timeout_s: float = 2.0) -> None:
@@ -411,31 +416,46 @@ class BusNode(Node):
                 self.publish("/tvsim/tick_done", LockstepTick(tick=done[0], node_name=self.get_name()), done[1])
                 answered = done[0]
 
+    def _frame_start(self, k0: int) -> float:
+        """Monotonic time of tick 0: from the start tick's wall stamp (every node on one frame grid),
+        else (no stamp) as if tick ``k0`` were now."""
+        if self._frame0_ns > 0:
+            return time.monotonic() - (time.time_ns() - self._frame0_ns) / 1e9
+        return time.monotonic() - k0 * self.rates.base_s
+
     def spin_realtime(self) -> None:
-        """Step at the node's period to absolute wall deadlines from the supervisor's start tick."""
+        """Step at the node's period to absolute wall deadlines: tick 0 of the supervisor's start tick
+        plus the node's ``phase_ms``, so the nodes of a graph take turns instead of waking together."""
         while rclpy.ok() and not self.stopped and self._pending is None:
             self._ex.spin_once(timeout_sec=0.05)
             self.health(time.time_ns())
         k0 = self._pending or 0  # 0 at the run's start; the current tick for a restarted node
         n = -(-k0 // self.every)
-        t0 = time.monotonic() - k0 * self.rates.base_s
+        t0 = self._frame_start(k0) + self.phase_s
         next_health = time.monotonic()
         while rclpy.ok() and not (self.stopped and (self.final_tick is None or n * self.every >= self.final_tick)):
             deadline = t0 + n * self.period_s
             while True:
                 now = time.monotonic()
-                if now >= next_health:  # the heartbeat keeps its own 10 Hz, not the step grid of a slow node
-                    self.health(time.time_ns())
+                if now >= next_health and deadline - now > HEALTH_GUARD_S:  # 10 Hz also for a slow node, never
+                    self.health(time.time_ns())  # just before a step (it would make the step late)
                     next_health += HEALTH_PERIOD_S
                 if now >= deadline:
                     break
-                wake = min(deadline, next_health, self._delayed[0][0] if self._delayed else deadline)
-                self._ex.spin_once(timeout_sec=max(wake - now, 0.0))  # wakes on a message, a heartbeat or the deadline
+                wake = min(deadline, next_health if deadline - next_health > HEALTH_GUARD_S else deadline,
+                           self._delayed[0][0] if self._delayed else deadline)
+                if wake - now > SPIN_GUARD_S:  # wakes on a message, a heartbeat or the guard before the deadline
+                    self._ex.spin_once(timeout_sec=wake - now - SPIN_GUARD_S)
+                else:  # the last stretch: a plain sleep wakes on time (a wait set's timeout wakes 0.3-0.9 ms late)
+                    time.sleep(max(wake - now, 0.0))
                 self._release_delayed()
             if now - deadline > self.period_s:
                 self.overruns += 1
             self._step(n * self.every, n * self.period_s, time.time_ns())
             n += 1
+            if time.monotonic() >= next_health:  # in the slack after the step
+                self.health(time.time_ns())
+                next_health += HEALTH_PERIOD_S
             self._ex.spin_once(timeout_sec=0)
 
 

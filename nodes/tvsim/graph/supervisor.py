@@ -79,6 +79,16 @@ def _manifest(scenario_path: Path, clock: str, controller: str | None) -> dict:
             "python": platform.python_version(), "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 
 
+def _realtime_tick(tick: int, wall0_ns: int):
+    """The realtime start announcement: ``tick`` is where a (re)starting node begins, the stamp is the
+    wall time of tick 0, the frame every node's step instants are offset from (``phase_ms``)."""
+    from tvsim_msgs.msg import LockstepTick
+
+    msg = LockstepTick(tick=tick)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = wall0_ns // 1_000_000_000, wall0_ns % 1_000_000_000
+    return msg
+
+
 class _Stop(Exception):
     pass
 
@@ -398,7 +408,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                             + (f"; external {', '.join(ext)} not found on ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}"
                                " (start it there, e.g. examples/external_actuator.py)" if ext else ""))
             report(0.0, 0.0)
-        t_run0 = time.monotonic()
+        t_run0, wall0_ns = time.monotonic(), time.time_ns()
         if clock == "lockstep":
             cycle = math.lcm(*(rates.every(n) for n in live))
             due_at = [{n for n in live if j % rates.every(n) == 0} for j in range(cycle)]  # who steps (and answers) at tick k
@@ -431,7 +441,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                     late = sorted(n for n in due_at[(done + 1) % cycle] if answered.get(n, -1) < done + 1)
                     raise _Stop(f"no answer to tick {done + 1} from {', '.join(late)} within {ANSWER_TIMEOUT_S:g} s")
         else:
-            tick_pub.publish(LockstepTick(tick=0))
+            tick_pub.publish(_realtime_tick(0, wall0_ns))
             while time.monotonic() - t_run0 < sim_s:
                 ex.spin_once(timeout_sec=0.02)
                 for _ in range(30):  # drain what queued while this process was not scheduled
@@ -441,7 +451,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                     rp.publish_due(elapsed)
                 g.check(stop_reason, watch_heartbeats=elapsed > 2.0)
                 for _ in g.rejoined():  # a restarted node starts at the current tick
-                    tick_pub.publish(LockstepTick(tick=int((time.monotonic() - t_run0) / rates.base_s)))
+                    tick_pub.publish(_realtime_tick(int((time.monotonic() - t_run0) / rates.base_s), wall0_ns))
                 report(elapsed, elapsed)
     except _Stop as exc:
         reason = str(exc)

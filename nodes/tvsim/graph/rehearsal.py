@@ -236,7 +236,7 @@ def _spawn(name: str, scenario: str, absent: list[str]) -> subprocess.Popen:
     cmd = [sys.executable, "-m", "tvsim", "node", name, "--scenario", scenario, "--clock", "realtime",
            "--absent", ",".join(absent)]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=os.environ.copy(),
-                            start_new_session=True)
+                            process_group=0)  # off the terminal's signals, in the caller's autogroup (docs/REALTIME.md)
 
 
 def _stop(proc: subprocess.Popen | None) -> str:

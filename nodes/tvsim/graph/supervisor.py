@@ -154,7 +154,9 @@ class _Graph:
 
     def launch(self, name: str) -> None:
         p = subprocess.Popen(self.cmds[name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             env=os.environ.copy(), start_new_session=True, preexec_fn=_die_with_parent)
+                             env=os.environ.copy(), process_group=0, preexec_fn=_die_with_parent)
+        # process_group, not a new session: off the terminal's signals, yet in the supervisor's autogroup
+        # (a session per node put each in a scheduler group of its own: docs/REALTIME.md)
         self.procs[name] = p
         self.states.pop(name, None)
         threading.Thread(target=_pump, args=(p, name, self.quiet), daemon=True).start()

@@ -58,7 +58,7 @@ nodes:
   flight_conditions:
     description: scenario source; flight condition, PLA and vector demand as the flight-control computer sends them
     step_rate_hz: 50
-    phase_ms: 16.0
+    phase_ms: 18.0
   controller:
     description: FADEC; NH by main fuel flow, NL by A8, limit protection, vector-angle rate limit
     step_rate_hz: 100
@@ -66,19 +66,19 @@ nodes:
   nozzle_kinematics:
     description: inverse kinematics (demands to four actuator strokes) and forward kinematics (sensed strokes to A8, A9, flap angles, vector angle)
     step_rate_hz: 100
-    phase_ms: 1.5
+    phase_ms: 2.0
   actuators:
     description: four electro-hydraulic servo actuators (A8/A9 upper/lower), servo physics substepped inside
     step_rate_hz: 200
-    phase_ms: 3.0
+    phase_ms: 4.0
   load_estimator:
     description: aerodynamic flap loads and actuator forces (eq 1-23), C_A8e and C_thR
     step_rate_hz: 50
-    phase_ms: 6.0
+    phase_ms: 8.0
   engine:
     description: twin-spool mixed-flow afterburning turbofan, component-level transient model
     step_rate_hz: 100
-    phase_ms: 4.5
+    phase_ms: 6.0
   supervisor:
     description: launches and watches the nodes; drives /clock in lockstep mode
   recorder:

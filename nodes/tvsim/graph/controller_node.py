@@ -23,8 +23,8 @@ class ControllerNode(BusNode):
     def compute(self, tick: int, t_s: float) -> dict:
         fadec, cmd = self.stepper.step(t_s, self.latest["engine"], self.latest["flight"], self.prev_cmd, frozenset(self.safe))
         self.prev_cmd = cmd
-        # published in this order: the nozzle command first, the kinematics steps 1.5 ms into the frame
-        # (config/bus.yaml phase_ms), the engine that reads the fuel command 4.5 ms
+        # published in this order: the nozzle command first, the kinematics steps 2 ms into the frame
+        # (config/bus.yaml phase_ms), the engine that reads the fuel command 6 ms
         return {"nozzle_cmd": cmd, "fadec": fadec}
 
     def name_of_safe_action(self, key: str) -> str:

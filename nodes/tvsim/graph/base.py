@@ -446,7 +446,7 @@ class BusNode(Node):
                            self._delayed[0][0] if self._delayed else deadline)
                 if wake - now > SPIN_GUARD_S:  # wakes on a message, a heartbeat or the guard before the deadline
                     self._ex.spin_once(timeout_sec=wake - now - SPIN_GUARD_S)
-                else:  # the last stretch: a plain sleep wakes on time (a wait set's timeout wakes 0.3-0.9 ms late)
+                else:  # the last stretch: a plain sleep wakes on time (the executor's timeout wakes later)
                     time.sleep(max(wake - now, 0.0))
                 self._release_delayed()
             if now - deadline > self.period_s:

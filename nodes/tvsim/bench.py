@@ -61,6 +61,7 @@ def headline(out: dict) -> dict:
         "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"], "lockstep_rtf": g.get("lockstep_rtf"),
         "jitter_p99_ms": rt.get("jitter_p99_ms"), "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
         "deadline_miss_pct": rt.get("deadline_miss_pct"), "e2e_latency_p99_ms": rt.get("e2e_latency_p99_ms"),
+        "e2e_latency_p50_ms": rt.get("e2e_latency_p50_ms"), "e2e_hop_p99_sum_ms": rt.get("e2e_hop_p99_sum_ms"),
         "parallel_graphs": g.get("parallel", {}).get("graphs"),  # with every graph's deadline misses < 0.1 %
         "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
     }
@@ -189,6 +190,10 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
             lines.append(f"| {n} | {t['rate_hz']:.2f} | {t['configured_hz']:g} | {t['jitter_p50_ms']:.2f} / {t['jitter_p99_ms']:.2f} / "
                          f"{t['jitter_max_ms']:.2f} | {t['latency_p50_ms']:.2f} / {t['latency_p99_ms']:.2f} |")
         lines += ["", "CPU per process [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in sorted(rt["cpu_pct_per_process"].items()))]
+        if rt.get("e2e_chains"):
+            lines += ["", "End to end, FADEC nozzle command -> actuator command -> actuator state -> nozzle state -> engine "
+                      f"state, {rt['e2e_chains']} chains: p50 {rt['e2e_latency_p50_ms']:.2f}, p99 {rt['e2e_latency_p99_ms']:.2f}, "
+                      f"max {rt['e2e_latency_max_ms']:.2f} ms (sum of the five hops' own p99: {rt['e2e_hop_p99_sum_ms']:.2f} ms)"]
     lines += ["", "## Model figures", "", "| figure | value |", "|---|---|"]
     for k, v in res.items():
         if k in TARGETS or k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs", "graph"):

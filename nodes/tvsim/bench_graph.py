@@ -16,6 +16,9 @@ from pathlib import Path
 import numpy as np
 
 SETTLE_S = 1.0  # the first second of a realtime run (endpoint matching, first-sample repair) is not steady state
+# FADEC command -> actuator command -> actuator state -> nozzle state -> engine state: the latency
+# of each chain is the sum of its five hops (bag/timing.py chain_latency)
+E2E_CHAIN = ("/fadec/nozzle_command", "/nozzle/actuator_command", "/nozzle/actuator_state", "/nozzle/state", "/engine/state")
 
 __all__ = ["bare_loop_lateness", "rclpy_floor_latency", "lockstep_rtf", "realtime_graph", "graph_figures"]
 
@@ -118,6 +121,7 @@ def _cpu_sampler(stop: threading.Event, out: dict) -> None:
 def realtime_graph(sim_s: float = 20.0) -> dict:
     """A recorded realtime run of cruise_vector_20: per-topic timing, deadline misses, latency, CPU."""
     from tvsim.bag.analysis import analyze
+    from tvsim.bag.timing import chain_latency
     from tvsim.graph.supervisor import run
 
     with tempfile.TemporaryDirectory(prefix="tvsim-bench-") as tmp:
@@ -131,6 +135,7 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         if res.code != 0:
             return {"error": res.reason}
         rep, _ = analyze(bag, settle_s=SETTLE_S)
+        chain = chain_latency(bag, E2E_CHAIN, settle_s=SETTLE_S)
     data = {n: t for n, t in rep["topics"].items() if n.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
     return {
         "duration_s": sim_s, "settle_s": SETTLE_S,
@@ -139,8 +144,8 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         "worst_rate_error_pct": max(abs(t["rate_hz"] / t["configured_hz"] - 1) * 100 for t in data.values()),
         "jitter_p99_ms": max(t["jitter_p99_ms"] for t in data.values()),
         "latency_p99_ms": max(t["latency_p99_ms"] for t in data.values()),
-        "e2e_latency_p99_ms": sum(data[t]["latency_p99_ms"] for t in ("/fadec/nozzle_command", "/nozzle/actuator_command",
-                                                                     "/nozzle/actuator_state", "/nozzle/state", "/engine/state")),
+        "e2e_latency_p50_ms": chain["p50_ms"], "e2e_latency_p99_ms": chain["p99_ms"], "e2e_latency_max_ms": chain["max_ms"],
+        "e2e_chains": chain["count"], "e2e_hop_p99_sum_ms": chain["hop_p99_sum_ms"],
         "deadline_miss_pct": _miss_pct_of(rep),
         "cpu_pct_per_process": cpu,
         "cpu_cores_total": sum(cpu.values()) / 100.0,

@@ -18,7 +18,7 @@ import numpy as np
 
 from tvsim.bag.reader import iter_raw
 
-__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "JITTER_BINS_MS"]
+__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency", "JITTER_BINS_MS"]
 
 JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
@@ -118,3 +118,42 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
                                  bool(np.all(np.diff(st) > 0)) if st.size > 1 else True,
                                  [int(c) for c in np.histogram(jit, bins=JITTER_BINS_MS)[0]])
     return out
+
+
+def chain_latency(bag: Path, chain: tuple[str, ...], settle_s: float = 0.0) -> dict:
+    """End-to-end latency along a chain of topics, each hop one node's step on the previous topic.
+
+    For every sample of ``chain[0]`` the chain follows, topic by topic, the first sample stamped
+    at or after the previous one (the next step of the node that reads it), and adds up the
+    hops' latencies (log time - header stamp). Returns p50, p99 and max of these sums [ms], the
+    number of chains, and ``hop_p99_sum_ms``, the sum of each hop's own p99 (a bound that takes
+    every hop's tail at once). Chains starting in the first ``settle_s`` or running past the end
+    of the bag are left out.
+    """
+    per: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    raw: dict[str, list[tuple[int, int]]] = {t: [] for t in chain}
+    for topic, _typ, log_t, _pub, data in iter_raw(bag, list(chain)):
+        try:
+            raw[topic].append((header_stamp_ns(data), log_t))
+        except struct.error:
+            continue
+    for topic, rows in raw.items():
+        a = np.array(sorted(rows), dtype=np.int64).reshape(-1, 2)
+        per[topic] = (a[:, 0], (a[:, 1] - a[:, 0]) * 1e-6)
+    first, _ = per[chain[0]]
+    if first.size == 0:
+        return {"count": 0, "p50_ms": 0.0, "p99_ms": 0.0, "max_ms": 0.0, "hop_p99_sum_ms": 0.0}
+    at = first[first >= first.min() + int(settle_s * 1e9)]
+    total = np.zeros(at.size)
+    ok = np.ones(at.size, dtype=bool)
+    for topic in chain:
+        st, lat = per[topic]
+        idx = np.searchsorted(st, at, side="left")
+        ok &= idx < st.size
+        idx = np.minimum(idx, max(st.size - 1, 0))
+        total += np.where(ok, lat[idx] if st.size else 0.0, 0.0)
+        at = np.where(ok, st[idx] if st.size else at, at)
+    sums = total[ok]
+    hop = sum(_pct(per[t][1][per[t][0] >= per[t][0].min() + int(settle_s * 1e9)], 99) for t in chain if per[t][0].size)
+    return {"count": int(sums.size), "p50_ms": _pct(sums, 50), "p99_ms": _pct(sums, 99),
+            "max_ms": float(sums.max()) if sums.size else 0.0, "hop_p99_sum_ms": float(hop)}

@@ -127,6 +127,16 @@ def test_paper_coefficients(spectrum, cond):
         assert abs(math.degrees(e.loads.vector_eff_rad) - ang) < 0.1 * ang + 0.5
 
 
+@pytest.mark.parametrize("cond", ["ground70", "ground110", "super"])
+def test_wall_force_thrust_checks_eq17_undeflected(spectrum, cond):
+    """The momentum theorem on the wall pressures gives eq 17's thrust within 3 % (quasi-1D, no
+    divergence loss) and no vector undeflected; deflected, the jet turns the same way."""
+    e0, e20 = spectrum[cond][0].loads, spectrum[cond][4].loads
+    assert abs(e0.vector_wall_rad) < 1e-9
+    assert e0.thrust_wall_n == pytest.approx(e0.thrust_n, rel=0.03)
+    assert e20.vector_wall_rad > 0.1 and e20.thrust_wall_n == pytest.approx(e20.thrust_n, rel=0.05)
+
+
 def test_loads_grow_with_engine_power(spectrum):
     assert abs(spectrum["ground110"][0].actuator_forces_n["a8_upper"]) > abs(spectrum["ground70"][0].actuator_forces_n["a8_upper"])
     assert abs(spectrum["ground110"][0].actuator_forces_n["a9_upper"]) > abs(spectrum["ground70"][0].actuator_forces_n["a9_upper"])

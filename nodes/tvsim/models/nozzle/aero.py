@@ -35,6 +35,10 @@ Assumptions (also in docs/NOZZLE.md):
    from the isentropic expansion to the local pressure, and the mass flux renormalised to
    W7. C_th = F / F_ideal (fully expanded ideal), C_thR = C_th / C_th(undeflected) (eq 36),
    effective vector angle from eq 18.
+9. Check of eq 17 (not used downstream): the same thrust by the momentum theorem, station-7
+   stream thrust plus the flaps' gauge pressure forces (``thrust_wall_n``, ``vector_wall_rad``).
+   Undeflected the two agree within 3 %; under deflection the wall pressures of assumption 3
+   imply a jet turned further than eq 17's (docs/NOZZLE.md, open points).
 """
 
 from __future__ import annotations
@@ -47,7 +51,8 @@ import numpy as np
 
 from tvsim.errors import DomainError
 from tvsim.models.gas.flow import pt_over_ps
-from tvsim.models.nozzle.aero_kernels import area_mach_table, k_channel, k_exit_thrust, k_min_section, k_pressures, k_resultants, pm_table
+from tvsim.models.nozzle.aero_kernels import (area_mach_table, k_channel, k_exit_thrust, k_min_section, k_pressures,
+                                              k_resultants, k_wall_thrust, pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
@@ -96,6 +101,8 @@ class FlapLoads:
     thrust_axial_n: float
     thrust_normal_n: float
     npr: float
+    thrust_wall_n: float  # |F| by the momentum theorem from the wall pressures (a check of eq 17)
+    vector_wall_rad: float  # its vector angle: eq 18 on the wall-force thrust
     choked: bool
     separated: tuple[bool, bool]
     s_conv_m: np.ndarray  # stations along the convergent flap [m]
@@ -189,10 +196,14 @@ class NozzleAero:
                                     inlet.w_kg_s * self.c_a8e(reference_pose) / c_a8e, inlet.p_amb_pa)
             c_th_axis = self.c_th(reference_pose, ref_inlet)
         c_thr = c_th / c_th_axis  # eq 36
+        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
+        wx, wz = k_wall_thrust(p_conv, p_u, p_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly), float(pux),
+                               float(puy), float(plx), float(ply), g.h7_m, g.width_m, float(inlet.pt_pa), float(inlet.tt_k),
+                               float(inlet.gamma), float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
         return FlapLoads(
             conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(f_u, f_l),
             div_centre_m=(xc_u, xc_l), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
-            thrust_normal_n=-fz, npr=npr, choked=choked, separated=(bool(sep_u), bool(sep_l)),
+            thrust_normal_n=-fz, npr=npr, thrust_wall_n=math.hypot(wx, wz), vector_wall_rad=math.atan2(-wz, wx), choked=choked, separated=(bool(sep_u), bool(sep_l)),
             s_conv_m=s_c, p_conv_pa=np.vstack([p_conv, p_conv]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
         )

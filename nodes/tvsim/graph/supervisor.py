@@ -84,9 +84,9 @@ def _realtime_tick(tick: int, wall0_ns: int):
     wall time of tick 0, the frame every node's step instants are offset from (``phase_ms``)."""
     from tvsim_msgs.msg import LockstepTick
 
-    msg = LockstepTick(tick=tick)
-    msg.header.stamp.sec, msg.header.stamp.nanosec = wall0_ns // 1_000_000_000, wall0_ns % 1_000_000_000
-    return msg
+    from tvsim.bus.convert import set_header
+
+    return set_header(LockstepTick(tick=tick), wall0_ns, 0)
 
 
 class _Stop(Exception):
@@ -330,6 +330,8 @@ def _run(plan: _Plan, progress) -> RunResult:
     from rosgraph_msgs.msg import Clock
     from tvsim_msgs.msg import LockstepTick, NodeHealth
 
+    from tvsim.bus.convert import set_header
+
     from tvsim.bus.ros import qos_profile
     from tvsim.graph.replay import Replay
     from tvsim.sim.runner import Rates
@@ -424,8 +426,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                             rp.publish_tick(int(round(j * rates.base_s * 1e9)))
                     announced = target
                     t_ns = int(round(announced * rates.base_s * 1e9))
-                    tick = LockstepTick(tick=announced)
-                    tick.header.stamp.sec, tick.header.stamp.nanosec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
+                    tick = set_header(LockstepTick(tick=announced), t_ns, 0)
                     tick_pub.publish(tick)
                     cl = Clock()
                     cl.clock = tick.header.stamp

@@ -197,13 +197,14 @@ class NozzleAero:
             c_th_axis = self.c_th(reference_pose, ref_inlet)
         c_thr = c_th / c_th_axis  # eq 36
         (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        wx, wz = k_wall_thrust(p_conv, p_u, p_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly), float(pux),
+        wx, wz = k_wall_thrust(pe, f_u, f_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly), float(pux),
                                float(puy), float(plx), float(ply), g.h7_m, g.width_m, float(inlet.pt_pa), float(inlet.tt_k),
                                float(inlet.gamma), float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
         return FlapLoads(
             conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(f_u, f_l),
             div_centre_m=(xc_u, xc_l), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
-            thrust_normal_n=-fz, npr=npr, thrust_wall_n=math.hypot(wx, wz), vector_wall_rad=math.atan2(-wz, wx), choked=choked, separated=(bool(sep_u), bool(sep_l)),
+            thrust_normal_n=-fz, npr=npr, thrust_wall_n=math.hypot(wx, wz), vector_wall_rad=math.atan2(-wz, wx),
+            choked=choked, separated=(bool(sep_u), bool(sep_l)),
             s_conv_m=s_c, p_conv_pa=np.vstack([p_conv, p_conv]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
         )

@@ -225,25 +225,18 @@ def k_exit_thrust(p_up: float, p_lo: float, ups_u: float, ups_l: float, seg_x: f
     return fx, fz, max(w_flow * v_ideal, 1e-9)
 
 
-@njit(f"float64({_V}, float64, float64)", cache=True)
-def _gauge_integral(p, length: float, p_amb: float) -> float:
-    """Trapezoidal integral of p - p_amb over a wall of ``length`` sampled at equal steps [N/m]."""
-    acc = 0.0
-    for i in range(1, p.size):
-        acc += 0.5 * (p[i] + p[i - 1]) - p_amb
-    return acc * length / (p.size - 1)
-
-
-@njit(f"UniTuple(float64, 2)({_V}, {_V}, {_V}, float64, float64, float64, float64, float64, float64, float64, float64, "
-      "float64, float64, float64, float64, float64, float64, float64, float64, float64)", cache=True)
-def k_wall_thrust(p_conv, p_u, p_l, e_half: float, dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float,
-                  plx: float, ply: float, h7: float, width: float, pt: float, tt: float, g: float, r: float, w_flow: float,
-                  p_amb: float):
+@njit("UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64, float64, float64, float64, float64, "
+      "float64, float64, float64, float64, float64, float64, float64, float64, float64, float64)", cache=True)
+def k_wall_thrust(p_e: float, f_u: float, f_l: float, e_half: float, dux: float, duy: float, dlx: float, dly: float,
+                  pux: float, puy: float, plx: float, ply: float, h7: float, width: float, pt: float, tt: float, g: float,
+                  r: float, w_flow: float, p_amb: float):
     """(F_x, F_z) [N] by the momentum theorem: station-7 stream thrust plus the walls' gauge pressure forces.
 
-    The control volume is bounded by station 7 (height H7, axial flow), the four flaps and the
-    exit; the side walls are parallel and add nothing. Equal to eq 17 for a flow that satisfies
-    the momentum equation with these wall pressures, so the two agree to the model's consistency.
+    ``p_e``, ``f_u``, ``f_l`` are the flap resultants of :func:`k_resultants` (convergent, both
+    sides; divergent upper, lower), each acting along its flap's normal into the channel. The
+    control volume is bounded by station 7 (height H7, axial flow), the four flaps and the exit;
+    the side walls are parallel and add nothing. Equal to eq 17 for a flow that satisfies the
+    momentum equation with these wall pressures, so the two agree to the model's consistency.
     """
     a7 = h7 * width
     m7, _ = k_mach_from_ff(w_flow * math.sqrt(tt) / (pt * a7), g, r, False)
@@ -251,19 +244,17 @@ def k_wall_thrust(p_conv, p_u, p_l, e_half: float, dux: float, duy: float, dlx: 
     p7 = pt / pt_over_ps(m7, g)
     fx = w_flow * m7 * math.sqrt(g * r * t7) + (p7 - p_amb) * a7
     fz = 0.0
-    # (start x, start y, end x, end y, pressures, +1 upper wall / -1 lower wall)
+    # (start x, start y, end x, end y, resultant, +1 upper wall / -1 lower wall)
     for j in range(4):
         if j == 0:
-            x0, y0, x1, y1, p, side = 0.0, e_half, dux, duy, p_conv, 1.0
+            x0, y0, x1, y1, f, side = 0.0, e_half, dux, duy, p_e, 1.0
         elif j == 1:
-            x0, y0, x1, y1, p, side = 0.0, -e_half, dlx, dly, p_conv, -1.0
+            x0, y0, x1, y1, f, side = 0.0, -e_half, dlx, dly, p_e, -1.0
         elif j == 2:
-            x0, y0, x1, y1, p, side = dux, duy, pux, puy, p_u, 1.0
+            x0, y0, x1, y1, f, side = dux, duy, pux, puy, f_u, 1.0
         else:
-            x0, y0, x1, y1, p, side = dlx, dly, plx, ply, p_l, -1.0
+            x0, y0, x1, y1, f, side = dlx, dly, plx, ply, f_l, -1.0
         length = math.hypot(x1 - x0, y1 - y0)
-        tx, ty = (x1 - x0) / length, (y1 - y0) / length
-        f = width * _gauge_integral(p, length, p_amb)
-        fx += f * side * ty  # the wall's push on the gas, along its normal into the channel
-        fz -= f * side * tx
+        fx += f * side * (y1 - y0) / length  # the wall's push on the gas, along its normal into the channel
+        fz -= f * side * (x1 - x0) / length
     return fx, fz

@@ -175,8 +175,32 @@ def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag,
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "replayed 75 messages of /fcc/flight_condition" in proc.stdout
     a, b = bag_signals(lockstep_bag).signals, bag_signals(out).signals
-    for k in a:
-        assert list(a[k]) == list(b[k]), k
+    differ = [k for k in a if list(a[k]) != list(b[k])]
+    # on a failure, say what differs in the bags themselves: lost, doubled or foreign messages, faults
+    assert not differ, f"signals differ: {differ[:8]}\nrecorded: {_census(lockstep_bag)}\nreplayed: {_census(out)}"
+
+
+def _census(bag: Path) -> dict:
+    """Per data topic: message count, repeated stamps, sequence gaps; and every fault event's text."""
+    from rclpy.serialization import deserialize_message
+
+    from tvsim.bag.timing import header_fields
+    from tvsim.bus.ros import message_class
+
+    out: dict = {}
+    stamps: dict = defaultdict(list)
+    for topic, typ, _t, _p, data in iter_raw(bag):
+        if topic == "/tvsim/faults":
+            ev = deserialize_message(data, message_class(typ))
+            out.setdefault("faults", []).append(f"{ev.source}:{ev.kind}:{ev.detail}")
+        elif not topic.startswith("/tvsim") and topic != "/clock":
+            stamps[topic].append(header_fields(data))
+    for topic, got in stamps.items():
+        st = [s for s, _ in got]
+        seq = sorted(q for _, q in got if q is not None)
+        out[topic] = {"n": len(got), "repeated_stamps": len(st) - len(set(st)),
+                      "seq_gaps": int(sum(max(b - a - 1, 0) for a, b in zip(seq, seq[1:])))}
+    return out
 
 
 def test_realtime_replay_drives_a_changed_controller(realtime_bag, tmp_path, ros_env, run_cli):

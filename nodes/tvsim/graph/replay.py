@@ -34,7 +34,8 @@ def replaced_nodes(bus, topics: list[str]) -> list[str]:
 class Replay:
     """The messages to replay and their publishers on the supervisor's node."""
 
-    def __init__(self, node, bus, bag: Path, topics: list[str], clock: str) -> None:
+    def __init__(self, node, bus, bag: Path, topics: list[str], clock: str, absent: tuple[str, ...] = (),
+                 recording: bool = False) -> None:
         from tvsim.bag.player import load_messages
         from tvsim.bag.reader import read_manifest
         from tvsim.bag.timing import header_fields
@@ -54,6 +55,9 @@ class Replay:
             qos = qos_profile(bus.qos_of(bus.topic(t)))
             qos.depth = max(qos.depth, 1000)
             self.pubs[t] = node.create_publisher(self.types[t], t, qos)
+        # who must hear each replayed topic before tick 0: its subscribers in the table that run
+        running = set(bus.nodes) - set(absent) - ({"recorder"} if not recording else set())
+        self.want = {t: len([n for n in bus.topic(t).subscribers if n in running]) for t in topics}
         self.by_stamp: dict[int, list] = {}
         for _log, topic, data in msgs:
             self.by_stamp.setdefault(header_fields(data)[0], []).append((topic, data))
@@ -61,6 +65,11 @@ class Replay:
         self.timed = [((log - t_first) * 1e-9, topic, data) for log, topic, data in msgs]
         self.next = 0
         self.count = 0
+
+    def unmatched(self) -> list[str]:
+        """Replayed topics whose publisher does not yet see every subscriber that runs (a volatile
+        writer's samples before the match are lost to that reader: tick 0 waits for it)."""
+        return [t for t, pub in self.pubs.items() if pub.get_subscription_count() < self.want[t]]
 
     def publish_tick(self, stamp_ns: int) -> None:
         """Lockstep: the recorded messages of this tick."""

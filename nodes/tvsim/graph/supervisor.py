@@ -389,7 +389,8 @@ def _run(plan: _Plan, progress) -> RunResult:
 
     rp = None
     try:
-        rp = Replay(node, bus, replay, list(replay_topics), clock) if replay is not None else None
+        rp = (Replay(node, bus, replay, list(replay_topics), clock, absent + tuple(external), record is not None)
+              if replay is not None else None)
         for name in cmds:
             g.launch(name)
         # readiness: every node alive (health) and every data topic matched
@@ -399,6 +400,7 @@ def _run(plan: _Plan, progress) -> RunResult:
             g.check(stop_reason)
             missing = [n for n in launched if g.states.get(n) != NodeHealth.STATE_RUNNING]
             unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
+            unmatched += rp.unmatched() if rp is not None else []  # the replay's writers see their readers
             # in lockstep an external node steps on the ticks too: it must be subscribed before tick 0
             want_tick = len(launched) + (len(external) if clock == "lockstep" else 0) + (1 if record is not None else 0)
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:

@@ -50,7 +50,11 @@ throat_tilt_per_deg: 0.2   # throat-line tilt / geometric vector angle (throat s
 aero:
   separation_pressure_ratio: 0.4   # Summerfield criterion: wall separates where p < 0.4 p_amb
   turning_discharge_k: 0.35        # throat turning loss 1 - k sin^2(vector); see docs/NOZZLE.md
-  turning_relaxation_throat_heights: 1.0  # hinge turning disturbance decays over this many H8
+  # divergent section: planar method of characteristics from the throat line (docs/NOZZLE.md)
+  sonic_start_mach: 1.02           # least Mach number of the uniform start flow on the throat line
+  characteristics: 9               # start points on the throat line
+  fan_rays_per_rad: 20.0           # rays of a hinge expansion fan per radian of turning
+  compression_pocket_throat_heights: 0.5  # a flap turned into the flow: its hinge pocket spans this many H8
   points_convergent: 24
   points_divergent: 40
   points_exit: 25

@@ -54,7 +54,7 @@ def _point_dict(est, condition: str, alt: float, mach: float, pla: float, vector
     return {
         "condition": condition, "alt_m": alt, "mach": mach, "pla_deg": pla, "vector_deg": vector_deg,
         "c_a8e": L.c_a8e, "c_thr": L.c_thr, "c_th": L.c_th, "vector_eff_deg": math.degrees(L.vector_eff_rad),
-        "vector_wall_deg": math.degrees(L.vector_wall_rad), "thrust_n": L.thrust_n, "thrust_wall_n": L.thrust_wall_n,
+        "vector_exit_deg": math.degrees(L.vector_exit_rad), "thrust_n": L.thrust_n, "thrust_exit_n": L.thrust_exit_n,
         "npr": L.npr, "choked": L.choked, "separated": {"upper": L.separated[0], "lower": L.separated[1]},
         "a8_m2": est.pose.a8_m2, "a9_m2": est.pose.a9_m2,
         "flap_force_n": {"conv_upper": L.conv_force_n[0], "conv_lower": L.conv_force_n[1],
@@ -164,16 +164,16 @@ def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for ang in ANGLES:
         L = profiles[("supersonic_cruise", ang)]
-        axes[0].plot(L.s_conv_m, L.p_conv_pa[0] / 1e3, label=f"{ang:g} deg")
-        axes[1].plot(L.s_div_m, L.p_div_pa[0] / 1e3, label=f"upper {ang:g} deg")
-        axes[1].plot(L.s_div_m, L.p_div_pa[1] / 1e3, linestyle="--", label=f"lower {ang:g} deg")
+        for ax, s, p in ((axes[0], L.s_conv_m, L.p_conv_pa), (axes[1], L.s_div_m, L.p_div_pa)):
+            line, = ax.plot(s, p[0] / 1e3, label=f"upper {ang:g} deg")
+            ax.plot(s, p[1] / 1e3, linestyle="--", color=line.get_color(), label=f"lower {ang:g} deg")
     axes[0].set_title("convergent flap (paper Fig 11)")
     axes[1].set_title("divergent flaps (paper Fig 12)")
     for ax in axes:
         ax.set_xlabel("distance from hinge [m]")
         ax.set_ylabel("wall static pressure [kPa]")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+    axes[0].legend(fontsize=6, ncol=2)
     axes[1].legend(fontsize=6, ncol=2)
     fig.suptitle("wall pressure, supersonic cruise (10 km, Mach 1.2, PLA 110)")
     fig.tight_layout()

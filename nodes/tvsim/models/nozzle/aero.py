@@ -2,23 +2,24 @@
 
 Assumptions (also in docs/NOZZLE.md):
 
-1. Quasi-1D isentropic flow from the nozzle inlet state (Pt7, Tt7, gamma, R, W7). The
-   channel height at a fraction f along the flaps is the distance between the upper and
-   lower wall points at that fraction; area = height x W (side walls parallel).
-2. Convergent flaps: subsonic branch of A/A*, A* = W7 sqrt(Tt)/(Pt ff*) (= the effective
-   throat when choked). Deflection acts downstream of the throat only (the paper's CFD:
-   convergent loads nearly unchanged), apart from the small throat tilt.
-3. Divergent flaps, choked: supersonic branch of A/A8_eff, then a Prandtl-Meyer turning
-   correction for the flap rotation at the hinge: the wall turned into the flow by the vector
-   angle is compressed (nu_wall = nu_1D - delta), the wall turned away is expanded
-   (nu_wall = nu_1D + delta), as waves from the hinge whose strength at the wall relaxes as
-   exp(-s / (c H8)) along the flap: the core flow turns with the flaps within about one
-   throat height (c configurable, 1 by default), so the disturbance is a hinge-region one.
-   Where the compression would
-   take the flow below Mach 1 the wall stays at the sonic pressure: the sonic line moves
-   downstream on the expansion side and upstream of the hinge on the compression side, so the
-   compression wall carries p* near the hinge. Shock losses of the weak compression are
-   neglected (isentropic turning).
+1. Isentropic flow from the nozzle inlet state (Pt7, Tt7, gamma, R, W7), the side walls
+   parallel (width W). The channel height at a fraction f along the flaps is the distance
+   between the upper and lower wall points at that fraction; area = height x W.
+2. Convergent flaps: quasi-1D, subsonic branch of A/A*, A* = W7 sqrt(Tt)/(Pt ff*) (= the
+   effective throat A8 C_A8e when choked).
+3. Divergent flaps, choked: a planar method of characteristics (``k_moc_walls``) from the
+   throat line D_l-D_u, homentropic, straight walls. The start flow is uniform and axial (as at
+   station 7) at the Mach number that passes W7 through the throat line (the supersonic one of
+   A8 / A8 C_A8e, at least 1.02). A flap turned away from it starts with a centred
+   Prandtl-Meyer fan. A flap turned into it (the upper one under positive deflection once
+   the deflection exceeds the divergence half-angle) cannot compress a sonic flow: the sonic
+   line moves upstream there, and the whole throat flow is turned parallel to that flap
+   before it is supersonic. The turning force W V0 (cos th0 - 1, sin th0) comes from a
+   subsonic pressure pocket at that flap's hinge, on the end of its convergent flap and the
+   start of its divergent flap (solved for the two normal forces; where the force lies outside
+   their two normals, all of it on the nearer one, along its normal: a compression loss of 2-4 %
+   of the thrust at 20 deg on the ground), each falling linearly from the hinge over 0.5 H8
+   (longer where the hinge pressure would pass Pt).
 4. Unchoked: subsonic diffusion in the divergent section (the nozzle acts as a venturi).
 5. Over-expansion: Summerfield's criterion, the wall separates where p < k p_amb
    (k = 0.4 by default, configurable); downstream of separation the wall sees p_amb.
@@ -30,15 +31,15 @@ Assumptions (also in docs/NOZZLE.md):
    past the axis direction, the minimum section moves off the hinge line. The second is a
    throat-turning discharge loss (sonic-line curvature grows with the turning), with one
    coefficient k calibrated to the paper's CFD (about 6.5 % at 20 deg).
-8. Thrust (eq 17-20): the exit plane integral, with the wall pressures at the exit
-   interpolated across it, the flow direction varying linearly from wall to wall, velocity
-   from the isentropic expansion to the local pressure, and the mass flux renormalised to
-   W7. C_th = F / F_ideal (fully expanded ideal), C_thR = C_th / C_th(undeflected) (eq 36),
-   effective vector angle from eq 18.
-9. Check of eq 17 (not used downstream): the same thrust by the momentum theorem, station-7
-   stream thrust plus the flaps' gauge pressure forces (``thrust_wall_n``, ``vector_wall_rad``).
-   Undeflected the two agree within 3 %; under deflection the wall pressures of assumption 3
-   imply a jet turned further than eq 17's (docs/NOZZLE.md, open points).
+8. Thrust (eq 17-20) by the momentum theorem on the nozzle's control volume: station-7 stream
+   thrust plus the four flaps' gauge pressure forces (``k_wall_thrust``), which equals eq 17's
+   exit-plane integral for a flow that obeys these wall pressures, as the march's does; so the
+   thrust, the vector angle and the loads come from one flow. C_th = F / F_ideal (fully
+   expanded ideal), C_thR = C_th / C_th(undeflected, same A8, A9, Pt, Tt) (eq 36), effective
+   vector angle from eq 18.
+9. Check of eq 17 (not used downstream): the exit plane alone, with the wall pressures at the
+   exit interpolated across it and the flow angle linear from wall to wall (``thrust_exit_n``,
+   ``vector_exit_rad``). Undeflected it gives the thrust within 1 % (a test).
 """
 
 from __future__ import annotations
@@ -51,8 +52,8 @@ import numpy as np
 
 from tvsim.errors import DomainError
 from tvsim.models.gas.flow import pt_over_ps
-from tvsim.models.nozzle.aero_kernels import (area_mach_table, k_channel, k_exit_thrust, k_min_section, k_pressures,
-                                              k_resultants, k_wall_thrust, pm_table)
+from tvsim.models.nozzle.aero_kernels import (area_mach_table, k_channel, k_exit_thrust, k_min_section, k_moc_walls,
+                                              k_pressures, k_resultants, k_wall_thrust, pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
@@ -101,19 +102,30 @@ class FlapLoads:
     thrust_axial_n: float
     thrust_normal_n: float
     npr: float
-    thrust_wall_n: float  # |F| by the momentum theorem from the wall pressures (a check of eq 17)
-    vector_wall_rad: float  # its vector angle: eq 18 on the wall-force thrust
+    thrust_exit_n: float  # |F| of the exit plane alone, flow angle linear between the walls (a check of eq 17)
+    vector_exit_rad: float  # its vector angle (eq 18)
     choked: bool
     separated: tuple[bool, bool]
     s_conv_m: np.ndarray  # stations along the convergent flap [m]
-    p_conv_pa: np.ndarray  # wall static pressure (same both sides), shape (2, n)
+    p_conv_pa: np.ndarray  # wall static pressure, shape (2, n): upper, lower
     s_div_m: np.ndarray
     p_div_pa: np.ndarray  # shape (2, n): upper, lower
 
 
+@dataclass(frozen=True)
+class _Pocket:
+    """Compression pocket: hinge pressures (upper, lower) [Pa] and spans (fraction of the flap) on
+    the divergent and the convergent flaps; none by default."""
+
+    div_pa: tuple[float, float] = (0.0, 0.0)
+    div_span: float = 1.0
+    conv_pa: tuple[float, float] = (0.0, 0.0)
+    conv_span: float = 1.0
+
+
 @lru_cache(maxsize=64)
 def _tables(g_key: float) -> tuple[np.ndarray, ...]:
-    """Start tables of the inverses for a gamma rounded to 1e-4: subsonic and supersonic A/A*, nu(M)."""
+    """Tables for a gamma rounded to 1e-4: subsonic and supersonic A/A* with M; mu and p/pt by nu."""
     return (*area_mach_table(g_key, False), *area_mach_table(g_key, True), *pm_table(g_key))
 
 
@@ -140,13 +152,13 @@ class NozzleAero:
         return self.min_section_ratio(pose) * (1.0 - k * math.sin(pose.vector_geom_rad) ** 2)
 
     def _wall(self, pose: NozzlePose, inlet: NozzleInlet):
-        """(c_a8e, npr, choked, wall pressures conv/upper/lower, separated upper/lower) at one pose."""
-        g, gm = self.g, float(inlet.gamma)
+        """(c_a8e, npr, choked, wall pressures conv upper/conv lower/div upper/div lower, separated upper/lower)."""
+        g, gm, a = self.g, float(inlet.gamma), self.g.aero
         _check_inlet(inlet)
         w = g.width_m
         (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        h_conv, h_div = k_channel(float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx),
-                                  float(ply), g.h7_m / 2, self._fc, self._fd)
+        dux, duy, dlx, dly, pux, puy, plx, ply = (float(v) for v in (dux, duy, dlx, dly, pux, puy, plx, ply))
+        h_conv, h_div = k_channel(dux, duy, dlx, dly, pux, puy, plx, ply, g.h7_m / 2, self._fc, self._fd)
         ff_star = math.sqrt(gm / inlet.r_j_kg_k) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))
         c_a8e = self.c_a8e(pose)
         a_eff = pose.a8_m2 * c_a8e
@@ -154,26 +166,93 @@ class NozzleAero:
         npr = inlet.pt_pa / inlet.p_amb_pa
         choked = bool(npr >= pt_over_ps(1.0, gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
-        decay = g.l_dp_m / (g.aero.turning_relaxation_throat_heights * pose.h8_m)
+        tables = _tables(round(gm, 4))
+        nu_u = nu_l = self._fd
+        pocket = _Pocket()
+        if choked:
+            nu_u, nu_l, th0, m0, _ = k_moc_walls(dlx, dly, dux, duy, plx, ply, pux, puy, gm, a.sonic_start_mach, c_a8e,
+                                                 a.characteristics, a.fan_rays_per_rad, self._fd, tables[4], tables[2],
+                                                 tables[3])
+            pocket = self._pocket(pose, inlet, th0, m0)
         p_conv, p_u, p_l, sep_u, sep_l = k_pressures(
-            h_conv, h_div, self._fd, w, float(a_star), float(a_eff), float(inlet.pt_pa), gm, choked,
-            float(pose.vector_geom_rad), float(decay), g.aero.separation_pressure_ratio * float(inlet.p_amb_pa),
-            float(inlet.p_amb_pa), *_tables(round(gm, 4)))
-        return c_a8e, npr, choked, p_conv, p_u, p_l, sep_u, sep_l
+            h_conv, h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
+            pocket.div_pa[1], pocket.div_span, a.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa),
+            tables[0], tables[1], tables[5])
+        ramp = np.maximum(0.0, 1.0 - (1.0 - self._fc) / pocket.conv_span)  # the pocket's share on the convergent flap
+        p_cu, p_cl = p_conv + pocket.conv_pa[0] * ramp, p_conv + pocket.conv_pa[1] * ramp
+        return c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l
 
-    def _exit_thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_u: np.ndarray, p_l: np.ndarray):
-        """(axial, normal, ideal thrust) [N] of the exit plane (eq 17)."""
+    def _pocket(self, pose: NozzlePose, inlet: NozzleInlet, th0: float, m0: float) -> "_Pocket":
+        """The compression pocket that turns the throat flow by ``th0`` before the sonic line (assumption 3).
+
+        The turning of the momentum flux W V0 by th0 takes the force W V0 (cos th0 - 1, sin th0)
+        from the walls. The subsonic pocket at the hinge of the side it turns towards gives it: its
+        pressure acts on the end of that side's convergent flap and the start of its divergent
+        flap, the two normal forces solved so that their sum is that force (one of them 0 where
+        the force lies outside the two normals; the other then takes its projection). Each part
+        falls linearly from the hinge over the configured span, longer where the hinge pressure
+        would pass Pt (a subsonic pocket cannot exceed stagnation), at most the flap.
+        """
+        a, gm, g = self.g.aero, float(inlet.gamma), self.g
+        span = a.compression_pocket_throat_heights * pose.h8_m
+        if th0 == 0.0:
+            return _Pocket()
+        v0 = m0 * math.sqrt(gm * inlet.r_j_kg_k * inlet.tt_k / (1 + 0.5 * (gm - 1) * m0 * m0))
+        fx, fz = inlet.w_kg_s * v0 * (math.cos(th0) - 1.0), inlet.w_kg_s * v0 * math.sin(th0)
+        upper = th0 < 0  # pushed down by the upper walls
+        sgn = 1.0 if upper else -1.0
+        (dx, dy), (px, py) = (pose.d_upper, pose.p_upper) if upper else (pose.d_lower, pose.p_lower)
+        e = sgn * g.h7_m / 2
+        # normals into the channel: the upper walls' point down, the lower walls' up
+        tc, td = math.atan2(float(dy) - e, float(dx)), math.atan2(float(py) - float(dy), float(px) - float(dx))
+        nc, nd = (sgn * math.sin(tc), -sgn * math.cos(tc)), (sgn * math.sin(td), -sgn * math.cos(td))
+        det = nd[0] * nc[1] - nd[1] * nc[0]
+        f_d, f_c = (fx * nc[1] - fz * nc[0]) / det, (nd[0] * fz - nd[1] * fx) / det
+        if f_d < 0 or f_c < 0:  # outside the cone of the two normals: all on the one nearer the force
+            on_d = fx * nd[0] + fz * nd[1] >= fx * nc[0] + fz * nc[1]
+            f_d, f_c = (max(fx * nd[0] + fz * nd[1], 0.0), 0.0) if on_d else (0.0, max(fx * nc[0] + fz * nc[1], 0.0))
+        head = inlet.pt_pa * (1 - 1 / pt_over_ps(m0, gm))  # Pt less the start pressure
+        span_d = min(max(span, 2 * f_d / (g.width_m * head)), g.l_dp_m)
+        span_c = min(max(span, 2 * f_c / (g.width_m * head)), g.l_ed_m)
+        dp_d, dp_c = 2 * f_d / (g.width_m * span_d), 2 * f_c / (g.width_m * span_c)
+        return _Pocket((dp_d, 0.0) if upper else (0.0, dp_d), span_d / g.l_dp_m,
+                       (dp_c, 0.0) if upper else (0.0, dp_c), span_c / g.l_ed_m)
+
+    def _thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_cu, p_cl, p_u, p_l):
+        """Flap resultants (eq 21-23) and the thrust (eq 17) by the momentum theorem: (resultants, F_x, F_z)."""
+        g = self.g
+        s_c = self._fc * g.l_ed_m
+        s_d = self._fd * g.l_dp_m
+        res = k_resultants(p_cu, p_cl, p_u, p_l, s_c, s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
+        pe_u, _, pe_l, _, f_u, _, f_l, _ = res
+        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
+        fx, fz = k_wall_thrust(pe_u, pe_l, f_u, f_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly),
+                               float(pux), float(puy), float(plx), float(ply), g.h7_m, g.width_m, float(inlet.pt_pa),
+                               float(inlet.tt_k), float(inlet.gamma), float(inlet.r_j_kg_k), float(inlet.w_kg_s),
+                               float(inlet.p_amb_pa))
+        return res, fx, fz
+
+    def _exit_plane(self, pose: NozzlePose, inlet: NozzleInlet, p_u: np.ndarray, p_l: np.ndarray):
+        """(axial, normal, ideal thrust) [N] from the exit plane alone, flow angle linear between the walls (a check)."""
         (pux, puy), (plx, ply) = pose.p_upper, pose.p_lower
         seg_x, seg_y = float(pux) - float(plx), float(puy) - float(ply)
         return k_exit_thrust(float(p_u[-1]), float(p_l[-1]), float(pose.upper.ups), float(pose.lower.ups), seg_x, seg_y,
                              self._fe, self.g.width_m, float(inlet.pt_pa), float(inlet.tt_k), float(inlet.gamma),
                              float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
 
+    @staticmethod
+    def _ideal_thrust(inlet: NozzleInlet) -> float:
+        """W7 times the velocity of the full isentropic expansion to ambient [N] (eq 20)."""
+        gm = float(inlet.gamma)
+        cp = gm * inlet.r_j_kg_k / (gm - 1)
+        v = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm)))
+        return max(inlet.w_kg_s * v, 1e-9)
+
     def c_th(self, pose: NozzlePose, inlet: NozzleInlet) -> float:
-        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20), without the flap resultants."""
-        _, _, _, _, p_u, p_l, _, _ = self._wall(pose, inlet)
-        fx, fz, f_ideal = self._exit_thrust(pose, inlet, p_u, p_l)
-        return math.hypot(fx, fz) / f_ideal
+        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20)."""
+        _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet)
+        _, fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)
+        return math.hypot(fx, fz) / self._ideal_thrust(inlet)
 
     def loads(self, pose: NozzlePose, inlet: NozzleInlet, with_reference: bool = True,
               reference_pose: NozzlePose | None = None) -> FlapLoads:
@@ -183,12 +262,9 @@ class NozzleAero:
         without it C_thR is 1.
         """
         g = self.g
-        c_a8e, npr, choked, p_conv, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
-        s_c = self._fc * g.l_ed_m
-        s_d = self._fd * g.l_dp_m
-        pe, xe, f_u, xc_u, f_l, xc_l = k_resultants(p_conv, p_u, p_l, s_c, s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
-        fx, fz, f_ideal = self._exit_thrust(pose, inlet, p_u, p_l)  # eq 17
-        c_th = math.hypot(fx, fz) / f_ideal  # eq 19-20
+        c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
+        (pe_u, xe_u, pe_l, xe_l, f_u, xc_u, f_l, xc_l), fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)  # eq 17, 21-23
+        c_th = math.hypot(fx, fz) / self._ideal_thrust(inlet)  # eq 19-20
         c_th_axis = c_th
         if with_reference and abs(float(pose.vector_geom_rad)) > 1e-12 and reference_pose is not None:
             # same Pt, Tt; the undeflected throat passes its own (larger) flow
@@ -196,15 +272,13 @@ class NozzleAero:
                                     inlet.w_kg_s * self.c_a8e(reference_pose) / c_a8e, inlet.p_amb_pa)
             c_th_axis = self.c_th(reference_pose, ref_inlet)
         c_thr = c_th / c_th_axis  # eq 36
-        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        wx, wz = k_wall_thrust(pe, f_u, f_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly), float(pux),
-                               float(puy), float(plx), float(ply), g.h7_m, g.width_m, float(inlet.pt_pa), float(inlet.tt_k),
-                               float(inlet.gamma), float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
+        ex, ez, _ = self._exit_plane(pose, inlet, p_u, p_l)
+        s_c, s_d = self._fc * g.l_ed_m, self._fd * g.l_dp_m
         return FlapLoads(
-            conv_force_n=(pe, pe), conv_centre_m=(xe, xe), div_force_n=(f_u, f_l),
+            conv_force_n=(pe_u, pe_l), conv_centre_m=(xe_u, xe_l), div_force_n=(f_u, f_l),
             div_centre_m=(xc_u, xc_l), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
-            thrust_normal_n=-fz, npr=npr, thrust_wall_n=math.hypot(wx, wz), vector_wall_rad=math.atan2(-wz, wx),
+            thrust_normal_n=-fz, npr=npr, thrust_exit_n=math.hypot(ex, ez), vector_exit_rad=math.atan2(-ez, ex),
             choked=choked, separated=(bool(sep_u), bool(sep_l)),
-            s_conv_m=s_c, p_conv_pa=np.vstack([p_conv, p_conv]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
+            s_conv_m=s_c, p_conv_pa=np.vstack([p_cu, p_cl]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
         )

@@ -16,18 +16,40 @@ from numba import njit
 
 from tvsim.models.gas.flow import k_mach_from_ff, pt_over_ps, tt_over_ts
 
-__all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_pressures", "k_resultants", "k_exit_thrust",
-           "k_wall_thrust"]
+__all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_moc_walls", "k_pressures", "k_resultants",
+           "k_exit_thrust", "k_wall_thrust"]
 
 _V = "float64[::1]"  # contiguous float64 vector
 
 
+MU_TABLE_POINTS = 4096
+
+
 def pm_table(g: float) -> tuple[np.ndarray, np.ndarray]:
-    """(nu(M), M) for M from 1 to 10, dense near M = 1: the start of the inverse."""
+    """The Mach angle mu and the pressure ratio p/pt at Prandtl-Meyer angles nu = (k h)^3,
+    k = 0 .. MU_TABLE_POINTS - 1, M from 1 to 10 (h in a trailing slot): lookups without a search
+    for :func:`k_moc_walls` and the wall pressures (uniform in nu^(1/3), where both are smooth)."""
     m = 1.0 + np.geomspace(1e-8, 9.0, 6000)
     a = math.sqrt((g + 1) / (g - 1))
     b = np.sqrt(m * m - 1.0)
-    return np.ascontiguousarray(a * np.arctan(b / a) - np.arctan(b)), m
+    nu = a * np.arctan(b / a) - np.arctan(b)
+    h = nu[-1] ** (1 / 3) / (MU_TABLE_POINTS - 1)
+    mach = np.interp((np.arange(MU_TABLE_POINTS) * h) ** 3, nu, m)
+    mu, pr = np.empty(MU_TABLE_POINTS + 1), np.empty(MU_TABLE_POINTS + 1)
+    mu[:-1] = np.arcsin(1.0 / mach)
+    pr[:-1] = (1 + 0.5 * (g - 1) * mach * mach) ** (-g / (g - 1))
+    mu[-1] = pr[-1] = h
+    return mu, pr
+
+
+@njit(f"float64(float64, {_V})", cache=True)
+def _by_nu(nu: float, tab) -> float:
+    """A value of the uniform nu^(1/3) tables of :func:`pm_table` (mu, p/pt) at Prandtl-Meyer angle nu."""
+    n = tab.size - 1
+    x = np.cbrt(max(nu, 0.0)) / tab[n]
+    k = min(int(x), n - 2)
+    f = x - k
+    return tab[k] + f * (tab[k + 1] - tab[k])
 
 
 def area_mach_table(g: float, supersonic: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -48,22 +70,6 @@ def _pm(m: float, g: float) -> float:
     a = math.sqrt((g + 1) / (g - 1))
     b = math.sqrt(m * m - 1.0)
     return a * math.atan(b / a) - math.atan(b)
-
-
-@njit(f"float64(float64, float64, {_V}, {_V})", cache=True)
-def _m_from_pm(nu: float, g: float, tab_nu, tab_m) -> float:
-    """Inverse of nu(M): table start, then Newton; M = 1 for nu <= 0 (no supersonic turning left)."""
-    if nu <= 0.0:
-        return 1.0
-    nu = min(nu, 0.95 * (math.pi / 2) * (math.sqrt((g + 1) / (g - 1)) - 1))
-    m = max(np.interp(nu, tab_nu, tab_m), 1.0 + 1e-12)
-    for _ in range(10):
-        df = math.sqrt(m * m - 1.0) / (m * (1 + 0.5 * (g - 1) * m * m))
-        step = (_pm(m, g) - nu) / max(df, 1e-9)
-        m = max(m - step, 1.0 + 1e-12)
-        if abs(step) < 1e-12:
-            break
-    return m
 
 
 @njit(f"float64(float64, float64, boolean, {_V}, {_V})", cache=True)
@@ -129,17 +135,151 @@ def _separate(p, k_sep: float, p_amb: float) -> int:
     return -1
 
 
+_MAX_ROWS = 6000
+
+
+@njit("UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64)", cache=True)
+def _cross(xa: float, ya: float, sa: float, xb: float, yb: float, sb: float):
+    """Intersection of the lines through a with slope sa and through b with slope sb (a if parallel)."""
+    if abs(sa - sb) < 1e-12:
+        return xa, ya
+    x = (yb - ya + sa * xa - sb * xb) / (sa - sb)
+    return x, ya + sa * (x - xa)
+
+
+@njit(f"Tuple((float64, float64, float64, float64, float64, int64))(float64, float64, float64, float64, float64, "
+      f"float64, float64, float64, float64, float64, {_V})", cache=True)
+def _wall_point(x: float, y: float, th: float, nu: float, mu: float, sgn: float, tw: float, x0: float, y0: float,
+                length: float, tab_mu):
+    """Where the characteristic from a point meets a straight wall through (x0, y0) at angle ``tw``:
+    sgn +1 the upper wall (C+, theta - nu kept), -1 the lower (C-, theta + nu kept).
+    Returns (x, y, nu, mu, fraction along the wall, 1 if clamped at Mach 1 else 0)."""
+    v = nu + sgn * (tw - th)
+    clamped = 0
+    if v < 0.0:
+        v, clamped = 0.0, 1
+    mw = _by_nu(v, tab_mu)
+    xw, yw = _cross(x, y, math.tan(0.5 * (th + sgn * mu + tw + sgn * mw)), x0, y0, math.tan(tw))
+    return xw, yw, v, mw, ((xw - x0) * math.cos(tw) + (yw - y0) * math.sin(tw)) / length, clamped
+
+
+@njit(f"Tuple((float64[::1], float64[::1], float64, float64, int64))(float64, float64, float64, float64, float64, "
+      f"float64, float64, float64, float64, float64, float64, int64, float64, {_V}, {_V}, {_V}, {_V})", cache=True)
+def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply: float, pux: float, puy: float,
+                g: float, m0: float, c_a8e: float, n: int, rays_per_rad: float, fd, tab_mu, sup_ar, sup_m):
+    """Prandtl-Meyer angle on the upper and lower divergent walls at the fractions ``fd``: a planar
+    method of characteristics from the throat line D_l-D_u to past the exit.
+
+    Start: uniform flow on the throat line, axial (as at station 7) but, where a divergent flap
+    is turned into the flow, already turned parallel to that flap: the sonic line moves upstream
+    on the compression side, and the turning is done by the subsonic pocket at its hinge, before
+    the flow is supersonic (an isentropic compression cannot start at Mach 1). The line carries
+    the flow of the effective throat A8 C_A8e: its Mach number is the supersonic one of its flow
+    area over A8 C_A8e, at least ``m0``. A flap turned away from the flow starts with a centred
+    Prandtl-Meyer fan of about ``rays_per_rad`` rays per radian. Homentropic, so theta and nu
+    follow from the Riemann invariants (C-: theta + nu, C+: theta - nu), the positions from
+    averaged characteristic slopes; a wall point takes its wall's angle. Should an interior or
+    wall point come out below Mach 1 it keeps the sonic state (counted, none in the envelope).
+    Returns (nu upper, nu lower, start flow angle, start Mach, clamps).
+    """
+    twu = math.atan2(puy - duy, pux - dux)
+    twl = math.atan2(ply - dly, plx - dlx)
+    lu = math.hypot(pux - dux, puy - duy)
+    ll = math.hypot(plx - dlx, ply - dly)
+    th0 = min(twu, 0.0) + max(twl, 0.0)  # an upper flap turned below the axis (or a lower one above) turns the start
+    th_n = math.atan2(-(dux - dlx), duy - dly)  # normal of the throat line, downstream
+    m0 = max(m0, _m_from_area(max(math.cos(th0 - th_n) / c_a8e, 1.0), g, True, sup_ar, sup_m))
+    nu0 = _pm(m0, g)
+    x_end = max(pux, plx)
+    cap = n + 2 * int(rays_per_rad * math.pi + 2) + 8
+    xs = np.empty((2, cap))
+    ys = np.empty((2, cap))
+    th = np.empty((2, cap))
+    nu = np.empty((2, cap))
+    mu = np.empty((2, cap))
+    c = 0
+    k = 0
+    # lower fan at D_l (C+ rays; theta + nu constant across), most turned ray first
+    turn_l = th0 - twl
+    if turn_l > 1e-12:
+        nr = max(2, int(turn_l * rays_per_rad) + 1)
+        for j in range(nr, 0, -1):
+            xs[c, k], ys[c, k], th[c, k], nu[c, k] = dlx, dly, th0 - turn_l * j / nr, nu0 + turn_l * j / nr
+            k += 1
+    for i in range(n):
+        e = i / (n - 1)
+        xs[c, k], ys[c, k], th[c, k], nu[c, k] = dlx + e * (dux - dlx), dly + e * (duy - dly), th0, nu0
+        k += 1
+    turn_u = twu - th0
+    if turn_u > 1e-12:
+        nr = max(2, int(turn_u * rays_per_rad) + 1)
+        for j in range(1, nr + 1):
+            xs[c, k], ys[c, k], th[c, k], nu[c, k] = dux, duy, th0 + turn_u * j / nr, nu0 + turn_u * j / nr
+            k += 1
+    for i in range(k):
+        mu[c, i] = _by_nu(nu[c, i], tab_mu)
+    size = k
+    # wall records (fraction along the flap, nu), monotonic in the fraction
+    rec_fu = np.empty(_MAX_ROWS + 2)
+    rec_nu_u = np.empty(_MAX_ROWS + 2)
+    rec_fl = np.empty(_MAX_ROWS + 2)
+    rec_nu_l = np.empty(_MAX_ROWS + 2)
+    rec_fu[0], rec_nu_u[0] = 0.0, nu[c, size - 1]
+    rec_fl[0], rec_nu_l[0] = 0.0, nu[c, 0]
+    nu_n, nl_n = 1, 1
+    clamps = 0
+    walls_next = False  # the row just built has wall points at both ends; the next one is interior only
+    for _row in range(_MAX_ROWS):
+        if size < 2 or (rec_fu[nu_n - 1] > 1.0 and rec_fl[nl_n - 1] > 1.0):
+            break
+        o = 1 - c
+        m = 0
+        if walls_next:  # lower wall point from the lowest point's C- characteristic
+            x, y, v, mw, f, cl = _wall_point(xs[c, 0], ys[c, 0], th[c, 0], nu[c, 0], mu[c, 0], -1.0, twl, dlx, dly, ll, tab_mu)
+            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, twl, v, mw
+            m, clamps = m + 1, clamps + cl
+            if f > rec_fl[nl_n - 1]:
+                rec_fl[nl_n], rec_nu_l[nl_n] = f, v
+                nl_n += 1
+        for i in range(size - 1):  # interior: C+ from the point below (a), C- from the point above (b)
+            kp = th[c, i] - nu[c, i]
+            km = th[c, i + 1] + nu[c, i + 1]
+            t = 0.5 * (km + kp)
+            v = 0.5 * (km - kp)
+            if v < 0.0:
+                v, clamps = 0.0, clamps + 1
+            mn = _by_nu(v, tab_mu)
+            sp = math.tan(0.5 * (th[c, i] + mu[c, i] + t + mn))
+            sm = math.tan(0.5 * (th[c, i + 1] - mu[c, i + 1] + t - mn))
+            x, y = _cross(xs[c, i], ys[c, i], sp, xs[c, i + 1], ys[c, i + 1], sm)
+            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, t, v, mn
+            m += 1
+        if walls_next:  # upper wall point from the highest point's C+ characteristic
+            j = size - 1
+            x, y, v, mw, f, cl = _wall_point(xs[c, j], ys[c, j], th[c, j], nu[c, j], mu[c, j], 1.0, twu, dux, duy, lu, tab_mu)
+            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, twu, v, mw
+            m, clamps = m + 1, clamps + cl
+            if f > rec_fu[nu_n - 1]:
+                rec_fu[nu_n], rec_nu_u[nu_n] = f, v
+                nu_n += 1
+        c, size = o, m
+        walls_next = not walls_next
+        if np.min(xs[c, :size]) > x_end:  # every characteristic is past the exit
+            break
+    return (np.interp(fd, rec_fu[:nu_n], rec_nu_u[:nu_n]), np.interp(fd, rec_fl[:nl_n], rec_nu_l[:nl_n]), th0, m0,
+            clamps)
+
+
 @njit(f"Tuple((float64[::1], float64[::1], float64[::1], boolean, boolean))({_V}, {_V}, {_V}, float64, float64, "
-      f"float64, float64, float64, boolean, float64, float64, float64, float64, "
-      f"{_V}, {_V}, {_V}, {_V}, {_V}, {_V})", cache=True)
-def k_pressures(h_conv, h_div, fd, width: float, a_star: float, a_eff: float, pt: float, g: float, choked: bool,
-                delta: float, decay: float, k_sep: float, p_amb: float,
-                sub_ar, sub_m, sup_ar, sup_m, pm_nu, pm_m):
+      f"float64, float64, boolean, {_V}, {_V}, float64, float64, float64, float64, float64, {_V}, {_V}, {_V})",
+      cache=True)
+def k_pressures(h_conv, h_div, fd, width: float, a_star: float, pt: float, g: float, choked: bool, nu_u, nu_l,
+                dp_u: float, dp_l: float, pocket_f: float, k_sep: float, p_amb: float, sub_ar, sub_m, pm_pr):
     """Wall static pressures: convergent (both walls), divergent upper and lower; separation flags.
 
-    Choked: supersonic A/A8_eff, then the turning correction nu_1D -/+ delta exp(-f decay)
-    (compression upper, expansion lower; sonic plateau where the compression ends below M 1).
-    Unchoked: subsonic diffusion. Then Summerfield separation on each divergent wall.
+    Convergent: subsonic A/A*. Divergent, choked: the Prandtl-Meyer angles of :func:`k_moc_walls`,
+    plus the pressure of the compression pocket (``dp_u``/``dp_l`` at the hinge, falling linearly
+    to 0 at the fraction ``pocket_f``). Unchoked: subsonic diffusion. Then Summerfield separation.
     """
     p_conv = np.empty(h_conv.size)
     for i in range(h_conv.size):
@@ -147,13 +287,10 @@ def k_pressures(h_conv, h_div, fd, width: float, a_star: float, a_eff: float, pt
     p_u = np.empty(h_div.size)
     p_l = np.empty(h_div.size)
     for i in range(h_div.size):
-        if choked and delta == 0.0:  # no turning: the quasi-1D Mach itself, on both walls
-            p_u[i] = p_l[i] = pt / pt_over_ps(_m_from_area(max(h_div[i] * width / a_eff, 1.0), g, True, sup_ar, sup_m), g)
-        elif choked:
-            nu = _pm(_m_from_area(max(h_div[i] * width / a_eff, 1.0), g, True, sup_ar, sup_m), g)
-            turn = delta * math.exp(-fd[i] * decay)
-            p_u[i] = pt / pt_over_ps(_m_from_pm(nu - turn, g, pm_nu, pm_m), g)
-            p_l[i] = pt / pt_over_ps(_m_from_pm(nu + turn, g, pm_nu, pm_m), g)
+        if choked:
+            w = max(0.0, 1.0 - fd[i] / pocket_f)
+            p_u[i] = pt * _by_nu(nu_u[i], pm_pr) + dp_u * w
+            p_l[i] = pt * _by_nu(nu_l[i], pm_pr) + dp_l * w
         else:
             p_u[i] = p_l[i] = pt / pt_over_ps(_m_from_area(max(h_div[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
     sep_u = _separate(p_u, k_sep, p_amb) >= 0
@@ -173,15 +310,16 @@ def _moments(q, s):
     return f, fs
 
 
-@njit(f"UniTuple(float64, 6)({_V}, {_V}, {_V}, {_V}, {_V}, float64, float64)", cache=True)
-def k_resultants(p_conv, p_u, p_l, s_c, s_d, width: float, p_amb: float):
-    """P_E and X_E on the convergent flap (eq 23), F and X_C on the upper and lower divergent flaps (eq 21-22)."""
-    out = np.zeros(6)
-    for j, (p, s) in enumerate(((p_conv, s_c), (p_u, s_d), (p_l, s_d))):
+@njit(f"UniTuple(float64, 8)({_V}, {_V}, {_V}, {_V}, {_V}, {_V}, float64, float64)", cache=True)
+def k_resultants(p_cu, p_cl, p_u, p_l, s_c, s_d, width: float, p_amb: float):
+    """P_E and X_E on the upper and lower convergent flaps (eq 23), F and X_C on the upper and lower
+    divergent flaps (eq 21-22): (P_E,u, X_E,u, P_E,l, X_E,l, F_u, X_C,u, F_l, X_C,l)."""
+    out = np.zeros(8)
+    for j, (p, s) in enumerate(((p_cu, s_c), (p_cl, s_c), (p_u, s_d), (p_l, s_d))):
         f, fs = _moments(p - p_amb, s)
         out[2 * j] = width * f
         out[2 * j + 1] = fs / f if f != 0 else 0.0
-    return out[0], out[1], out[2], out[3], out[4], out[5]
+    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
 
 
 @njit(f"UniTuple(float64, 3)(float64, float64, float64, float64, float64, float64, {_V}, float64, float64, float64, "
@@ -226,17 +364,18 @@ def k_exit_thrust(p_up: float, p_lo: float, ups_u: float, ups_l: float, seg_x: f
 
 
 @njit("UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64, float64, float64, float64, float64, "
-      "float64, float64, float64, float64, float64, float64, float64, float64, float64, float64)", cache=True)
-def k_wall_thrust(p_e: float, f_u: float, f_l: float, e_half: float, dux: float, duy: float, dlx: float, dly: float,
+      "float64, float64, float64, float64, float64, float64, float64, float64, float64, float64, float64)", cache=True)
+def k_wall_thrust(pe_u: float, pe_l: float, f_u: float, f_l: float, e_half: float, dux: float, duy: float, dlx: float,
+                  dly: float,
                   pux: float, puy: float, plx: float, ply: float, h7: float, width: float, pt: float, tt: float, g: float,
                   r: float, w_flow: float, p_amb: float):
     """(F_x, F_z) [N] by the momentum theorem: station-7 stream thrust plus the walls' gauge pressure forces.
 
-    ``p_e``, ``f_u``, ``f_l`` are the flap resultants of :func:`k_resultants` (convergent, both
-    sides; divergent upper, lower), each acting along its flap's normal into the channel. The
-    control volume is bounded by station 7 (height H7, axial flow), the four flaps and the exit;
-    the side walls are parallel and add nothing. Equal to eq 17 for a flow that satisfies the
-    momentum equation with these wall pressures, so the two agree to the model's consistency.
+    ``pe_u``, ``pe_l``, ``f_u``, ``f_l`` are the flap resultants of :func:`k_resultants`, each
+    acting along its flap's normal into the channel. The control volume is bounded by station 7
+    (height H7, axial flow), the four flaps and the exit; the side walls are parallel and add
+    nothing. Eq 17's exit-plane integral equals it for any flow that satisfies the momentum
+    equation with these wall pressures: the thrust of the load model.
     """
     a7 = h7 * width
     m7, _ = k_mach_from_ff(w_flow * math.sqrt(tt) / (pt * a7), g, r, False)
@@ -247,9 +386,9 @@ def k_wall_thrust(p_e: float, f_u: float, f_l: float, e_half: float, dux: float,
     # (start x, start y, end x, end y, resultant, +1 upper wall / -1 lower wall)
     for j in range(4):
         if j == 0:
-            x0, y0, x1, y1, f, side = 0.0, e_half, dux, duy, p_e, 1.0
+            x0, y0, x1, y1, f, side = 0.0, e_half, dux, duy, pe_u, 1.0
         elif j == 1:
-            x0, y0, x1, y1, f, side = 0.0, -e_half, dlx, dly, p_e, -1.0
+            x0, y0, x1, y1, f, side = 0.0, -e_half, dlx, dly, pe_l, -1.0
         elif j == 2:
             x0, y0, x1, y1, f, side = dux, duy, pux, puy, f_u, 1.0
         else:

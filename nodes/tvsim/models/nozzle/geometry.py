@@ -58,7 +58,10 @@ class AeroSettings(StrictModel):
 
     separation_pressure_ratio: float = Field(gt=0.1, lt=1.0)
     turning_discharge_k: float = Field(ge=0.0, le=2.0)
-    turning_relaxation_throat_heights: float = Field(gt=0.05, le=20.0)
+    sonic_start_mach: float = Field(gt=1.0, le=1.3)
+    characteristics: int = Field(ge=5, le=101)
+    fan_rays_per_rad: float = Field(ge=5.0, le=400.0)
+    compression_pocket_throat_heights: float = Field(gt=0.01, le=5.0)
     points_convergent: int = Field(ge=5, le=400)
     points_divergent: int = Field(ge=5, le=400)
     points_exit: int = Field(ge=5, le=400)

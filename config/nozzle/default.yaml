@@ -52,7 +52,7 @@ aero:
   turning_discharge_k: 0.35        # throat turning loss 1 - k sin^2(vector); see docs/NOZZLE.md
   # divergent section: planar method of characteristics from the throat line (docs/NOZZLE.md)
   sonic_start_mach: 1.02           # least Mach number of the uniform start flow on the throat line
-  characteristics: 9               # start points on the throat line
+  characteristics: 9               # start points on the throat line (odd: a symmetric pose marches half)
   fan_rays_per_rad: 20.0           # rays of a hinge expansion fan per radian of turning
   compression_pocket_throat_heights: 0.5  # a flap turned into the flow: its hinge pocket spans this many H8
   points_convergent: 24

@@ -71,6 +71,7 @@ def _bad(tmp_path, edit) -> Path:
     (lambda d: d.update(l_eg_m=0.9), r"noz\.yaml: l_eg_m: must be below l_ed_m"),
     (lambda d: d["envelope"].update(vector_deg=[20, -20]), r"envelope\.vector_deg: must be \[low, high\]"),
     (lambda d: d.update(width_m=-1), r"noz\.yaml: width_m: Input should be greater than 0"),
+    (lambda d: d["aero"].update(characteristics=10), r"noz\.yaml: aero: .*characteristics: must be odd"),
 ])
 def test_geometry_validation(tmp_path, edit, pattern):
     with pytest.raises(ConfigError, match=pattern):
@@ -172,6 +173,23 @@ def test_moc_hinge_fans_are_prandtl_meyer_and_mirror(nozzle):
         else:  # the upper flap is turned into the flow: the start is turned parallel to it, no fan there
             assert a[2] == pytest.approx(up.upper.ups, abs=1e-12) and a[0][0] == pytest.approx(_pm(a[3], g), abs=1e-12)
         assert a[1][0] == pytest.approx(_pm(a[3], g) + up.lower.ups + a[2], abs=1e-9)  # the lower flap's fan
+
+
+def test_symmetric_pose_marches_half_the_channel_to_the_same_walls(nozzle):
+    """An undeflected pose (the load model marches it from the axis point, half the start points
+    and no lower fan) gives the wall of the whole channel's march, to round-off."""
+    from tvsim.models.nozzle.aero import _tables
+    from tvsim.models.nozzle.aero_kernels import k_moc_walls
+
+    a, t = nozzle.aero.g.aero, _tables(1.33)
+    pose = nozzle.kin.inverse(0.25, 0.40, 0.0)
+    (dx, dy), (px, py) = pose.d_upper, pose.p_upper
+    half = k_moc_walls(dx, 0.0, dx, dy, px, 0.0, px, py, 1.33, a.sonic_start_mach, 1.0, a.characteristics // 2 + 1,
+                       a.fan_rays_per_rad, nozzle.aero._fd, t[4], t[2], t[3])
+    whole = _moc(nozzle, pose, 1.33)
+    assert a.characteristics % 2 == 1 and half[3] == whole[3] and half[4] == whole[4] == 0
+    np.testing.assert_allclose(half[0], whole[0], atol=1e-12)
+    np.testing.assert_allclose(whole[1], whole[0], atol=1e-12)
 
 
 @pytest.mark.parametrize("cond", ["ground110", "super"])

@@ -169,7 +169,12 @@ class NozzleAero:
         tables = _tables(round(gm, 4))
         nu_u = nu_l = self._fd
         pocket = _Pocket()
-        if choked:
+        if choked and dux == dlx and duy == -dly and pux == plx and puy == -ply:  # symmetric: march the upper half
+            nu_u, _, th0, m0, _ = k_moc_walls(dux, 0.0, dux, duy, pux, 0.0, pux, puy, gm, a.sonic_start_mach, c_a8e,
+                                              a.characteristics // 2 + 1, a.fan_rays_per_rad, self._fd, tables[4],
+                                              tables[2], tables[3])
+            nu_l = nu_u
+        elif choked:
             nu_u, nu_l, th0, m0, _ = k_moc_walls(dlx, dly, dux, duy, plx, ply, pux, puy, gm, a.sonic_start_mach, c_a8e,
                                                  a.characteristics, a.fan_rays_per_rad, self._fd, tables[4], tables[2],
                                                  tables[3])
@@ -178,8 +183,10 @@ class NozzleAero:
             h_conv, h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
             pocket.div_pa[1], pocket.div_span, a.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa),
             tables[0], tables[1], tables[5])
-        ramp = np.maximum(0.0, 1.0 - (1.0 - self._fc) / pocket.conv_span)  # the pocket's share on the convergent flap
-        p_cu, p_cl = p_conv + pocket.conv_pa[0] * ramp, p_conv + pocket.conv_pa[1] * ramp
+        p_cu = p_cl = p_conv
+        if pocket.conv_pa != (0.0, 0.0):  # the pocket's share on the convergent flap
+            ramp = np.maximum(0.0, 1.0 - (1.0 - self._fc) / pocket.conv_span)
+            p_cu, p_cl = p_conv + pocket.conv_pa[0] * ramp, p_conv + pocket.conv_pa[1] * ramp
         return c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l
 
     def _pocket(self, pose: NozzlePose, inlet: NozzleInlet, th0: float, m0: float) -> "_Pocket":

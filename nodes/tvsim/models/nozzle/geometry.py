@@ -66,6 +66,12 @@ class AeroSettings(StrictModel):
     points_divergent: int = Field(ge=5, le=400)
     points_exit: int = Field(ge=5, le=400)
 
+    @model_validator(mode="after")
+    def _odd(self) -> "AeroSettings":
+        if self.characteristics % 2 == 0:  # a symmetric pose marches the upper half from the axis point
+            raise ValueError(f"aero.characteristics: must be odd (got {self.characteristics})")
+        return self
+
 
 class NozzleGeometry(StrictModel):
     """Every length and angle of eq 1-16, per side (upper; lower mirrored)."""

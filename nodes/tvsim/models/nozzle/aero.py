@@ -167,9 +167,10 @@ class NozzleAero:
         choked = bool(npr >= pt_over_ps(1.0, gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
         tables = _tables(round(gm, 4))
-        nu_u = nu_l = self._fd
+        nu_u = nu_l = self._fd  # not read unless choked
         pocket = _Pocket()
-        if choked and dux == dlx and duy == -dly and pux == plx and puy == -ply:  # symmetric: march the upper half
+        if choked and dux == dlx and duy == -dly and pux == plx and puy == -ply and puy >= duy:
+            # symmetric and diverging: march the upper half, from the axis point
             nu_u, _, th0, m0, _ = k_moc_walls(dux, 0.0, dux, duy, pux, 0.0, pux, puy, gm, a.sonic_start_mach, c_a8e,
                                               a.characteristics // 2 + 1, a.fan_rays_per_rad, self._fd, tables[4],
                                               tables[2], tables[3])

@@ -180,6 +180,22 @@ def test_replayed_inputs_in_lockstep_give_the_recorded_run_exactly(lockstep_bag,
     assert not differ, f"signals differ: {differ[:8]}\nrecorded: {_census(lockstep_bag)}\nreplayed: {_census(out)}"
 
 
+def test_a_lockstep_bag_is_checked_for_every_published_message(lockstep_bag):
+    """The supervisor's end-of-run check: the recorded run has all of its messages; asked for
+    more ticks (or a replayed count) than were recorded, it names each short topic and count."""
+    from tvsim.bus.topics import load_bus
+    from tvsim.graph.supervisor import GRAPH_NODES, lockstep_shortfall
+    from tvsim.sim.runner import Rates
+
+    bus = load_bus()
+    rates = Rates.from_bus(bus)
+    n = int(round(float(DURATION) / rates.base_s))
+    assert lockstep_shortfall(bus, rates, lockstep_bag, n, GRAPH_NODES, {}) == ""
+    short = lockstep_shortfall(bus, rates, lockstep_bag, n + 4, GRAPH_NODES, {"/fcc/flight_condition": 80})
+    assert "/nozzle/actuator_state 300 of 304" in short and "/nozzle/state 150 of 152" in short
+    assert "/fcc/flight_condition 75 of 80" in short and "/tvsim/" not in short
+
+
 def _census(bag: Path) -> dict:
     """Per data topic: message count, repeated stamps, sequence gaps; and every fault event's text."""
     from rclpy.serialization import deserialize_message

@@ -8,7 +8,7 @@ from typing import Iterator
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 
-__all__ = ["mcap_file", "iter_raw", "read_messages", "read_manifest"]
+__all__ = ["mcap_file", "iter_raw", "read_messages", "read_manifest", "topic_counts"]
 
 
 def mcap_file(bag: Path) -> Path:
@@ -52,6 +52,24 @@ def iter_raw(bag: Path, topics: list[str] | None = None) -> Iterator[tuple[str, 
                         yield ch.topic, schemas[ch.schema_id].name, rec.log_time, rec.publish_time, rec.data
         except Exception:  # noqa: BLE001 - a truncated last record ends the readable part
             return
+
+
+def topic_counts(bag: Path) -> dict[str, int]:
+    """Messages per topic: from the file's statistics record, or counted where it has none (cut)."""
+    with open(mcap_file(bag), "rb") as fh:
+        try:
+            summary = make_reader(fh).get_summary()
+        except Exception:  # noqa: BLE001 - an unfinished file has no summary: count below
+            summary = None
+    if summary is not None and summary.statistics is not None:
+        counts = {summary.channels[cid].topic: 0 for cid in summary.channels}
+        for cid, n in summary.statistics.channel_message_counts.items():
+            counts[summary.channels[cid].topic] = n
+        return counts
+    counts: dict[str, int] = {}
+    for topic, *_ in iter_raw(bag):
+        counts[topic] = counts.get(topic, 0) + 1
+    return counts
 
 
 def read_messages(bag: Path, topics: list[str] | None = None):

@@ -65,6 +65,11 @@ class Replay:
         self.timed = [((log - t_first) * 1e-9, topic, data) for log, topic, data in msgs]
         self.next = 0
         self.count = 0
+        self._per_topic: dict[str, int] = {}
+
+    def count_of(self, topic: str) -> int:
+        """Messages of ``topic`` published so far."""
+        return self._per_topic.get(topic, 0)
 
     def unmatched(self) -> list[str]:
         """Replayed topics whose publisher does not yet see every subscriber that runs (a volatile
@@ -76,6 +81,7 @@ class Replay:
         for topic, data in self.by_stamp.get(stamp_ns, ()):
             self.pubs[topic].publish(data)
             self.count += 1
+            self._per_topic[topic] = self._per_topic.get(topic, 0) + 1
 
     def publish_due(self, elapsed_s: float) -> None:
         """Realtime: every message whose recorded offset has come, stamped now."""
@@ -92,3 +98,4 @@ class Replay:
             self.pubs[topic].publish(msg)
             self.next += 1
             self.count += 1
+            self._per_topic[topic] = self._per_topic.get(topic, 0) + 1

@@ -475,6 +475,12 @@ def _run(plan: _Plan, progress) -> RunResult:
     if code == 0 and stop_reason:
         code, reason = 130, stop_reason[0]
         sys.stderr.write(f"\ntvsim run: {reason}\n")
+    if code == 0 and clock == "lockstep" and record is not None and not faults and not plan.sc.faults:
+        short = lockstep_shortfall(bus, rates, record, n_ticks, launched, {t: rp.count_of(t) for t in replay_topics}
+                                   if rp is not None else {})
+        if short:  # a lockstep run's counts are exact: a shortfall is lost data, never a silent one
+            code, reason = 1, f"the bag lost messages: {short}"
+            sys.stderr.write(f"\ntvsim run: {reason}\n")
     if code == 0 and g.events:
         reason = "completed; " + "; ".join(g.events)
     if code == 0 and rp is not None:
@@ -483,6 +489,27 @@ def _run(plan: _Plan, progress) -> RunResult:
 
 
 SINKS = ("recorder",)  # processes that only listen: stopped last, so they see everything
+
+
+def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: dict[str, int]) -> str:
+    """The data topics whose recorded count in a lockstep bag falls short of what was published:
+    every periodic topic of a launched node once per due tick (tick 0 included), a replayed
+    topic its replayed count. '' when none."""
+    from tvsim.bag.reader import topic_counts
+
+    got = topic_counts(bag)
+    short = []
+    for t in bus.topics:
+        if t.name in replayed:
+            want = replayed[t.name]
+        elif t.publisher in launched and t.rate_hz:
+            every = max(1, int(round(1.0 / (t.rate_hz * rates.base_s))))
+            want = (n_ticks + every - 1) // every
+        else:
+            continue
+        if got.get(t.name, 0) < want:
+            short.append(f"{t.name} {got.get(t.name, 0)} of {want}")
+    return ", ".join(short)
 
 
 def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0) -> None:

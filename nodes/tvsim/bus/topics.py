@@ -153,6 +153,10 @@ class BusConfig(StrictModel):
         """Topics a node subscribes to."""
         return tuple(t for t in self.topics if node in t.subscribers)
 
+    def running_subscribers(self, name: str, absent, recording: bool) -> int:
+        """How many of a topic's subscribers in the table run: not ``absent``, the recorder only when recording."""
+        return len([s for s in self.topic(name).subscribers if s not in absent and (recording or s != "recorder")])
+
 
 def default_bus_path() -> Path:
     """``config/bus.yaml``."""

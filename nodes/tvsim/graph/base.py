@@ -245,13 +245,8 @@ class BusNode(Node):
 
     def unmatched(self) -> list[str]:
         """Output topics whose publisher does not yet see every subscriber the table lists."""
-        running = set(self.bus.nodes) - ({"recorder"} if not self.recording else set()) - self.absent
-        out = []
-        for key, topic in list(self.outputs.items()):
-            want = len([s for s in self.bus.topic(topic).subscribers if s in running])
-            if self._pubs[key].get_subscription_count() < want:
-                out.append(topic)
-        return out
+        want = {topic: self.bus.running_subscribers(topic, self.absent, self.recording) for topic in self.outputs.values()}
+        return [topic for key, topic in self.outputs.items() if self._pubs[key].get_subscription_count() < want[topic]]
 
     def health(self, stamp_ns: int) -> None:
         from tvsim_msgs.msg import NodeHealth

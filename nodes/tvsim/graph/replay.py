@@ -56,16 +56,19 @@ class Replay:
             qos.depth = max(qos.depth, 1000)
             self.pubs[t] = node.create_publisher(self.types[t], t, qos)
         # who must hear each replayed topic before tick 0: its subscribers in the table that run
-        running = set(bus.nodes) - set(absent) - ({"recorder"} if not recording else set())
-        self.want = {t: len([n for n in bus.topic(t).subscribers if n in running]) for t in topics}
+        self.want = {t: bus.running_subscribers(t, absent, recording) for t in topics}
         self.by_stamp: dict[int, list] = {}
         for _log, topic, data in msgs:
             self.by_stamp.setdefault(header_fields(data)[0], []).append((topic, data))
         t_first = msgs[0][0]
         self.timed = [((log - t_first) * 1e-9, topic, data) for log, topic, data in msgs]
         self.next = 0
-        self.count = 0
         self._per_topic: dict[str, int] = {}
+
+    @property
+    def count(self) -> int:
+        """Messages published so far."""
+        return sum(self._per_topic.values())
 
     def count_of(self, topic: str) -> int:
         """Messages of ``topic`` published so far."""
@@ -80,7 +83,6 @@ class Replay:
         """Lockstep: the recorded messages of this tick."""
         for topic, data in self.by_stamp.get(stamp_ns, ()):
             self.pubs[topic].publish(data)
-            self.count += 1
             self._per_topic[topic] = self._per_topic.get(topic, 0) + 1
 
     def publish_due(self, elapsed_s: float) -> None:
@@ -97,5 +99,4 @@ class Replay:
             set_header(msg, time.time_ns(), int(msg.seq))
             self.pubs[topic].publish(msg)
             self.next += 1
-            self.count += 1
             self._per_topic[topic] = self._per_topic.get(topic, 0) + 1

@@ -503,7 +503,7 @@ def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: 
         if t.name in replayed:
             want = replayed[t.name]
         elif t.publisher in launched and t.rate_hz:
-            every = max(1, int(round(1.0 / (t.rate_hz * rates.base_s))))
+            every = rates.every(t.publisher)
             want = (n_ticks + every - 1) // every
         else:
             continue

@@ -138,6 +138,8 @@ class NozzleAero:
         self._fc = np.linspace(0.0, 1.0, a.points_convergent)
         self._fd = np.linspace(0.0, 1.0, a.points_divergent)
         self._fe = np.linspace(0.0, 1.0, a.points_exit)
+        self._s_c = self._fc * geom.l_ed_m  # stations along the convergent and divergent flaps [m]
+        self._s_d = self._fd * geom.l_dp_m
 
     def min_section_ratio(self, pose: NozzlePose) -> float:
         """Minimum channel height / geometric throat height (geometric part of eq 34)."""
@@ -169,16 +171,14 @@ class NozzleAero:
         tables = _tables(round(gm, 4))
         nu_u = nu_l = self._fd  # not read unless choked
         pocket = _Pocket()
-        if choked and dux == dlx and duy == -dly and pux == plx and puy == -ply and puy >= duy:
-            # symmetric and diverging: march the upper half, from the axis point
-            nu_u, _, th0, m0, _ = k_moc_walls(dux, 0.0, dux, duy, pux, 0.0, pux, puy, gm, a.sonic_start_mach, c_a8e,
-                                              a.characteristics // 2 + 1, a.fan_rays_per_rad, self._fd, tables[4],
-                                              tables[2], tables[3])
-            nu_l = nu_u
-        elif choked:
-            nu_u, nu_l, th0, m0, _ = k_moc_walls(dlx, dly, dux, duy, plx, ply, pux, puy, gm, a.sonic_start_mach, c_a8e,
-                                                 a.characteristics, a.fan_rays_per_rad, self._fd, tables[4], tables[2],
-                                                 tables[3])
+        if choked:
+            # symmetric and diverging: march the upper half, from the axis point (a wall at the start flow's angle)
+            half = dux == dlx and duy == -dly and pux == plx and puy == -ply and puy >= duy
+            lx, ly, ex, ey = (dux, 0.0, pux, 0.0) if half else (dlx, dly, plx, ply)
+            nu_u, nu_l, th0, m0, _ = k_moc_walls(lx, ly, dux, duy, ex, ey, pux, puy, gm, a.sonic_start_mach, c_a8e,
+                                                 a.characteristics // 2 + 1 if half else a.characteristics,
+                                                 a.fan_rays_per_rad, self._fd, tables[4], tables[2], tables[3])
+            nu_l = nu_u if half else nu_l
             pocket = self._pocket(pose, inlet, th0, m0)
         p_conv, p_u, p_l, sep_u, sep_l = k_pressures(
             h_conv, h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
@@ -201,10 +201,10 @@ class NozzleAero:
         falls linearly from the hinge over the configured span, longer where the hinge pressure
         would pass Pt (a subsonic pocket cannot exceed stagnation), at most the flap.
         """
-        a, gm, g = self.g.aero, float(inlet.gamma), self.g
-        span = a.compression_pocket_throat_heights * pose.h8_m
         if th0 == 0.0:
             return _Pocket()
+        a, gm, g = self.g.aero, float(inlet.gamma), self.g
+        span = a.compression_pocket_throat_heights * pose.h8_m
         v0 = m0 * math.sqrt(gm * inlet.r_j_kg_k * inlet.tt_k / (1 + 0.5 * (gm - 1) * m0 * m0))
         fx, fz = inlet.w_kg_s * v0 * (math.cos(th0) - 1.0), inlet.w_kg_s * v0 * math.sin(th0)
         upper = th0 < 0  # pushed down by the upper walls
@@ -229,9 +229,7 @@ class NozzleAero:
     def _thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_cu, p_cl, p_u, p_l):
         """Flap resultants (eq 21-23) and the thrust (eq 17) by the momentum theorem: (resultants, F_x, F_z)."""
         g = self.g
-        s_c = self._fc * g.l_ed_m
-        s_d = self._fd * g.l_dp_m
-        res = k_resultants(p_cu, p_cl, p_u, p_l, s_c, s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
+        res = k_resultants(p_cu, p_cl, p_u, p_l, self._s_c, self._s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
         pe_u, _, pe_l, _, f_u, _, f_l, _ = res
         (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
         fx, fz = k_wall_thrust(pe_u, pe_l, f_u, f_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly),
@@ -241,7 +239,7 @@ class NozzleAero:
         return res, fx, fz
 
     def _exit_plane(self, pose: NozzlePose, inlet: NozzleInlet, p_u: np.ndarray, p_l: np.ndarray):
-        """(axial, normal, ideal thrust) [N] from the exit plane alone, flow angle linear between the walls (a check)."""
+        """(axial, normal) thrust [N] from the exit plane alone, flow angle linear between the walls (a check)."""
         (pux, puy), (plx, ply) = pose.p_upper, pose.p_lower
         seg_x, seg_y = float(pux) - float(plx), float(puy) - float(ply)
         return k_exit_thrust(float(p_u[-1]), float(p_l[-1]), float(pose.upper.ups), float(pose.lower.ups), seg_x, seg_y,
@@ -280,13 +278,12 @@ class NozzleAero:
                                     inlet.w_kg_s * self.c_a8e(reference_pose) / c_a8e, inlet.p_amb_pa)
             c_th_axis = self.c_th(reference_pose, ref_inlet)
         c_thr = c_th / c_th_axis  # eq 36
-        ex, ez, _ = self._exit_plane(pose, inlet, p_u, p_l)
-        s_c, s_d = self._fc * g.l_ed_m, self._fd * g.l_dp_m
+        ex, ez = self._exit_plane(pose, inlet, p_u, p_l)
         return FlapLoads(
             conv_force_n=(pe_u, pe_l), conv_centre_m=(xe_u, xe_l), div_force_n=(f_u, f_l),
             div_centre_m=(xc_u, xc_l), c_a8e=c_a8e, c_th=c_th, c_thr=c_thr,
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
             thrust_normal_n=-fz, npr=npr, thrust_exit_n=math.hypot(ex, ez), vector_exit_rad=math.atan2(-ez, ex),
             choked=choked, separated=(bool(sep_u), bool(sep_l)),
-            s_conv_m=s_c, p_conv_pa=np.vstack([p_cu, p_cl]), s_div_m=s_d, p_div_pa=np.vstack([p_u, p_l]),
+            s_conv_m=self._s_c, p_conv_pa=np.vstack([p_cu, p_cl]), s_div_m=self._s_d, p_div_pa=np.vstack([p_u, p_l]),
         )

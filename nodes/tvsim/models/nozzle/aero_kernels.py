@@ -322,11 +322,11 @@ def k_resultants(p_cu, p_cl, p_u, p_l, s_c, s_d, width: float, p_amb: float):
     return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
 
 
-@njit(f"UniTuple(float64, 3)(float64, float64, float64, float64, float64, float64, {_V}, float64, float64, float64, "
+@njit(f"UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64, {_V}, float64, float64, float64, "
       "float64, float64, float64, float64)", cache=True)
 def k_exit_thrust(p_up: float, p_lo: float, ups_u: float, ups_l: float, seg_x: float, seg_y: float, fe, width: float,
                   pt: float, tt: float, g: float, r: float, w_flow: float, p_amb: float):
-    """Eq 17 over the exit segment (lower to upper exit point): (F_x, F_z jet side with z up, F_ideal).
+    """Eq 17 over the exit segment (lower to upper exit point): (F_x, F_z jet side with z up), a check.
 
     Pressure linear across the exit, flow direction linear from wall to wall, velocity from
     the isentropic expansion to the local pressure, mass flux renormalised to the throat flow.
@@ -359,8 +359,7 @@ def k_exit_thrust(p_up: float, p_lo: float, ups_u: float, ups_l: float, seg_x: f
         fz += dm[i] * scale * v[i] * math.sin(th[i])
     fx += gauge * nx
     fz += gauge * ny
-    v_ideal = math.sqrt(2 * cp * tt * (1 - (p_amb / pt) ** ((g - 1) / g))) if pt > p_amb else 0.0
-    return fx, fz, max(w_flow * v_ideal, 1e-9)
+    return fx, fz
 
 
 @njit("UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64, float64, float64, float64, float64, "

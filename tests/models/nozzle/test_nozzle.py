@@ -127,8 +127,23 @@ def test_paper_coefficients(spectrum, cond):
     assert c[0] == pytest.approx(1.0) and c[2] > 0.98  # little change below 10 deg
     assert 0.92 < c[4] < 0.97  # about 6.5 % lower at 20 deg
     assert pts[0].loads.c_thr == 1.0 and 0.98 < pts[4].loads.c_thr < 1.0  # a loss of 0.25-1.4 % at 20 deg
-    for e, ang in zip(pts[1:], (5.0, 10.0, 15.0, 20.0)):  # the jet follows the flaps, overturned by up to 25 %
-        assert 0.8 * ang < math.degrees(e.loads.vector_eff_rad) < 1.3 * ang
+    for e, ang in zip(pts[1:], (5.0, 10.0, 15.0, 20.0)):  # the jet follows the flaps within 15 % (docs/NOZZLE.md)
+        assert 0.85 * ang < math.degrees(e.loads.vector_eff_rad) < 1.2 * ang
+
+
+def test_jet_angle_settles_on_the_geometric_one_with_flap_length(nozzle, engine):
+    """The overturn is the wave pattern's phase at the exit: with divergent flaps 3-5 throat
+    heights long the jet at 20 deg is within 1 deg of geometric at both powers, while the
+    default (1.4 throat heights at ground PLA 110) overturns it by more than 2 deg."""
+    from tvsim.models.nozzle.aero import NozzleAero
+    from tvsim.models.nozzle.estimator import Nozzle
+    from tvsim.models.nozzle.kinematics import Kinematics
+
+    g = nozzle.aero.g.model_copy(update={"l_dp_m": 1.2})
+    long_flaps = Nozzle(Kinematics(g), NozzleAero(g))
+    for pla in (70.0, 110.0):
+        assert abs(math.degrees(load_point(engine, long_flaps, 0.0, 0.0, pla, 20.0)[0].loads.vector_eff_rad) - 20.0) < 1.0
+    assert math.degrees(load_point(engine, nozzle, 0.0, 0.0, 110.0, 20.0)[0].loads.vector_eff_rad) > 22.0
 
 
 @pytest.mark.parametrize("cond", ["ground70", "ground110", "super"])
@@ -141,38 +156,73 @@ def test_exit_plane_checks_the_momentum_thrust_undeflected(spectrum, cond):
     assert e20.vector_exit_rad > 0.1 and e20.thrust_exit_n == pytest.approx(e20.thrust_n, rel=0.05)
 
 
-def _moc(nozzle, pose, gamma=1.33, c_a8e=1.0, n=None, rays=None):
+def _moc(nozzle, pose, th0=0.0, m0=None, gamma=1.33, n=None, rays=None):
     from tvsim.models.nozzle.aero import _tables
     from tvsim.models.nozzle.aero_kernels import k_moc_walls
 
     a, t = nozzle.aero.g.aero, _tables(round(gamma, 4))
     pts = [float(v) for v in (*pose.d_lower, *pose.d_upper, *pose.p_lower, *pose.p_upper)]
-    return k_moc_walls(*pts, gamma, a.sonic_start_mach, c_a8e, n or a.characteristics, rays or a.fan_rays_per_rad,
-                       nozzle.aero._fd, t[4], t[2], t[3])
+    return k_moc_walls(*pts, gamma, th0, m0 or a.sonic_start_mach, n or a.characteristics, rays or a.fan_rays_per_rad,
+                       nozzle.aero._fd, t[4])
 
 
 def test_moc_hinge_fans_are_prandtl_meyer_and_mirror(nozzle):
-    """The divergent walls start with the centred fan of their turn from the axial start flow
-    (nu0 + the turn, exactly); the nozzle at -delta is the mirror of +delta; no sonic clamps."""
+    """The divergent walls start with the centred fan of their turn from the start flow (nu0 +
+    the turn, exactly); the nozzle at -delta with the mirrored start is the mirror of +delta;
+    a start parallel to a flap has no fan there; no sonic clamps."""
     from tvsim.models.nozzle.aero_kernels import _pm
 
-    m0, g = nozzle.aero.g.aero.sonic_start_mach, 1.33
+    m0, g = 1.2, 1.33
     pose = nozzle.kin.inverse(0.25, 0.40, 0.0)
-    nu_u, nu_l, th0, m_start, clamps = _moc(nozzle, pose, g)
-    assert th0 == 0.0 and m_start == m0 and clamps == 0
-    assert nu_u[0] == pytest.approx(_pm(m0, g) + pose.upper.ups, abs=1e-12)
+    nu_u, nu_l, clamps = _moc(nozzle, pose, 0.0, m0, g)
+    assert clamps == 0 and nu_u[0] == pytest.approx(_pm(m0, g) + pose.upper.ups, abs=1e-12)
     np.testing.assert_allclose(nu_u, nu_l, atol=1e-12)
-    for vec in (8.0, 20.0):
+    for vec, th0 in ((8.0, -0.03), (20.0, None)):
         up, dn = nozzle.kin.inverse(0.25, 0.40, vec), nozzle.kin.inverse(0.25, 0.40, -vec)
-        a, b = _moc(nozzle, up, g, 0.95), _moc(nozzle, dn, g, 0.95)
+        twu = math.atan2(float(up.p_upper[1] - up.d_upper[1]), float(up.p_upper[0] - up.d_upper[0]))
+        twl = math.atan2(float(up.p_lower[1] - up.d_lower[1]), float(up.p_lower[0] - up.d_lower[0]))
+        th0 = twu if th0 is None else th0  # at 20 deg: turned parallel to the upper flap
+        a, b = _moc(nozzle, up, th0, m0, g), _moc(nozzle, dn, -th0, m0, g)
         np.testing.assert_allclose(a[0], b[1], atol=1e-9)
         np.testing.assert_allclose(a[1], b[0], atol=1e-9)
-        assert a[2] == pytest.approx(-b[2], abs=1e-12) and a[4] == b[4] == 0
-        if vec < 10:  # both flaps still open away from the axial start flow: a fan at each hinge
-            assert a[2] == 0.0 and a[0][0] == pytest.approx(_pm(a[3], g) + up.upper.ups, abs=1e-12)
-        else:  # the upper flap is turned into the flow: the start is turned parallel to it, no fan there
-            assert a[2] == pytest.approx(up.upper.ups, abs=1e-12) and a[0][0] == pytest.approx(_pm(a[3], g), abs=1e-12)
-        assert a[1][0] == pytest.approx(_pm(a[3], g) + up.lower.ups + a[2], abs=1e-9)  # the lower flap's fan
+        assert a[2] == b[2] == 0
+        assert a[0][0] == pytest.approx(_pm(m0, g) + twu - th0, abs=1e-12)  # the upper fan (none when parallel)
+        assert a[1][0] == pytest.approx(_pm(m0, g) + th0 - twl, abs=1e-9)  # the lower flap's fan
+
+
+def test_start_flow_carries_the_convergent_sections_lateral_impulse(nozzle, engine):
+    """The march's start direction: undeflected axial (exactly); deflected, the convergent walls'
+    lateral force (from the flap resultants and the wall directions) less the throat line's gauge
+    pressure force is the start's lateral momentum W V0 sin th_c; the flow is turned on to the
+    upper flap once that flap is turned into it; mirror under -delta."""
+    from tvsim.models.gas.flow import pt_over_ps
+
+    g = nozzle.aero.g
+    for vec in (0.0, 10.0, 20.0):
+        starts = {}
+        for sgn in (1.0, -1.0):
+            est, _, inlet = load_point(engine, nozzle, 0.0, 0.0, 110.0, sgn * vec)
+            L, pose = est.loads, est.pose
+            assert np.array_equal(L.p_conv_pa[0], L.p_conv_pa[1])  # no pocket share on the convergent flaps here
+            starts[sgn] = st = nozzle.aero.start_flow(pose, inlet, L.p_conv_pa[0], L.c_a8e)
+            if vec == 0.0:
+                assert st.th_conv_rad == 0.0 and st.th_rad == 0.0
+                continue
+            (dux, duy), (dlx, dly) = (float(v) for v in pose.d_upper), (float(v) for v in pose.d_lower)
+            e = g.h7_m / 2
+            fz_conv = -L.conv_force_n[0] * dux / math.hypot(dux, duy - e) + L.conv_force_n[1] * dlx / math.hypot(dlx, dly + e)
+            th_n = math.atan2(dlx - dux, duy - dly)
+            p0 = inlet.pt_pa / pt_over_ps(st.mach, inlet.gamma)
+            line = (p0 - inlet.p_amb_pa) * math.hypot(dux - dlx, duy - dly) * g.width_m * math.sin(th_n)
+            assert inlet.w_kg_s * st.v_m_s * math.sin(st.th_conv_rad) == pytest.approx(fz_conv - line, rel=1e-6)
+            assert abs(fz_conv) > 1e3 and st.th_conv_rad * sgn < 0  # the throat has moved: the flow leaves it turned
+            twu = math.atan2(float(pose.p_upper[1]) - duy, float(pose.p_upper[0]) - dux)
+            twl = math.atan2(float(pose.p_lower[1]) - dly, float(pose.p_lower[0]) - dlx)
+            assert st.th_rad == min(max(st.th_conv_rad, twl), twu)
+        if vec:
+            assert starts[-1.0].th_conv_rad == pytest.approx(-starts[1.0].th_conv_rad, abs=1e-9)
+            assert starts[-1.0].th_rad == pytest.approx(-starts[1.0].th_rad, abs=1e-9)
+    assert starts[1.0].th_rad < starts[1.0].th_conv_rad  # at 20 deg the upper flap is turned into the flow
 
 
 def test_symmetric_pose_marches_half_the_channel_to_the_same_walls(nozzle):
@@ -184,14 +234,12 @@ def test_symmetric_pose_marches_half_the_channel_to_the_same_walls(nozzle):
     a, t = nozzle.aero.g.aero, _tables(1.33)
     pose = nozzle.kin.inverse(0.25, 0.40, 0.0)
     (dx, dy), (px, py) = pose.d_upper, pose.p_upper
-    half = k_moc_walls(dx, 0.0, dx, dy, px, 0.0, px, py, 1.33, a.sonic_start_mach, 1.0, a.characteristics // 2 + 1,
-                       a.fan_rays_per_rad, nozzle.aero._fd, t[4], t[2], t[3])
-    whole = _moc(nozzle, pose, 1.33)
-    assert a.characteristics % 2 == 1 and half[3] == whole[3] and half[4] == whole[4] == 0
+    half = k_moc_walls(dx, 0.0, dx, dy, px, 0.0, px, py, 1.33, 0.0, 1.1, a.characteristics // 2 + 1,
+                       a.fan_rays_per_rad, nozzle.aero._fd, t[4])
+    whole = _moc(nozzle, pose, 0.0, 1.1, 1.33)
+    assert a.characteristics % 2 == 1 and half[2] == whole[2] == 0
     np.testing.assert_allclose(half[0], whole[0], atol=1e-12)
     np.testing.assert_allclose(whole[1], whole[0], atol=1e-12)
-
-
 @pytest.mark.parametrize("cond", ["ground110", "super"])
 def test_moc_resolution_is_converged(nozzle, engine, cond):
     """Loads and thrust at the default resolution of the march within 1 % (vector 0.3 deg) of one

@@ -8,17 +8,19 @@ Assumptions (also in docs/NOZZLE.md):
 2. Convergent flaps: quasi-1D, subsonic branch of A/A*, A* = W7 sqrt(Tt)/(Pt ff*) (= the
    effective throat A8 C_A8e when choked).
 3. Divergent flaps, choked: a planar method of characteristics (``k_moc_walls``) from the
-   throat line D_l-D_u, homentropic, straight walls. The start flow is uniform and axial (as at
-   station 7) at the Mach number that passes W7 through the throat line (the supersonic one of
-   A8 / A8 C_A8e, at least 1.02). A flap turned away from it starts with a centred
-   Prandtl-Meyer fan. A flap turned into it (the upper one under positive deflection once
-   the deflection exceeds the divergence half-angle) cannot compress a sonic flow: the sonic
-   line moves upstream there, and the whole throat flow is turned parallel to that flap
-   before it is supersonic. The turning force W V0 (cos th0 - 1, sin th0) comes from a
-   subsonic pressure pocket at that flap's hinge, on the end of its convergent flap and the
+   throat line D_l-D_u, homentropic, straight walls. The start flow is uniform, at the Mach
+   number that passes W7 through the throat line (the supersonic one of A8 / A8 C_A8e, at
+   least 1.02), in the direction th_c whose lateral momentum the convergent walls' pressures
+   give it (they differ in direction once the throat has moved; ``start_flow``). A flap
+   turned away from it starts with a centred Prandtl-Meyer fan. A flap turned into it (the
+   upper one under positive deflection once the deflection exceeds the divergence
+   half-angle) cannot compress a sonic flow: the sonic line moves upstream there, and the
+   whole throat flow is turned parallel to that flap (th0) before it is supersonic. The
+   turning force W V0 (cos th0 - cos th_c, sin th0 - sin th_c) comes from a subsonic pressure
+   pocket at that flap's hinge, on the end of its convergent flap and the
    start of its divergent flap (solved for the two normal forces; where the force lies outside
-   their two normals, all of it on the nearer one, along its normal: a compression loss of 2-4 %
-   of the thrust at 20 deg on the ground), each falling linearly from the hinge over 0.5 H8
+   their two normals, all of it on the nearer one, along its normal: a compression loss of
+   2-2.6 % of the thrust at 20 deg on the ground), each falling linearly from the hinge over 0.5 H8
    (longer where the hinge pressure would pass Pt).
 4. Unchoked: subsonic diffusion in the divergent section (the nozzle acts as a venturi).
 5. Over-expansion: Summerfield's criterion, the wall separates where p < k p_amb
@@ -53,11 +55,12 @@ import numpy as np
 from tvsim.errors import DomainError
 from tvsim.models.gas.flow import pt_over_ps
 from tvsim.models.nozzle.aero_kernels import (area_mach_table, k_channel, k_exit_thrust, k_min_section, k_moc_walls,
-                                              k_pressures, k_resultants, k_wall_thrust, pm_table)
+                                              k_pressures, k_resultants, k_start_flow, k_subsonic_pressures, k_wall_thrust,
+                                              pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
-__all__ = ["NozzleInlet", "FlapLoads", "NozzleAero"]
+__all__ = ["NozzleInlet", "FlapLoads", "StartFlow", "NozzleAero"]
 
 
 @dataclass(frozen=True)
@@ -110,6 +113,22 @@ class FlapLoads:
     p_conv_pa: np.ndarray  # wall static pressure, shape (2, n): upper, lower
     s_div_m: np.ndarray
     p_div_pa: np.ndarray  # shape (2, n): upper, lower
+
+
+@dataclass(frozen=True)
+class StartFlow:
+    """The uniform flow on the throat line D_l-D_u where the divergent march starts.
+
+    ``th_conv_rad`` is the direction the convergent section gives it (its lateral impulse over
+    the momentum flux); ``th_rad`` the start direction, turned parallel to a divergent flap that
+    is turned into ``th_conv_rad`` (by the compression pocket at its hinge); ``mach`` the
+    start Mach number; ``v_m_s`` its velocity.
+    """
+
+    th_conv_rad: float
+    th_rad: float
+    mach: float
+    v_m_s: float
 
 
 @dataclass(frozen=True)
@@ -169,19 +188,21 @@ class NozzleAero:
         choked = bool(npr >= pt_over_ps(1.0, gm))
         a_star = a_eff if choked else min(a_star_flow, a_eff)
         tables = _tables(round(gm, 4))
+        p_conv = k_subsonic_pressures(h_conv, w, float(a_star), float(inlet.pt_pa), gm, tables[0], tables[1])
         nu_u = nu_l = self._fd  # not read unless choked
         pocket = _Pocket()
         if choked:
+            start = self.start_flow(pose, inlet, p_conv, c_a8e)
             # symmetric and diverging: march the upper half, from the axis point (a wall at the start flow's angle)
             half = dux == dlx and duy == -dly and pux == plx and puy == -ply and puy >= duy
             lx, ly, ex, ey = (dux, 0.0, pux, 0.0) if half else (dlx, dly, plx, ply)
-            nu_u, nu_l, th0, m0, _ = k_moc_walls(lx, ly, dux, duy, ex, ey, pux, puy, gm, a.sonic_start_mach, c_a8e,
-                                                 a.characteristics // 2 + 1 if half else a.characteristics,
-                                                 a.fan_rays_per_rad, self._fd, tables[4], tables[2], tables[3])
+            nu_u, nu_l, _ = k_moc_walls(lx, ly, dux, duy, ex, ey, pux, puy, gm, start.th_rad, start.mach,
+                                        a.characteristics // 2 + 1 if half else a.characteristics, a.fan_rays_per_rad,
+                                        self._fd, tables[4])
             nu_l = nu_u if half else nu_l
-            pocket = self._pocket(pose, inlet, th0, m0)
-        p_conv, p_u, p_l, sep_u, sep_l = k_pressures(
-            h_conv, h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
+            pocket = self._pocket(pose, inlet, start)
+        p_u, p_l, sep_u, sep_l = k_pressures(
+            h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
             pocket.div_pa[1], pocket.div_span, a.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa),
             tables[0], tables[1], tables[5])
         p_cu = p_cl = p_conv
@@ -190,24 +211,44 @@ class NozzleAero:
             p_cu, p_cl = p_conv + pocket.conv_pa[0] * ramp, p_conv + pocket.conv_pa[1] * ramp
         return c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l
 
-    def _pocket(self, pose: NozzlePose, inlet: NozzleInlet, th0: float, m0: float) -> "_Pocket":
-        """The compression pocket that turns the throat flow by ``th0`` before the sonic line (assumption 3).
+    def start_flow(self, pose: NozzlePose, inlet: NozzleInlet, p_conv: np.ndarray, c_a8e: float) -> StartFlow:
+        """The march's start flow on the throat line (assumption 3, ``k_start_flow``).
 
-        The turning of the momentum flux W V0 by th0 takes the force W V0 (cos th0 - 1, sin th0)
-        from the walls. The subsonic pocket at the hinge of the side it turns towards gives it: its
-        pressure acts on the end of that side's convergent flap and the start of its divergent
-        flap, the two normal forces solved so that their sum is that force (one of them 0 where
-        the force lies outside the two normals; the other then takes its projection). Each part
-        falls linearly from the hinge over the configured span, longer where the hinge pressure
-        would pass Pt (a subsonic pocket cannot exceed stagnation), at most the flap.
+        Its direction: the lateral momentum the convergent section gives the flow, W V0 sin th,
+        is the lateral force of the convergent walls' pressures (equal on both walls, not on
+        both directions once the throat has moved) less that of the start line's own pressure
+        (gauge, on a line that tilts with the throat). Where a divergent flap is turned into that
+        direction, the flow is turned parallel to it. Its Mach number is the one that passes W7
+        through the line at that direction.
         """
-        if th0 == 0.0:
+        g, gm, t = self.g, float(inlet.gamma), _tables(round(float(inlet.gamma), 4))
+        pts = (float(v) for v in (*pose.d_upper, *pose.d_lower, *pose.p_upper, *pose.p_lower))
+        return StartFlow(*k_start_flow(*pts, g.h7_m / 2, g.width_m, p_conv, float(self._s_c[1] - self._s_c[0]),
+                                       float(inlet.pt_pa), float(inlet.tt_k), gm, float(inlet.r_j_kg_k),
+                                       float(inlet.w_kg_s), float(inlet.p_amb_pa), float(c_a8e), g.aero.sonic_start_mach,
+                                       t[2], t[3]))
+
+    def _pocket(self, pose: NozzlePose, inlet: NozzleInlet, start: StartFlow) -> "_Pocket":
+        """The compression pocket that turns the throat flow from the convergent section's direction
+        to the start direction (assumption 3).
+
+        Turning the momentum flux W V0 from th_c to th0 takes the force
+        W V0 (cos th0 - cos th_c, sin th0 - sin th_c) from the walls. The subsonic pocket at the
+        hinge of the side it turns towards gives it: its pressure acts on the end of that side's
+        convergent flap and the start of its divergent flap, the two normal forces solved so that
+        their sum is that force (one of them 0 where the force lies outside the two normals; the
+        other then takes its projection). Each part falls linearly from the hinge over the
+        configured span, longer where the hinge pressure would pass Pt (a subsonic pocket cannot
+        exceed stagnation), at most the flap.
+        """
+        th0, th_c, m0 = start.th_rad, start.th_conv_rad, start.mach
+        if th0 == th_c:
             return _Pocket()
-        a, gm, g = self.g.aero, float(inlet.gamma), self.g
+        a, g = self.g.aero, self.g
         span = a.compression_pocket_throat_heights * pose.h8_m
-        v0 = m0 * math.sqrt(gm * inlet.r_j_kg_k * inlet.tt_k / (1 + 0.5 * (gm - 1) * m0 * m0))
-        fx, fz = inlet.w_kg_s * v0 * (math.cos(th0) - 1.0), inlet.w_kg_s * v0 * math.sin(th0)
-        upper = th0 < 0  # pushed down by the upper walls
+        wv = inlet.w_kg_s * start.v_m_s
+        fx, fz = wv * (math.cos(th0) - math.cos(th_c)), wv * (math.sin(th0) - math.sin(th_c))
+        upper = th0 < th_c  # pushed down by the upper walls
         sgn = 1.0 if upper else -1.0
         (dx, dy), (px, py) = (pose.d_upper, pose.p_upper) if upper else (pose.d_lower, pose.p_lower)
         e = sgn * g.h7_m / 2
@@ -219,7 +260,7 @@ class NozzleAero:
         if f_d < 0 or f_c < 0:  # outside the cone of the two normals: all on the one nearer the force
             on_d = fx * nd[0] + fz * nd[1] >= fx * nc[0] + fz * nc[1]
             f_d, f_c = (max(fx * nd[0] + fz * nd[1], 0.0), 0.0) if on_d else (0.0, max(fx * nc[0] + fz * nc[1], 0.0))
-        head = inlet.pt_pa * (1 - 1 / pt_over_ps(m0, gm))  # Pt less the start pressure
+        head = inlet.pt_pa * (1 - 1 / pt_over_ps(m0, float(inlet.gamma)))  # Pt less the start pressure
         span_d = min(max(span, 2 * f_d / (g.width_m * head)), g.l_dp_m)
         span_c = min(max(span, 2 * f_c / (g.width_m * head)), g.l_ed_m)
         dp_d, dp_c = 2 * f_d / (g.width_m * span_d), 2 * f_c / (g.width_m * span_c)

@@ -16,8 +16,8 @@ from numba import njit
 
 from tvsim.models.gas.flow import k_mach_from_ff, pt_over_ps, tt_over_ts
 
-__all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_moc_walls", "k_pressures", "k_resultants",
-           "k_exit_thrust", "k_wall_thrust"]
+__all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_moc_walls", "k_subsonic_pressures",
+           "k_pressures", "k_resultants", "k_exit_thrust", "k_wall_thrust", "k_start_flow"]
 
 _V = "float64[::1]"  # contiguous float64 vector
 
@@ -163,32 +163,62 @@ def _wall_point(x: float, y: float, th: float, nu: float, mu: float, sgn: float,
     return xw, yw, v, mw, ((xw - x0) * math.cos(tw) + (yw - y0) * math.sin(tw)) / length, clamped
 
 
-@njit(f"Tuple((float64[::1], float64[::1], float64, float64, int64))(float64, float64, float64, float64, float64, "
-      f"float64, float64, float64, float64, float64, float64, int64, float64, {_V}, {_V}, {_V}, {_V})", cache=True)
+@njit(f"UniTuple(float64, 4)(float64, float64, float64, float64, float64, float64, float64, float64, float64, "
+      f"float64, {_V}, float64, float64, float64, float64, float64, float64, float64, float64, float64, {_V}, {_V})",
+      cache=True)
+def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float, plx: float, ply: float,
+                 e_half: float, width: float, p_conv, ds: float, pt: float, tt: float, g: float, r: float, w_flow: float,
+                 p_amb: float, c_a8e: float, m_min: float, sup_ar, sup_m):
+    """The start flow of :func:`k_moc_walls` on the throat line: (th_c, th0, M0, V0).
+
+    th_c: the direction the convergent section gives the flow, its lateral momentum
+    W V0 sin th_c being the lateral force of the convergent walls' gauge pressures ``p_conv``
+    (both walls, trapezoidal over the station step ``ds``) less that of the line's own gauge
+    pressure (on a line that tilts once the throat has moved). th0: th_c, or the direction of a
+    divergent flap turned into it. M0: the Mach number that passes W7 through the line at th0
+    (the supersonic one of its flow area over A8 C_A8e, at least ``m_min``). Two fixed-point
+    passes (direction and Mach depend on each other weakly).
+    """
+    twu = math.atan2(puy - duy, pux - dux)
+    twl = math.atan2(ply - dly, plx - dlx)
+    q = 0.0
+    for i in range(p_conv.size):
+        q += p_conv[i] - p_amb
+    pe = width * ds * (q - 0.5 * (p_conv[0] + p_conv[-1] - 2.0 * p_amb))
+    fz_conv = pe * (dlx / math.hypot(dlx, dly + e_half) - dux / math.hypot(dux, duy - e_half))  # as k_wall_thrust's
+    th_n = math.atan2(-(dux - dlx), duy - dly)  # the throat line's normal, downstream
+    a_line = math.hypot(dux - dlx, duy - dly) * width
+    th = min(max(0.0, twl), twu)
+    th_c = m0 = v0 = 0.0
+    for _ in range(2):
+        m0 = max(m_min, _m_from_area(max(math.cos(th - th_n) / c_a8e, 1.0), g, True, sup_ar, sup_m))
+        v0 = m0 * math.sqrt(g * r * tt / (1 + 0.5 * (g - 1) * m0 * m0))
+        lateral = fz_conv - (pt / pt_over_ps(m0, g) - p_amb) * a_line * math.sin(th_n)
+        th_c = math.asin(min(max(lateral / (w_flow * v0), -1.0), 1.0))
+        th = min(max(th_c, twl), twu)
+    return th_c, th, m0, v0
+
+
+@njit(f"Tuple((float64[::1], float64[::1], int64))(float64, float64, float64, float64, float64, float64, float64, "
+      f"float64, float64, float64, float64, int64, float64, {_V}, {_V})", cache=True)
 def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply: float, pux: float, puy: float,
-                g: float, m0: float, c_a8e: float, n: int, rays_per_rad: float, fd, tab_mu, sup_ar, sup_m):
+                g: float, th0: float, m0: float, n: int, rays_per_rad: float, fd, tab_mu):
     """Prandtl-Meyer angle on the upper and lower divergent walls at the fractions ``fd``: a planar
     method of characteristics from the throat line D_l-D_u to past the exit.
 
-    Start: uniform flow on the throat line, axial (as at station 7) but, where a divergent flap
-    is turned into the flow, already turned parallel to that flap: the sonic line moves upstream
-    on the compression side, and the turning is done by the subsonic pocket at its hinge, before
-    the flow is supersonic (an isentropic compression cannot start at Mach 1). The line carries
-    the flow of the effective throat A8 C_A8e: its Mach number is the supersonic one of its flow
-    area over A8 C_A8e, at least ``m0``. A flap turned away from the flow starts with a centred
+    Start: uniform flow on the throat line at the angle ``th0`` and Mach number ``m0`` (the
+    start state of :meth:`NozzleAero.start_flow`, which turns it parallel to a divergent flap
+    that is turned into it). A flap turned away from the start flow begins with a centred
     Prandtl-Meyer fan of about ``rays_per_rad`` rays per radian. Homentropic, so theta and nu
     follow from the Riemann invariants (C-: theta + nu, C+: theta - nu), the positions from
     averaged characteristic slopes; a wall point takes its wall's angle. Should an interior or
     wall point come out below Mach 1 it keeps the sonic state (counted, none in the envelope).
-    Returns (nu upper, nu lower, start flow angle, start Mach, clamps).
+    Returns (nu upper, nu lower, clamps).
     """
     twu = math.atan2(puy - duy, pux - dux)
     twl = math.atan2(ply - dly, plx - dlx)
     lu = math.hypot(pux - dux, puy - duy)
     ll = math.hypot(plx - dlx, ply - dly)
-    th0 = min(twu, 0.0) + max(twl, 0.0)  # an upper flap turned below the axis (or a lower one above) turns the start
-    th_n = math.atan2(-(dux - dlx), duy - dly)  # normal of the throat line, downstream
-    m0 = max(m0, _m_from_area(max(math.cos(th0 - th_n) / c_a8e, 1.0), g, True, sup_ar, sup_m))
     nu0 = _pm(m0, g)
     x_end = max(pux, plx)
     cap = n + 2 * int(rays_per_rad * math.pi + 2) + 8
@@ -266,36 +296,41 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
         walls_next = not walls_next
         if np.min(xs[c, :size]) > x_end:  # every characteristic is past the exit
             break
-    return (np.interp(fd, rec_fu[:nu_n], rec_nu_u[:nu_n]), np.interp(fd, rec_fl[:nl_n], rec_nu_l[:nl_n]), th0, m0,
-            clamps)
+    return np.interp(fd, rec_fu[:nu_n], rec_nu_u[:nu_n]), np.interp(fd, rec_fl[:nl_n], rec_nu_l[:nl_n]), clamps
 
 
-@njit(f"Tuple((float64[::1], float64[::1], float64[::1], boolean, boolean))({_V}, {_V}, {_V}, float64, float64, "
-      f"float64, float64, boolean, {_V}, {_V}, float64, float64, float64, float64, float64, {_V}, {_V}, {_V})",
-      cache=True)
-def k_pressures(h_conv, h_div, fd, width: float, a_star: float, pt: float, g: float, choked: bool, nu_u, nu_l,
+@njit(f"float64[::1]({_V}, float64, float64, float64, float64, {_V}, {_V})", cache=True)
+def k_subsonic_pressures(h, width: float, a_star: float, pt: float, g: float, sub_ar, sub_m):
+    """Wall static pressures of quasi-1D subsonic flow in channel heights ``h`` (A/A*, subsonic branch)."""
+    p = np.empty(h.size)
+    for i in range(h.size):
+        p[i] = pt / pt_over_ps(_m_from_area(max(h[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
+    return p
+
+
+@njit(f"Tuple((float64[::1], float64[::1], boolean, boolean))({_V}, {_V}, float64, float64, float64, float64, boolean, "
+      f"{_V}, {_V}, float64, float64, float64, float64, float64, {_V}, {_V}, {_V})", cache=True)
+def k_pressures(h_div, fd, width: float, a_star: float, pt: float, g: float, choked: bool, nu_u, nu_l,
                 dp_u: float, dp_l: float, pocket_f: float, k_sep: float, p_amb: float, sub_ar, sub_m, pm_pr):
-    """Wall static pressures: convergent (both walls), divergent upper and lower; separation flags.
+    """Divergent wall static pressures, upper and lower, and their separation flags.
 
-    Convergent: subsonic A/A*. Divergent, choked: the Prandtl-Meyer angles of :func:`k_moc_walls`,
-    plus the pressure of the compression pocket (``dp_u``/``dp_l`` at the hinge, falling linearly
-    to 0 at the fraction ``pocket_f``). Unchoked: subsonic diffusion. Then Summerfield separation.
+    Choked: the Prandtl-Meyer angles of :func:`k_moc_walls`, plus the pressure of the compression
+    pocket (``dp_u``/``dp_l`` at the hinge, falling linearly to 0 at the fraction ``pocket_f``).
+    Unchoked: subsonic diffusion. Then Summerfield separation.
     """
-    p_conv = np.empty(h_conv.size)
-    for i in range(h_conv.size):
-        p_conv[i] = pt / pt_over_ps(_m_from_area(max(h_conv[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
-    p_u = np.empty(h_div.size)
-    p_l = np.empty(h_div.size)
-    for i in range(h_div.size):
-        if choked:
+    if choked:
+        p_u = np.empty(h_div.size)
+        p_l = np.empty(h_div.size)
+        for i in range(h_div.size):
             w = max(0.0, 1.0 - fd[i] / pocket_f)
             p_u[i] = pt * _by_nu(nu_u[i], pm_pr) + dp_u * w
             p_l[i] = pt * _by_nu(nu_l[i], pm_pr) + dp_l * w
-        else:
-            p_u[i] = p_l[i] = pt / pt_over_ps(_m_from_area(max(h_div[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
+    else:
+        p_u = k_subsonic_pressures(h_div, width, a_star, pt, g, sub_ar, sub_m)
+        p_l = p_u.copy()
     sep_u = _separate(p_u, k_sep, p_amb) >= 0
     sep_l = _separate(p_l, k_sep, p_amb) >= 0
-    return p_conv, p_u, p_l, sep_u, sep_l
+    return p_u, p_l, sep_u, sep_l
 
 
 @njit(f"Tuple((float64, float64))({_V}, {_V})", cache=True)

@@ -172,8 +172,9 @@ class NozzleAero:
         k = self.g.aero.turning_discharge_k
         return self.min_section_ratio(pose) * (1.0 - k * math.sin(pose.vector_geom_rad) ** 2)
 
-    def _wall(self, pose: NozzlePose, inlet: NozzleInlet):
-        """(c_a8e, npr, choked, wall pressures conv upper/conv lower/div upper/div lower, separated upper/lower)."""
+    def _wall(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None):
+        """(c_a8e, npr, choked, wall pressures conv upper/conv lower/div upper/div lower, separated upper/lower);
+        ``c_a8e`` that of ``pose`` when the caller has it."""
         g, gm, a = self.g, float(inlet.gamma), self.g.aero
         _check_inlet(inlet)
         w = g.width_m
@@ -181,7 +182,7 @@ class NozzleAero:
         dux, duy, dlx, dly, pux, puy, plx, ply = (float(v) for v in (dux, duy, dlx, dly, pux, puy, plx, ply))
         h_conv, h_div = k_channel(dux, duy, dlx, dly, pux, puy, plx, ply, g.h7_m / 2, self._fc, self._fd)
         ff_star = math.sqrt(gm / inlet.r_j_kg_k) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))
-        c_a8e = self.c_a8e(pose)
+        c_a8e = self.c_a8e(pose) if c_a8e is None else c_a8e
         a_eff = pose.a8_m2 * c_a8e
         a_star_flow = inlet.w_kg_s * math.sqrt(inlet.tt_k) / (inlet.pt_pa * ff_star)
         npr = inlet.pt_pa / inlet.p_amb_pa
@@ -295,9 +296,9 @@ class NozzleAero:
         v = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm)))
         return max(inlet.w_kg_s * v, 1e-9)
 
-    def c_th(self, pose: NozzlePose, inlet: NozzleInlet) -> float:
-        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20)."""
-        _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet)
+    def c_th(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None) -> float:
+        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20); ``c_a8e`` that of ``pose`` if known."""
+        _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet, c_a8e)
         _, fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)
         return math.hypot(fx, fz) / self._ideal_thrust(inlet)
 
@@ -315,9 +316,10 @@ class NozzleAero:
         c_th_axis = c_th
         if with_reference and abs(float(pose.vector_geom_rad)) > 1e-12 and reference_pose is not None:
             # same Pt, Tt; the undeflected throat passes its own (larger) flow
+            c_ref = self.c_a8e(reference_pose)
             ref_inlet = NozzleInlet(inlet.pt_pa, inlet.tt_k, float(inlet.gamma), inlet.r_j_kg_k,
-                                    inlet.w_kg_s * self.c_a8e(reference_pose) / c_a8e, inlet.p_amb_pa)
-            c_th_axis = self.c_th(reference_pose, ref_inlet)
+                                    inlet.w_kg_s * c_ref / c_a8e, inlet.p_amb_pa)
+            c_th_axis = self.c_th(reference_pose, ref_inlet, c_ref)
         c_thr = c_th / c_th_axis  # eq 36
         ex, ez = self._exit_plane(pose, inlet, p_u, p_l)
         return FlapLoads(

@@ -6,6 +6,7 @@ This module imports rclpy; the rest of :mod:`tvsim.bus` does not.
 from __future__ import annotations
 
 import importlib
+import time
 from typing import Any
 
 from rclpy.duration import Duration
@@ -20,7 +21,7 @@ from rclpy.qos import (
 from tvsim.bus.topics import QosSpec
 from tvsim.errors import BusError
 
-__all__ = ["message_class", "qos_profile", "qos_problems"]
+__all__ = ["message_class", "qos_profile", "qos_problems", "own_executor", "Spinner", "SWEEP_PERIOD_S"]
 
 _RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
 _DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
@@ -64,11 +65,61 @@ def qos_profile(q: QosSpec) -> QoSProfile:
     )
 
 
-def own_executor(node: Any) -> Any:
+SWEEP_PERIOD_S = 0.005  # how often a spin also takes what waits in the reader queues (Spinner)
+
+
+class Spinner:
+    """A node's own executor, plus a sweep of its subscriptions' reader queues.
+
+    Jazzy's EventsExecutor (rclpy 7.1.6) loses new-message events when messages arrive while
+    its process is busy elsewhere: a subscriber that was not spinning one loop in five got 265
+    of 2000 burst messages through its callback, while 790 were still waiting in the reader
+    queue at the end, with no event left to fetch them. A lockstep bag lost a topic's tail to
+    it (CI, twice: /nozzle/state in a replayed run; /nozzle/actuator_state after 78 of 240). So at most every
+    ``SWEEP_PERIOD_S`` a ``spin_once`` also takes each subscription's waiting messages, as the
+    wait-set executor does, and runs their callbacks (the events executor's late events then
+    find the queue empty); with it, all 2000 arrive (tests/bus/test_executor.py).
+    ``take_waiting()`` sweeps now (a realtime node calls it before each step, a lockstep node
+    while it waits); ``stranded`` counts the messages the sweep found.
+    """
+
+    def __init__(self, node: Any, executor: Any) -> None:
+        self.node, self.executor = node, executor
+        self.stranded = 0
+        self._next_sweep = 0.0
+
+    def spin_once(self, timeout_sec: float | None = None) -> None:
+        self.executor.spin_once(timeout_sec=timeout_sec)
+        if time.monotonic() >= self._next_sweep:
+            self.take_waiting()
+
+    def take_waiting(self) -> int:
+        """Run the callback of every message waiting in a subscription's queue; how many there were."""
+        from rclpy.exceptions import InvalidHandle
+
+        self._next_sweep = time.monotonic() + SWEEP_PERIOD_S
+        n = 0
+        for sub in list(self.node.subscriptions):
+            while True:
+                try:
+                    with sub.handle:
+                        info = sub.handle.take_message(sub.msg_type, sub.raw)
+                except InvalidHandle:  # destroyed meanwhile
+                    break
+                if info is None:
+                    break
+                sub.callback(info[0])  # every callback here takes the message alone
+                n += 1
+        self.stranded += n
+        return n
+
+
+def own_executor(node: Any) -> Spinner:
     """An executor of the node's own, with the node added for good; loops call its ``spin_once``.
 
     rclpy's EventsExecutor (``rclpy.experimental``, Jazzy) where it exists, else a
-    SingleThreadedExecutor. The default executor rebuilds its wait set in Python on every
+    SingleThreadedExecutor, inside a :class:`Spinner` (the events executor loses events under
+    bursts). The default executor rebuilds its wait set in Python on every
     ``spin_once`` (a third of a lockstep node's CPU here, ./tvsim bench); the events executor
     takes ready entities from the middleware's callbacks. Measured on the lockstep graph
     (cruise_vector_20, same machine, same run): 0.75-0.89x real time -> 1.41-1.47x.
@@ -82,7 +133,7 @@ def own_executor(node: Any) -> Any:
         from rclpy.executors import SingleThreadedExecutor as _Executor
     ex = _Executor()
     ex.add_node(node)
-    return ex
+    return Spinner(node, ex)
 
 
 def qos_problems(offered: QoSProfile, spec: QosSpec) -> list[str]:

@@ -446,7 +446,9 @@ class BusNode(Node):
                 self._release_delayed()
             if now - deadline > self.period_s:
                 self.overruns += 1
-            self._step(n * self.every, n * self.period_s, time.time_ns())
+            stamp = time.time_ns()
+            self._ex.take_waiting()  # inputs whose events the executor lost (tvsim.bus.ros.Spinner)
+            self._step(n * self.every, n * self.period_s, stamp)
             n += 1
             if time.monotonic() >= next_health:  # in the slack after the step
                 self.health(time.time_ns())

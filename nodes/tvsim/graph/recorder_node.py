@@ -95,7 +95,7 @@ def main(args=None) -> int:
         return 2
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda signum, _f: stop.append(signum))
-    node = None
+    node = ex = None
     try:
         from tvsim.bus.ros import own_executor
 
@@ -116,7 +116,8 @@ def main(args=None) -> int:
                 node.bag.finish()
             if node.live is not None:
                 node.live.close()
-            print(f"recorder wrote {node.received} messages", flush=True)
+            swept = f" ({ex.stranded} of them taken from a reader queue whose events were lost)" if ex is not None and ex.stranded else ""
+            print(f"recorder wrote {node.received} messages{swept}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

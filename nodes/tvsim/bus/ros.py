@@ -10,6 +10,7 @@ import time
 from typing import Any
 
 from rclpy.duration import Duration
+from rclpy.exceptions import InvalidHandle
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
@@ -95,8 +96,6 @@ class Spinner:
 
     def take_waiting(self) -> int:
         """Run the callback of every message waiting in a subscription's queue; how many there were."""
-        from rclpy.exceptions import InvalidHandle
-
         self._next_sweep = time.monotonic() + SWEEP_PERIOD_S
         n = 0
         for sub in list(self.node.subscriptions):

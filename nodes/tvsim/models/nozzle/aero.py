@@ -224,7 +224,7 @@ class NozzleAero:
         """
         g, gm, t = self.g, float(inlet.gamma), _tables(round(float(inlet.gamma), 4))
         pts = (float(v) for v in (*pose.d_upper, *pose.d_lower, *pose.p_upper, *pose.p_lower))
-        return StartFlow(*k_start_flow(*pts, g.h7_m / 2, g.width_m, p_conv, float(self._s_c[1] - self._s_c[0]),
+        return StartFlow(*k_start_flow(*pts, g.h7_m / 2, g.width_m, p_conv, self._s_c,
                                        float(inlet.pt_pa), float(inlet.tt_k), gm, float(inlet.r_j_kg_k),
                                        float(inlet.w_kg_s), float(inlet.p_amb_pa), float(c_a8e), g.aero.sonic_start_mach,
                                        t[2], t[3]))

@@ -163,17 +163,29 @@ def _wall_point(x: float, y: float, th: float, nu: float, mu: float, sgn: float,
     return xw, yw, v, mw, ((xw - x0) * math.cos(tw) + (yw - y0) * math.sin(tw)) / length, clamped
 
 
+@njit(f"Tuple((float64, float64))({_V}, {_V})", cache=True)
+def _moments(q, s):
+    """Trapezoidal integrals of q and q s over s."""
+    f = 0.0
+    fs = 0.0
+    for i in range(1, s.size):
+        ds = s[i] - s[i - 1]
+        f += 0.5 * (q[i] + q[i - 1]) * ds
+        fs += 0.5 * (q[i] * s[i] + q[i - 1] * s[i - 1]) * ds
+    return f, fs
+
+
 @njit(f"UniTuple(float64, 4)(float64, float64, float64, float64, float64, float64, float64, float64, float64, "
-      f"float64, {_V}, float64, float64, float64, float64, float64, float64, float64, float64, float64, {_V}, {_V})",
+      f"float64, {_V}, {_V}, float64, float64, float64, float64, float64, float64, float64, float64, {_V}, {_V})",
       cache=True)
 def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float, plx: float, ply: float,
-                 e_half: float, width: float, p_conv, ds: float, pt: float, tt: float, g: float, r: float, w_flow: float,
+                 e_half: float, width: float, p_conv, s_c, pt: float, tt: float, g: float, r: float, w_flow: float,
                  p_amb: float, c_a8e: float, m_min: float, sup_ar, sup_m):
     """The start flow of :func:`k_moc_walls` on the throat line: (th_c, th0, M0, V0).
 
     th_c: the direction the convergent section gives the flow, its lateral momentum
     W V0 sin th_c being the lateral force of the convergent walls' gauge pressures ``p_conv``
-    (both walls, trapezoidal over the station step ``ds``) less that of the line's own gauge
+    (both walls, integrated over the stations ``s_c`` as :func:`k_resultants` does) less that of the line's own gauge
     pressure (on a line that tilts once the throat has moved). th0: th_c, or the direction of a
     divergent flap turned into it. M0: the Mach number that passes W7 through the line at th0
     (the supersonic one of its flow area over A8 C_A8e, at least ``m_min``). Two fixed-point
@@ -181,10 +193,7 @@ def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy
     """
     twu = math.atan2(puy - duy, pux - dux)
     twl = math.atan2(ply - dly, plx - dlx)
-    q = 0.0
-    for i in range(p_conv.size):
-        q += p_conv[i] - p_amb
-    pe = width * ds * (q - 0.5 * (p_conv[0] + p_conv[-1] - 2.0 * p_amb))
+    pe = width * _moments(p_conv - p_amb, s_c)[0]
     fz_conv = pe * (dlx / math.hypot(dlx, dly + e_half) - dux / math.hypot(dux, duy - e_half))  # as k_wall_thrust's
     th_n = math.atan2(-(dux - dlx), duy - dly)  # the throat line's normal, downstream
     a_line = math.hypot(dux - dlx, duy - dly) * width
@@ -331,18 +340,6 @@ def k_pressures(h_div, fd, width: float, a_star: float, pt: float, g: float, cho
     sep_u = _separate(p_u, k_sep, p_amb) >= 0
     sep_l = _separate(p_l, k_sep, p_amb) >= 0
     return p_u, p_l, sep_u, sep_l
-
-
-@njit(f"Tuple((float64, float64))({_V}, {_V})", cache=True)
-def _moments(q, s):
-    """Trapezoidal integrals of q and q s over s."""
-    f = 0.0
-    fs = 0.0
-    for i in range(1, s.size):
-        ds = s[i] - s[i - 1]
-        f += 0.5 * (q[i] + q[i - 1]) * ds
-        fs += 0.5 * (q[i] * s[i] + q[i - 1] * s[i - 1]) * ds
-    return f, fs
 
 
 @njit(f"UniTuple(float64, 8)({_V}, {_V}, {_V}, {_V}, {_V}, {_V}, float64, float64)", cache=True)

@@ -15,8 +15,6 @@ given the last row published before it (sample and hold, as on the bus).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from tvsim.models.hydraulics.bank import ActuatorBank
@@ -24,16 +22,6 @@ from tvsim.models.hydraulics.params import CHANNELS, ActuatorConfig
 from tvsim.sim.scenario import Scenario
 
 __all__ = ["load_induced_deviation", "replay_positions"]
-
-
-@dataclass(frozen=True)
-class _Cmd:
-    strokes_m: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class _Loads:
-    actuator_force_n: tuple[float, ...]
 
 
 def replay_positions(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Scenario, dt_act_s: float,
@@ -56,11 +44,8 @@ def replay_positions(signals: dict[str, np.ndarray], cfg: ActuatorConfig, sc: Sc
     src = np.clip(np.searchsorted(t, t_act - 1e-9, side="left") - 1, 0, t.size - 1)  # last row published before
     bank = ActuatorBank(cfg, channels)
     stepper = ActuatorStepper(bank, sc, bank.initial_state(x0, load[0, list(channels)]), dt_act_s, cmd_period_s)
-    rows = [stepper.inputs(float(t_act[j]), _Cmd(tuple(cmd[k])), _Loads(tuple(load[0] if hold_loads else load[k])))
-            for j, k in enumerate(src)]
-    rates = None if cmd_period_s is None else np.array([r[3] for r in rows])
-    _, x = bank.run(stepper.state, dt_act_s, np.array([r[0] for r in rows]), np.array([r[1] for r in rows]),
-                    [r[2] for r in rows], rates)  # one compiled call: the same bits as stepping
+    c, f, faults, rates = stepper.inputs_batch(t_act, cmd[src], np.repeat(load[:1], src.size, axis=0) if hold_loads else load[src])
+    _, x = bank.run(stepper.state, dt_act_s, c, f, faults, rates)  # one compiled call: the same bits as stepping
     at_rows = np.clip(np.searchsorted(t_act, t + 1e-9, side="right") - 1, 0, n_act - 1)
     return x[at_rows]
 

@@ -12,7 +12,6 @@ the loads) -> kinematics (forward, from the sensed strokes: real A8, A9, deflect
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
 from functools import reduce
@@ -35,7 +34,7 @@ from tvsim.sim.steppers import (
 )
 from tvsim.sim.wire import ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut
 
-__all__ = ["Rates", "Runner", "SimResult", "NODES", "record", "summarise"]
+__all__ = ["Rates", "Runner", "SimResult", "NODES", "SIGNALS", "record", "summarise"]
 
 NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 
@@ -84,6 +83,11 @@ class _Bus:
     nozzle_state: NozzleStateOut
     loads: LoadsOut
     engine: EngineOut
+
+    def copy(self) -> "_Bus":
+        """A shallow copy (the outputs are immutable), cheaper than copy.copy."""
+        return _Bus(self.flight, self.fadec, self.nozzle_cmd, self.strokes, self.actuators, self.nozzle_state, self.loads,
+                    self.engine)
 
 
 class Runner:
@@ -143,7 +147,7 @@ class Runner:
         log: dict[str, list] = {}
         for k in range(n_ticks):
             t = k * r.base_s
-            nxt = copy.copy(bus)  # the outputs published at this tick replace their fields below
+            nxt = bus.copy()  # the outputs published at this tick replace their fields below
             if k % ev["flight_conditions"] == 0:
                 nxt.flight = st["flight_conditions"].step(t)
             if k % ev["controller"] == 0:
@@ -178,38 +182,33 @@ TOPIC_OF = {"flight": "/fcc/flight_condition", "fadec": "/fadec/command", "nozzl
 
 
 def record(log: dict, t: float, bus: _Bus) -> None:
-    """Append one row of signals (what the bus carries at time t) to ``log``."""
-    e, f, ns, ld, a = bus.engine, bus.fadec, bus.nozzle_state, bus.loads, bus.actuators
-    row = {
-        "t_s": t, "pla_deg": bus.flight.pla_deg, "vector_demand_deg": bus.flight.vector_cmd_deg,
-        "vector_cmd_deg": f.vector_cmd_deg, "vector_geom_deg": ns.vector_geom_deg,
-        "vector_eff_deg": math.degrees(ld.vector_eff_rad),
-        "nl_rpm": e.nl_rpm, "nh_rpm": e.nh_rpm, "nl_rel": e.nl_rel, "nh_rel": e.nh_rel,
-        "nl_demand_rpm": f.nl_demand_rpm, "nh_demand_rpm": f.nh_demand_rpm,
-        "wf_kg_s": f.wf_kg_s, "wf_ab_kg_s": f.wf_ab_kg_s, "a8_cmd_m2": f.a8_cmd_m2, "a8_m2": ns.a8_m2,
-        "a9_m2": ns.a9_m2, "c_a8e": ns.c_a8e, "a8_eff_m2": ns.a8_m2 * ns.c_a8e,
-        "c_thr": ld.c_thr, "t41_k": e.t41_k, "sm_hpc_pct": e.sm_hpc_pct, "sm_fan_pct": e.sm_fan_pct,
-        "thrust_net_n": e.thrust_net_n, "thrust_axial_n": e.thrust_axial_n, "thrust_normal_n": e.thrust_normal_n,
-        "airflow_kg_s": e.airflow_kg_s, "p3_pa": e.station("3")[1], "engine_converged": float(e.solver_converged),
-        "limit_flags": float(f.flags), "in_control": f.in_control,
-    }
-    for i, (k_cmd, k_x, k_load, k_pa, k_pb) in enumerate(_CHANNEL_KEYS):
-        row[k_cmd] = bus.strokes.strokes_m[i]
-        row[k_x] = a.position_m[i]
-        row[k_load] = ld.actuator_force_n[i]
-        row[k_pa] = a.p_a_pa[i]
-        row[k_pb] = a.p_b_pa[i]
-    for j, (k_conv, k_div) in enumerate(_SIDE_KEYS):
-        row[k_conv] = ld.conv_force_n[j]
-        row[k_div] = ld.div_force_n[j]
+    """Append one row of signals (what the bus carries at time t) to ``log`` (keys :data:`SIGNALS`)."""
+    e, f, ns, ld, a, cmd = bus.engine, bus.fadec, bus.nozzle_state, bus.loads, bus.actuators, bus.strokes.strokes_m
+    row = [
+        t, bus.flight.pla_deg, bus.flight.vector_cmd_deg, f.vector_cmd_deg, ns.vector_geom_deg,
+        math.degrees(ld.vector_eff_rad), e.nl_rpm, e.nh_rpm, e.nl_rel, e.nh_rel, f.nl_demand_rpm, f.nh_demand_rpm,
+        f.wf_kg_s, f.wf_ab_kg_s, f.a8_cmd_m2, ns.a8_m2, ns.a9_m2, ns.c_a8e, ns.a8_m2 * ns.c_a8e, ld.c_thr, e.t41_k,
+        e.sm_hpc_pct, e.sm_fan_pct, e.thrust_net_n, e.thrust_axial_n, e.thrust_normal_n, e.airflow_kg_s,
+        e.station("3")[1], float(e.solver_converged), float(f.flags), f.in_control,
+    ]
+    for i in range(len(CHANNELS)):
+        row += (cmd[i], a.position_m[i], ld.actuator_force_n[i], a.p_a_pa[i], a.p_b_pa[i])
+    for j in range(2):
+        row += (ld.conv_force_n[j], ld.div_force_n[j])
     if not log:
-        log.update((key, []) for key in row)
-    for key, val in row.items():
+        log.update((key, []) for key in SIGNALS)
+    for key, val in zip(SIGNALS, row):
         log[key].append(val)
 
 
 _CHANNEL_KEYS = tuple((f"stroke_cmd_{c}_m", f"stroke_{c}_m", f"load_{c}_n", f"p_a_{c}_pa", f"p_b_{c}_pa") for c in CHANNELS)
 _SIDE_KEYS = tuple((f"flap_conv_{side}_n", f"flap_div_{side}_n") for side in ("upper", "lower"))
+SIGNALS = ("t_s", "pla_deg", "vector_demand_deg", "vector_cmd_deg", "vector_geom_deg", "vector_eff_deg", "nl_rpm",
+           "nh_rpm", "nl_rel", "nh_rel", "nl_demand_rpm", "nh_demand_rpm", "wf_kg_s", "wf_ab_kg_s", "a8_cmd_m2", "a8_m2",
+           "a9_m2", "c_a8e", "a8_eff_m2", "c_thr", "t41_k", "sm_hpc_pct", "sm_fan_pct", "thrust_net_n", "thrust_axial_n",
+           "thrust_normal_n", "airflow_kg_s", "p3_pa", "engine_converged", "limit_flags", "in_control",
+           *(k for keys in _CHANNEL_KEYS for k in keys), *(k for keys in _SIDE_KEYS for k in keys))
+"""The signal names of a run, in :func:`record`'s row order (SI units in the names)."""
 
 
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,

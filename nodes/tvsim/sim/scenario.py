@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Literal
 
-import numpy as np
 from pydantic import Field, field_validator
 
 from tvsim.configio import StrictModel
+from tvsim.models.interp import interp1
 from tvsim.sim.faults import FaultSpec
 
 __all__ = ["Scenario", "ActuatorTest", "profile_value"]
@@ -28,7 +28,7 @@ def profile_value(pts: Profile, t: float) -> float:
     """Piecewise-linear value of a profile at t (held beyond its ends)."""
     if len(pts) == 1:
         return pts[0][1]
-    return float(np.interp(t, [p[0] for p in pts], [p[1] for p in pts]))
+    return interp1(t, [p[0] for p in pts], [p[1] for p in pts])
 
 
 class ActuatorTest(StrictModel):

@@ -176,16 +176,28 @@ class ActuatorStepper:
             self._rate = np.zeros_like(c)
         return self._rate
 
+    def _channels_of(self, c: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Commands and loads of all four channels (last axis; ``f`` is changed) -> the bank's, with the test load."""
+        if self._test_ch >= 0:
+            f[..., self._test_ch] = self.sc.actuator_test.load_n
+        if self._sel is not None:
+            c, f = c[..., self._sel], f[..., self._sel]
+        return c, f
+
     def inputs(self, t: float, cmd: StrokesOut, loads: LoadsOut):
         """(commands [m], loads [N], faults, command rates [m/s] or None) of the bank's channels at ``t``."""
-        f = np.array(loads.actuator_force_n, dtype=float)
-        if self._test_ch >= 0:
-            f[self._test_ch] = self.sc.actuator_test.load_n
-        c = np.array(cmd.strokes_m, dtype=float)
-        if self._sel is not None:
-            c, f = c[self._sel], f[self._sel]
+        c, f = self._channels_of(np.array(cmd.strokes_m, dtype=float), np.array(loads.actuator_force_n, dtype=float))
         faults = actuator_faults_at(self.sc.faults, t) if self.sc.faults else None
         return c, f, faults or NO_FAULTS, self._command_rate(t, c)
+
+    def inputs_batch(self, t_s: np.ndarray, commands_m: np.ndarray, loads_n: np.ndarray):
+        """:meth:`inputs` at the times ``t_s`` of consecutive steps, rows of all four channels in:
+        (commands, loads, faults (one set or one per step), command rates or None), as
+        :meth:`ActuatorBank.run` takes them. The same values as one :meth:`inputs` per row."""
+        c, f = self._channels_of(np.array(commands_m, dtype=float), np.array(loads_n, dtype=float))
+        faults = [actuator_faults_at(self.sc.faults, float(t)) or NO_FAULTS for t in t_s] if self.sc.faults else NO_FAULTS
+        rates = None if self.cmd_period is None else np.array([self._command_rate(float(t), c[j]) for j, t in enumerate(t_s)])
+        return c, f, faults, rates
 
     def step(self, t: float, cmd: StrokesOut, loads: LoadsOut) -> ActuatorOut:
         c, f, faults, rate = self.inputs(t, cmd, loads)

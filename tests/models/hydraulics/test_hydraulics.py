@@ -227,3 +227,16 @@ def test_feedforward_current_gives_the_velocity_under_load(cfg, v, load_n):
     for _ in range(40):  # 0.2 s
         st = bank.step(st, 0.005, [0.0], [load_n], command_rates_m_s=[v])
     assert st.velocity_m_s[0] == pytest.approx(v, rel=0.01)
+
+
+def test_friction_smooth_sign_is_tanh() -> None:
+    """The Coulomb friction's smoothing is tanh evaluated by one exp: within 2.3e-16 of libm's, odd, +-1 far out."""
+    import math
+
+    from tvsim.models.hydraulics.cylinder import smooth_sign
+
+    xs = np.concatenate([np.linspace(-25.0, 25.0, 20001), np.geomspace(1e-300, 1e-3, 200)])
+    err = max(abs(smooth_sign(float(x)) - math.tanh(float(x))) for x in xs)
+    assert err < 2.3e-16
+    assert all(smooth_sign(-float(x)) == -smooth_sign(float(x)) for x in xs)
+    assert smooth_sign(20.5) == 1.0 and smooth_sign(-1e9) == -1.0 and smooth_sign(0.0) == 0.0

@@ -26,9 +26,8 @@ import math
 from dataclasses import dataclass, replace
 from typing import Callable
 
-import numpy as np
-
 from tvsim.models.fadec.params import ControllerConfig
+from tvsim.models.interp import interp1
 
 __all__ = ["Sensed", "FadecState", "FadecOutput", "Fadec", "LIMIT_BITS"]
 
@@ -101,7 +100,7 @@ class Fadec:
         self.cfg = cfg
         self.mode = mode
         self.c_a8e_of = c_a8e_of
-        arr = lambda v: np.asarray(v, dtype=float)  # noqa: E731 - the schedule tables as arrays, once
+        arr = lambda v: tuple(float(x) for x in v)  # noqa: E731 - the schedule tables as float tuples, once
         s, ab, a8 = cfg.schedules, cfg.afterburner, cfg.a8_schedule
         self._nh_tab = (arr(s.pla_deg), arr(s.nh_corr_rpm))
         self._nl_tab = (arr(s.pla_deg), arr(s.nl_corr_rpm))
@@ -113,11 +112,11 @@ class Fadec:
         s = self.cfg.schedules
         pla = min(pla_deg, s.pla_deg[-1])
         th = math.sqrt(tt2_k / 288.15)
-        return float(np.interp(pla, *self._nh_tab)) * th, float(np.interp(pla, *self._nl_tab)) * th
+        return interp1(pla, *self._nh_tab) * th, interp1(pla, *self._nl_tab) * th
 
     def a8_scheduled(self, wf_ab_kg_s: float, p3_pa: float) -> float:
         """Open-loop A8 for the afterburner fuel being delivered [m^2]."""
-        return float(np.interp(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), *self._a8_tab))
+        return interp1(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), *self._a8_tab)
 
     def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
                       sensed: Sensed | None = None) -> FadecState:
@@ -152,7 +151,7 @@ class Fadec:
         names = ("nh", "nh_max", "nl_max", "t41_max", "sm_min")
         gains = (g.nh, g.nh_max, g.nl_max, g.t41_max, g.sm_min)
         rates = [gk.kp * (e - ep) / dt + gk.ki * e for gk, e, ep in zip(gains, errs[:5], prev[:5])]
-        k = int(np.argmin(rates))
+        k = min(range(len(rates)), key=rates.__getitem__)  # the first smallest, as argmin
         wf_dot, winner = rates[k], names[k]
         flags = 0 if winner == "nh" else LIMIT_BITS[winner]
         if wf_dot > lim.wf_rate_up_kg_s2:
@@ -167,7 +166,7 @@ class Fadec:
         # afterburner
         ab = cfg.afterburner
         lit = s.pla_deg > ab.pla_light_deg
-        wf_ab_target = float(np.interp(s.pla_deg, *self._ab_tab)) * s.p3_pa * 1e-6 if lit else 0.0
+        wf_ab_target = interp1(s.pla_deg, *self._ab_tab) * s.p3_pa * 1e-6 if lit else 0.0
         step_ab = ab.rate_kg_s2 * dt
         wf_ab = state.wf_ab_kg_s + min(max(wf_ab_target - state.wf_ab_kg_s, -step_ab), step_ab)
         # NL by A8: scheduled A8 with a PI trim (velocity form), then range and rate limits

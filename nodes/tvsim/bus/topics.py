@@ -47,6 +47,7 @@ class NodeSpec(StrictModel):
     safe_after_s: float = Field(default=0.5, ge=0.05, le=60.0)  # an input stale this long (realtime): safe mode
     cpu_affinity: tuple[int, ...] | None = None  # realtime host: CPUs the process may run on (docs/REALTIME.md)
     sched_fifo_priority: int | None = Field(default=None, ge=1, le=99)  # realtime host: SCHED_FIFO priority
+    nice: int | None = Field(default=None, ge=-20, le=19)  # realtime: the process's nice value (lower runs first)
     phase_ms: float = Field(default=0.0, ge=0.0, le=1000.0)  # realtime: step instants offset into the bus frame
 
 

@@ -472,7 +472,7 @@ def run_node(cls, args=None) -> int:
         if node.clock_mode == "realtime":
             from tvsim.graph.rt_host import apply_rt_settings
 
-            for line in apply_rt_settings(node.bus.nodes[node.get_name()]):
+            for line in apply_rt_settings(node.bus.nodes[node.get_name()], node.get_name()):
                 print(f"{node.get_name()}: {line}", flush=True)
         node.warm_up()
         print(f"{node.get_name()} ready", flush=True)

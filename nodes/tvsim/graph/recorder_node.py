@@ -4,8 +4,17 @@ It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve``),
 view adds no subscriber to the bus; with ``out`` empty it writes no bag (``--no-record``).
 
 Log time: in lockstep the message's header stamp (simulation time, as rosbag2 records with
-use_sim_time); in realtime the receive wall time (rosbag2's default). Publish time: the
-header stamp. The run manifest goes into the MCAP as a metadata record.
+use_sim_time); in realtime the DDS reception timestamp of the sample (``received_timestamp``, set
+by the middleware's receive thread: rosbag2's default). Publish time: the header stamp. The run
+manifest goes into the MCAP as a metadata record.
+
+No executor: every ``POLL_PERIOD_S`` the recorder takes what waits in each subscription's reader
+queue, with its MessageInfo (Jazzy's EventsExecutor cannot hand a raw message with it, and loses
+events under bursts: tvsim.bus.ros.Spinner). The readers keep up to ``READER_DEPTH`` samples, so
+nothing is lost between polls, and the log time does not depend on when Python got to the
+message. That lets the recorder's Python thread run at a lower priority (``nice`` in its
+config/bus.yaml entry, realtime only) without moving any time it writes: it yields the CPUs to the
+nodes' steps (docs/REALTIME.md).
 """
 
 from __future__ import annotations
@@ -25,6 +34,7 @@ from tvsim.bus.topics import load_bus
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
 READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
+POLL_PERIOD_S = 0.002  # how often the reader queues are emptied
 
 
 
@@ -58,25 +68,36 @@ class RecorderNode(Node):
 
             self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
         self.received = 0
+        self._subs = []
         for t in bus.topics:
             qos = qos_profile(bus.qos_of(t))
             qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
-            self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos, raw=True)
+            self._subs.append((t.name, self.create_subscription(message_class(t.type), t.name, _never_called, qos, raw=True)))
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
 
-    def _make_cb(self, topic: str):
-        def on_message(data: bytes) -> None:
-            if self.bag is not None:
-                stamp = header_stamp_ns(data)
-                # realtime: log time = when the events executor hands the message over (it runs the
-                # callback as the middleware signals it); lockstep: the simulated time of the stamp.
-                # (The Jazzy EventsExecutor cannot hand raw messages with their MessageInfo.)
-                self.bag.write(topic, data, stamp if self.lockstep else time.time_ns(), stamp)
-            if self.live is not None:
-                self.live.feed(topic, data)
-            self.received += 1
+    def poll(self) -> int:
+        """Take and write every waiting message of every topic; how many there were."""
+        n = 0
+        for topic, sub in self._subs:
+            while True:
+                with sub.handle:
+                    got = sub.handle.take_message(sub.msg_type, True)
+                if got is None:
+                    break
+                data, info = got
+                if self.bag is not None:
+                    stamp = header_stamp_ns(data)
+                    # lockstep: the simulated time of the stamp; realtime: when the middleware received it
+                    self.bag.write(topic, data, stamp if self.lockstep else int(info["received_timestamp"]), stamp)
+                if self.live is not None:
+                    self.live.feed(topic, data)
+                n += 1
+        self.received += n
+        return n
 
-        return on_message
+
+def _never_called(_data: bytes) -> None:
+    """The subscriptions' callback: no executor runs them, :meth:`RecorderNode.poll` takes the messages."""
 
 
 DRAIN_QUIET_S = 0.3  # after the stop signal: record until nothing has arrived for this long
@@ -95,29 +116,32 @@ def main(args=None) -> int:
         return 2
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda signum, _f: stop.append(signum))
-    node = ex = None
+    node = None
     try:
-        from tvsim.bus.ros import own_executor
-
         node = RecorderNode()
-        ex = own_executor(node)
+        if not node.lockstep:  # after the middleware's threads started: the nice value is this thread's alone
+            from tvsim.graph.rt_host import apply_rt_settings
+
+            for line in apply_rt_settings(load_bus().nodes["recorder"], "recorder"):
+                print(f"recorder: {line}", flush=True)
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
-            ex.spin_once(timeout_sec=0.1)
+            if not node.poll():
+                time.sleep(POLL_PERIOD_S)
         t_end = time.monotonic() + DRAIN_MAX_S
-        seen, quiet_since = node.received, time.monotonic()
+        quiet_since = time.monotonic()
         while rclpy.ok() and time.monotonic() < t_end and time.monotonic() - quiet_since < DRAIN_QUIET_S:
-            ex.spin_once(timeout_sec=0.02)
-            if node.received != seen:
-                seen, quiet_since = node.received, time.monotonic()
+            if node.poll():
+                quiet_since = time.monotonic()
+            else:
+                time.sleep(POLL_PERIOD_S)
     finally:
         if node is not None:
             if node.bag is not None:
                 node.bag.finish()
             if node.live is not None:
                 node.live.close()
-            swept = f" ({ex.stranded} of them taken from a reader queue whose events were lost)" if ex is not None and ex.stranded else ""
-            print(f"recorder wrote {node.received} messages{swept}", flush=True)
+            print(f"recorder wrote {node.received} messages", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

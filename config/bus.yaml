@@ -147,9 +147,9 @@ topics:
     type: tvsim_msgs/msg/LockstepTick
     publisher: supervisor
     subscribers: [flight_conditions, controller, nozzle_kinematics, actuators, load_estimator, engine, recorder]
-    rate_hz: 200
+    rate_hz: null   # on event: one per tick (200 Hz) under the strict protocol, fewer with a lead; realtime start and stop
     qos: lockstep
-    description: lockstep mode only, the supervisor announces the horizon tick; nodes step their due ticks up to it
+    description: the supervisor's clock announcements; lockstep, up to 200 Hz, the horizon tick (nodes step their due ticks up to it); realtime, only the start (stamped with the wall time of tick 0), a restarted node's start tick and the stop
   - name: /tvsim/tick_done
     type: tvsim_msgs/msg/LockstepTick
     publisher: all

@@ -72,6 +72,19 @@ def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_
     assert np.percentile(e, 50) < 1.0 and np.percentile(e, 99) < 5.0, (np.percentile(e, 50), np.percentile(e, 99), e.max())
 
 
+def test_realtime_bag_times_are_receptions_after_the_stamps(realtime_bag, tmp_path, run_cli):
+    """Realtime log time = the DDS reception stamp at the recorder: after the header stamp, within
+    milliseconds; the start and stop ticks are stamped and not judged as a periodic stream."""
+    rep = json.loads(run_cli("analyze", str(realtime_bag), "--json", "--settle", "1", timeout=RUN_TIMEOUT_S).stdout)
+    topics = rep["topics"]  # after the first second, where the readers are still being matched
+    for name in ("/nozzle/actuator_state", "/engine/state", "/fadec/command"):
+        t = topics[name]
+        assert 0.0 < t["latency_p50_ms"] < 20.0 and t["latency_p99_ms"] < 200.0, (name, t)
+    tick = topics["/tvsim/tick"]
+    assert tick["count"] >= 1 and tick["configured_hz"] is None, tick  # the stop tick (the start is in the first second)
+    assert 0.0 <= tick["latency_p99_ms"] < 1000.0 and tick["jitter_max_ms"] < 1000.0, tick
+
+
 def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path, run_cli):
     from tvsim.sim_cli import build_runner
 

@@ -70,10 +70,14 @@ def _health_and_faults(bag: Path) -> tuple[dict, list]:
     return health, faults
 
 
+TICK_TOPIC = "/tvsim/tick"
+
+
 def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     """(report, signals) of one bag; raises BadBag with a one-line reason.
 
     ``settle_s``: bus timing leaves out each topic's first seconds (see :func:`topic_timing`)."""
+    from tvsim.bag.reader import read_manifest
     from tvsim.bag.signals import bag_summary
     from tvsim.bag.timing import topic_timing
     from tvsim.bus.topics import load_bus
@@ -81,7 +85,10 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     bag = Path(bag)
     state = bag_state(bag)
     bus = load_bus()
-    timing = topic_timing(bag, {t.name: t.rate_hz for t in bus.topics}, settle_s)
+    rates = {t.name: t.rate_hz for t in bus.topics}
+    if read_manifest(bag).get("clock_mode") == "realtime":
+        rates[TICK_TOPIC] = None  # realtime: the start, a restarted node's start and the stop; not a periodic stream
+    timing = topic_timing(bag, rates, settle_s)
     unknown = sorted(set(timing) - {t.name for t in bus.topics})
     try:
         summary, run = bag_summary(bag)

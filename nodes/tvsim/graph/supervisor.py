@@ -342,6 +342,7 @@ def _run(plan: _Plan, progress) -> RunResult:
     live, launched, ready_timeout_s = plan.live, plan.launched, plan.ready_timeout_s
     rates = Rates.from_bus(bus)
     n_ticks = int(round(sim_s / rates.base_s))
+    last_tick_ns = [0]  # lockstep: the stamp of the last tick announced (the stop tick's stamp)
     stop_reason: list[str] = []
 
     def on_signal(signum, frame):  # noqa: ARG001
@@ -429,6 +430,7 @@ def _run(plan: _Plan, progress) -> RunResult:
                     announced = target
                     t_ns = int(round(announced * rates.base_s * 1e9))
                     tick = set_header(LockstepTick(tick=announced), t_ns, 0)
+                    last_tick_ns[0] = t_ns
                     tick_pub.publish(tick)
                     cl = Clock()
                     cl.clock = tick.header.stamp
@@ -466,7 +468,9 @@ def _run(plan: _Plan, progress) -> RunResult:
         sys.stderr.flush()
     finally:
         # a completed realtime run tells the nodes where it ends, so each finishes its scheduled steps
-        tick_pub.publish(LockstepTick(tick=n_ticks if code == 0 and clock == "realtime" else 0, stop=True))
+        # stamped like the ticks before it: wall time in realtime, the last tick's simulated time in lockstep
+        stop_ns = time.time_ns() if clock == "realtime" else last_tick_ns[0]
+        tick_pub.publish(set_header(LockstepTick(tick=n_ticks if code == 0 and clock == "realtime" else 0, stop=True), stop_ns, 0))
         _stop_all(g.procs)
         node.destroy_node()
         rclpy.try_shutdown()

@@ -142,7 +142,7 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool
         warm = build_runner("cruise_vector_20", mode)  # first calls: table caches, numba dispatch; not the rate
         warm.sc = warm.sc.model_copy(update={"duration_s": 1.0})
         warm.run()
-        res = min((build_runner("cruise_vector_20", mode).run() for _ in range(1 if quick else 3)), key=lambda r: r.wall_s)
+        res = min((build_runner("cruise_vector_20", mode).run() for _ in range(2 if quick else 3)), key=lambda r: r.wall_s)
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
     progress("batch sweep, 2 workers")
@@ -194,6 +194,16 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
             lines += ["", "End to end, FADEC nozzle command -> actuator command -> actuator state -> nozzle state -> engine "
                       f"state, {rt['e2e_chains']} chains: p50 {rt['e2e_latency_p50_ms']:.2f}, p99 {rt['e2e_latency_p99_ms']:.2f}, "
                       f"max {rt['e2e_latency_max_ms']:.2f} ms (sum of the five hops' own p99: {rt['e2e_hop_p99_sum_ms']:.2f} ms)"]
+        if "bus_missed_periods" in rt:
+            lines += ["", f"A bare loop beside the graph (its own process, 200 Hz): wake-up lateness p50 {rt['floor_during_p50_ms']:.2f}, "
+                      f"p99 {rt['floor_during_p99_ms']:.2f}, max {rt['floor_during_max_ms']:.2f} ms. Periods missed on the bus "
+                      f"(a data topic's stamps over two periods apart): {rt['bus_missed_periods']}, of them "
+                      f"{rt['bus_missed_periods_in_machine_stalls']} while the bare loop was as late (the machine stalled)."]
+    par = res.get("graph", {}).get("parallel", {})
+    for k, rows in (par.get("stalls_by_count") or {}).items():
+        lines += [f"{k} graphs at once: periods missed on the bus per graph "
+                  + ", ".join(f"{r['bus_missed_periods']} ({r['bus_missed_periods_in_machine_stalls']} in machine stalls)" for r in rows)
+                  + (f"; the bare loop beside them p99 {rows[0]['floor_during_p99_ms']:.2f}, max {rows[0]['floor_during_max_ms']:.2f} ms." if rows else ".")]
     lines += ["", "## Model figures", "", "| figure | value |", "|---|---|"]
     for k, v in res.items():
         if k in TARGETS or k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs", "graph"):

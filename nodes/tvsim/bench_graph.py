@@ -20,7 +20,7 @@ SETTLE_S = 1.0  # the first second of a realtime run (endpoint matching, first-s
 # of each chain is the sum of its five hops (bag/timing.py chain_latency)
 E2E_CHAIN = ("/fadec/nozzle_command", "/nozzle/actuator_command", "/nozzle/actuator_state", "/nozzle/state", "/engine/state")
 
-__all__ = ["bare_loop_lateness", "rclpy_floor_latency", "lockstep_rtf", "realtime_graph", "graph_figures"]
+__all__ = ["bare_loop_lateness", "rclpy_floor_latency", "lockstep_rtf", "realtime_graph", "stall_attribution", "graph_figures"]
 
 
 def bare_loop_lateness(rate_hz: float = 200.0, seconds: float = 5.0) -> dict:
@@ -118,8 +118,77 @@ def _cpu_sampler(stop: threading.Event, out: dict) -> None:
     out.update({k: float(np.median(v[1:] or v)) for k, v in samples.items() if v})
 
 
+_SENTINEL = r"""
+import signal, sys, time
+period = 1.0 / float(sys.argv[1])
+stop = []
+signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+t0, n, out = time.monotonic(), 1, []
+print("ready", flush=True)
+while not stop:
+    deadline = t0 + n * period
+    left = deadline - time.monotonic()
+    if left > 0:
+        time.sleep(left)
+    late = time.monotonic() - deadline
+    out.append(f"{time.time_ns()} {late * 1e3:.4f}")
+    n += max(1, int(late / period) + 1)  # after a stall, the next deadline ahead (as the nodes do)
+print(" ".join(out), flush=True)
+"""
+
+
+def _sentinel(rate_hz: float = 200.0) -> subprocess.Popen:
+    """A bare loop in its own process beside the graph (until SIGTERM): the machine's own wake-up
+    lateness in the same seconds."""
+    p = subprocess.Popen([sys.executable, "-c", _SENTINEL, str(rate_hz)], stdout=subprocess.PIPE, text=True)
+    p.stdout.readline()  # "ready"
+    return p
+
+
+def _sentinel_result(p: subprocess.Popen) -> np.ndarray:
+    """Stop the sentinel; its (wake wall time [ns], lateness [ms]) rows."""
+    p.terminate()
+    out, _ = p.communicate(timeout=60)
+    vals = out.split()
+    return np.array([(int(vals[i]), float(vals[i + 1])) for i in range(0, len(vals) - 1, 2)], dtype=float).reshape(-1, 2)
+
+
+def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_S) -> dict:
+    """Missed periods on the bus (a data topic's header stamps more than two periods apart: a step
+    started a full period late) and how many of them a bare loop beside the graph also saw: its
+    wake-up that late in the same interval (the whole machine stalled, not the node)."""
+    from tvsim.bag.reader import iter_raw
+    from tvsim.bag.timing import header_stamp_ns
+    from tvsim.bus.topics import load_bus
+
+    rates = {t.name: t.rate_hz for t in load_bus().topics if t.rate_hz and t.name.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
+    stamps: dict[str, list[int]] = {n: [] for n in rates}
+    for topic, _t, _log, _pub, data in iter_raw(bag, list(rates)):
+        stamps[topic].append(header_stamp_ns(data))
+    wake, late = (sentinel[:, 0], sentinel[:, 1]) if sentinel.size else (np.zeros(0), np.zeros(0))
+    every = [x for v in stamps.values() for x in v]
+    if every:  # the loop's figures over the steady run only (as the bus timing: start-up left out)
+        keep = (wake >= min(every) + settle_s * 1e9) & (wake <= max(every))
+        wake, late = wake[keep], late[keep]
+    missed = in_stalls = 0
+    for name, st_list in stamps.items():
+        st = np.sort(np.array(st_list, dtype=np.int64))
+        st = st[st >= st.min() + int(settle_s * 1e9)] if st.size else st
+        period_ns = 1e9 / rates[name]
+        for a, b in zip(st[:-1][np.diff(st) > 2 * period_ns], st[1:][np.diff(st) > 2 * period_ns]):
+            missed += 1
+            sel = (wake > a) & (wake <= b + period_ns)  # the loop's wake-ups in that gap
+            if np.any(late[sel] * 1e6 > period_ns):
+                in_stalls += 1
+    return {"bus_missed_periods": missed, "bus_missed_periods_in_machine_stalls": in_stalls,
+            "floor_during_p50_ms": float(np.percentile(late, 50)) if late.size else float("nan"),
+            "floor_during_p99_ms": float(np.percentile(late, 99)) if late.size else float("nan"),
+            "floor_during_max_ms": float(late.max()) if late.size else float("nan")}
+
+
 def realtime_graph(sim_s: float = 20.0) -> dict:
-    """A recorded realtime run of cruise_vector_20: per-topic timing, deadline misses, latency, CPU."""
+    """A recorded realtime run of cruise_vector_20: per-topic timing, deadline misses, latency, CPU,
+    and a bare loop beside it (the machine's stalls in the same seconds)."""
     from tvsim.bag.analysis import analyze
     from tvsim.bag.timing import chain_latency
     from tvsim.graph.supervisor import run
@@ -129,13 +198,16 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         stop, cpu = threading.Event(), {}
         th = threading.Thread(target=_cpu_sampler, args=(stop, cpu), daemon=True)
         th.start()
+        sentinel = _sentinel()
         res = run("cruise_vector_20", "realtime", bag, sim_s, None, True, None)
+        floor_during = _sentinel_result(sentinel)
         stop.set()
         th.join()
         if res.code != 0:
             return {"error": res.reason}
         rep, _ = analyze(bag, settle_s=SETTLE_S)
         chain = chain_latency(bag, E2E_CHAIN, settle_s=SETTLE_S)
+        stalls = stall_attribution(bag, floor_during)
     data = {n: t for n, t in rep["topics"].items() if n.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
     return {
         "duration_s": sim_s, "settle_s": SETTLE_S,
@@ -147,6 +219,7 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         "e2e_latency_p50_ms": chain["p50_ms"], "e2e_latency_p99_ms": chain["p99_ms"], "e2e_latency_max_ms": chain["max_ms"],
         "e2e_chains": chain["count"], "e2e_hop_p99_sum_ms": chain["hop_p99_sum_ms"],
         "deadline_miss_pct": _miss_pct_of(rep),
+        **stalls,
         "cpu_pct_per_process": cpu,
         "cpu_cores_total": sum(cpu.values()) / 100.0,
         "metrics": {k: rep["metrics"].get(k) for k in ("nl_variation_pct", "sm_hpc_variation_pct", "a8_upper_fluctuation_pct")},
@@ -175,19 +248,23 @@ def parallel_graphs(single_miss_pct: float, sim_s: float, max_graphs: int = 3, l
     if not single_miss_pct < limit_pct:
         return {"graphs": 0, "miss_pct_by_count": by_count, "limit_pct": limit_pct}
     ok = 1
+    stalls: dict[int, list[dict]] = {}
     for k in range(2, max_graphs + 1):
         with tempfile.TemporaryDirectory(prefix="tvsim-bench-par-") as tmp:
             bags = [Path(tmp) / f"g{i}" for i in range(k)]
+            sentinel = _sentinel()
             procs = [subprocess.Popen([sys.executable, "-m", "tvsim", "run", "cruise_vector_20", "--clock", "realtime",
                                        "--duration", f"{sim_s:g}", "--domain", "auto", "--record", str(b), "--quiet"],
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for b in bags]
             codes = [p.wait() for p in procs]
+            floor_during = _sentinel_result(sentinel)
             misses = [_miss_pct(b) if c == 0 else float("inf") for b, c in zip(bags, codes)]
+            stalls[k] = [stall_attribution(b, floor_during) for b, c in zip(bags, codes) if c == 0]
         by_count[k] = max(misses)
         if not by_count[k] < limit_pct:
             break
         ok = k
-    return {"graphs": ok, "miss_pct_by_count": by_count, "limit_pct": limit_pct}
+    return {"graphs": ok, "miss_pct_by_count": by_count, "limit_pct": limit_pct, "stalls_by_count": stalls}
 
 
 def graph_figures(quick: bool, progress=lambda s: None) -> dict:

@@ -220,6 +220,8 @@ def record_cmd(
     manifest: Optional[Path] = typer.Option(None, "--manifest", help="JSON file with the run manifest to store in the MCAP."),
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also feed a live Rerun recording into this .rrd file."),
     rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the live Rerun stream (prints the URLs)."),
+    wait_for: str = typer.Option("", "--wait-for", help="Comma list of topics: print 'recorder ready' only once the "
+                                 "recorder's reader of each has matched a publisher."),
 ) -> None:
     """Record every topic of the bus table to a rosbag2 MCAP bag until Ctrl-C.
 
@@ -233,6 +235,8 @@ def record_cmd(
             "-p", _str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if rerun_serve else 'false'}"]
     if manifest is not None:
         args += ["-p", _str_param("manifest", manifest)]
+    if wait_for:
+        args += ["-p", _str_param("wait_for", wait_for)]
     raise typer.Exit(main(args))
 
 

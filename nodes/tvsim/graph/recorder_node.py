@@ -34,6 +34,7 @@ from tvsim.bus.topics import load_bus
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
 READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
+MATCH_TIMEOUT_S = 60.0  # the supervisor's own readiness timeout reports what is missing after that
 POLL_PERIOD_S = 0.002  # how often the reader queues are emptied
 
 
@@ -48,6 +49,7 @@ class RecorderNode(Node):
         self.declare_parameter("manifest", "")
         self.declare_parameter("rerun_out", "")
         self.declare_parameter("rerun_serve", False)
+        self.declare_parameter("wait_for", "")
         out_text = self.get_parameter("out").value
         self.lockstep = self.get_parameter("clock").value == "lockstep"
         bus = load_bus()
@@ -68,12 +70,27 @@ class RecorderNode(Node):
 
             self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
         self.received = 0
+        self.wait_for = [x for x in str(self.get_parameter("wait_for").value).split(",") if x]
         self._subs = []
+        self._bus = bus
         for t in bus.topics:
-            qos = qos_profile(bus.qos_of(t))
-            qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
-            self._subs.append((t.name, self.create_subscription(message_class(t.type), t.name, _never_called, qos, raw=True)))
+            self._subscribe(t)
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
+
+    def _subscribe(self, t) -> None:
+        qos = qos_profile(self._bus.qos_of(t))
+        qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
+        self._subs.append((t.name, self.create_subscription(message_class(t.type), t.name, _never_called, qos, raw=True)))
+
+    def unmatched(self) -> list[str]:
+        """The ``wait_for`` topics whose reader here has not matched a publisher yet.
+
+        A writer can see the recorder's reader before that reader sees the writer (discovery runs
+        both ways, apart), and a reliable volatile reader that matches late misses what was sent
+        before. So the recorder says "recorder ready" (which the supervisor waits for before the
+        run starts) only once each of these readers has matched a publisher."""
+        subs = dict(self._subs)
+        return [name for name in self.wait_for if name in subs and subs[name].get_publisher_count() < 1]
 
     def poll(self) -> int:
         """Take and write every waiting message of every topic; how many there were."""
@@ -124,6 +141,12 @@ def main(args=None) -> int:
 
             for line in apply_rt_settings(load_bus().nodes["recorder"], "recorder"):
                 print(f"recorder: {line}", flush=True)
+        t_match = time.monotonic()
+        while not stop and rclpy.ok() and node.unmatched() and time.monotonic() - t_match < MATCH_TIMEOUT_S:
+            if not node.poll():
+                time.sleep(POLL_PERIOD_S)
+        if node.unmatched():
+            print(f"recorder: no publisher matched after {MATCH_TIMEOUT_S:g} s on {', '.join(node.unmatched())}", flush=True)
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
             if not node.poll():

@@ -54,8 +54,10 @@ def _die_with_parent() -> None:
         pass
 
 
-def _pump(proc: subprocess.Popen, prefix: str, quiet: bool) -> None:
+def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Event | None = None) -> None:
     for line in proc.stdout:
+        if ready is not None and line.strip() == f"{prefix} ready":
+            ready.set()
         if not quiet or line.startswith("rerun live:"):  # where to watch is shown even when quiet
             sys.stderr.write(f"[{prefix}] {line}")
 
@@ -128,6 +130,7 @@ class _Graph:
         self.policy = {n: ("restart" if n in restart else bus.nodes[n].on_exit) for n in GRAPH_NODES}
         self.restarts: dict[str, int] = {n: 0 for n in GRAPH_NODES}
         self.procs: dict[str, subprocess.Popen] = {}
+        self.ready: dict[str, threading.Event] = {}
         self.heard: dict[str, float] = {}
         self.states: dict[str, int] = {}
         self.rejoining: dict[str, float] = {}  # node -> when its restart was launched
@@ -159,7 +162,8 @@ class _Graph:
         # (a session per node put each in a scheduler group of its own: docs/REALTIME.md)
         self.procs[name] = p
         self.states.pop(name, None)
-        threading.Thread(target=_pump, args=(p, name, self.quiet), daemon=True).start()
+        self.ready[name] = threading.Event()  # set when the process prints "NAME ready"
+        threading.Thread(target=_pump, args=(p, name, self.quiet, self.ready[name]), daemon=True).start()
 
     def _restart_or_stop(self, name: str, why: str) -> None:
         self.fault("node_exit" if "exited" in why else "node_silent", why, 2)
@@ -367,7 +371,10 @@ def _run(plan: _Plan, progress) -> RunResult:
 
         mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
         mf.write_text(json.dumps({**_manifest(sc_path, clock, controller), "duration_s": sim_s}))
-        cmds["recorder"] = base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)] + live_args
+        waits = [t.name for t in bus.topics if t.rate_hz and (t.publisher in launched or t.publisher in external)]
+        waits += [t for t in replay_topics if t not in waits] + ["/tvsim/tick"]
+        cmds["recorder"] = (base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)] + live_args
+                            + ["--wait-for", ",".join(waits)])
     elif live_args:
         cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
     cmds.update({n: base + ["node", n] + ros for n in launched})
@@ -404,6 +411,8 @@ def _run(plan: _Plan, progress) -> RunResult:
             unmatched += rp.unmatched() if rp is not None else []  # the replay's writers see their readers
             # in lockstep an external node steps on the ticks too: it must be subscribed before tick 0
             want_tick = len(launched) + (len(external) if clock == "lockstep" else 0) + (1 if record is not None else 0)
+            if "recorder" in g.ready and not g.ready["recorder"].is_set():  # its readers matched (recorder_node.py)
+                missing = missing + ["recorder"]
             if not missing and not unmatched and tick_pub.get_subscription_count() >= want_tick:
                 for n in external:
                     check_external(node, bus, n)  # raises _Stop naming the topic, the type or the QoS that is wrong
@@ -512,8 +521,24 @@ def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: 
         else:
             continue
         if got.get(t.name, 0) < want:
-            short.append(f"{t.name} {got.get(t.name, 0)} of {want}")
+            short.append(f"{t.name} {got.get(t.name, 0)} of {want} ({_seq_ranges(bag, t.name)})")
     return ", ".join(short)
+
+
+def _seq_ranges(bag: Path, topic: str) -> str:
+    """Which sequence numbers of a topic the bag holds, as ranges ('seq 0-21, 40-52'): where a loss was."""
+    from tvsim.bag.reader import iter_raw
+    from tvsim.bag.timing import header_fields
+
+    seqs = sorted(q for _t, _ty, _l, _p, d in iter_raw(bag, [topic]) if (q := header_fields(d)[1]) is not None)
+    if not seqs:
+        return "none"
+    runs, start = [], seqs[0]
+    for a, b in zip(seqs, seqs[1:] + [None]):
+        if b is None or b != a + 1:
+            runs.append(f"{start}-{a}" if a != start else f"{a}")
+            start = b
+    return "seq " + ", ".join(runs)
 
 
 def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0) -> None:

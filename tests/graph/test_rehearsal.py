@@ -35,6 +35,7 @@ def test_each_of_our_nodes_passes_its_rehearsal(node, ros_env, run_cli):
     assert rc == 0 and rep["passed"], rep["failed"]
     checks = _by_name(rep)
     assert checks["discovered on the bus"]["passed"]
+    assert checks["heartbeat /tvsim/health"]["passed"] and "jitter /tvsim/health" not in checks  # judged by its deadline
     assert any(n.startswith("rate /") and c["passed"] for n, c in checks.items())
     if node != "flight_conditions":  # a source node has no input to stimulate
         stim = [c for n, c in checks.items() if n.startswith("response ")]

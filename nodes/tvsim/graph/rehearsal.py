@@ -347,6 +347,9 @@ def _discover(node, h: _Harness, timeout_s: float, proc, rep: RehearsalReport) -
     return offered
 
 
+HEALTH_TOPIC = "/tvsim/health"
+
+
 def _gap_ms(rows: list, a: float, b: float) -> float:
     """Longest silence of an output within [a, b] (monotonic) [ms]."""
     ts = [a] + [r[0] for r in rows if a <= r[0] <= b] + [b]
@@ -367,6 +370,11 @@ def _judge(rep: RehearsalReport, h: _Harness, tl: _Timeline, t0: float, end: flo
         err = 100.0 * (rate / t.rate_hz - 1.0)
         rep.checks.append(Check(f"rate {t.name}", abs(err) <= lim.rate_tolerance_pct, f"{rate:.2f} Hz ({err:+.2f} %)",
                                 f"{t.rate_hz:g} Hz +- {lim.rate_tolerance_pct:g} %"))
+        if t.name == HEALTH_TOPIC:  # a heartbeat: judged by its QoS deadline (liveliness), not as a control signal's period
+            gap = float(np.max(np.diff(stamps))) * 1e-6
+            dl = h.bus.qos_of(t).deadline_ms or 1000.0
+            rep.checks.append(Check(f"heartbeat {t.name}", gap <= dl, f"longest interval {gap:.1f} ms", f"<= {dl:g} ms (QoS deadline)"))
+            continue
         jit = np.abs(np.diff(stamps) * 1e-6 - 1e3 / t.rate_hz)
         p99 = float(np.percentile(jit, 99))
         rep.checks.append(Check(f"jitter {t.name}", p99 <= lim.jitter_p99_ms, f"p99 {p99:.2f} ms, max {jit.max():.1f} ms",

@@ -51,7 +51,7 @@ qos_profiles:
 
 # Per node, optional realtime-host settings (docs/REALTIME.md): cpu_affinity [CPU ids], nice (-20..19;
 # below 0 needs CAP_SYS_NICE) and sched_fifo_priority (1-99, needs CAP_SYS_NICE). On this shared 2-core VM
-# affinity and SCHED_FIFO did not help; the recorder at nice 10 did (fewer deadline misses, lower jitter).
+# affinity and SCHED_FIFO did not help; the recorder at nice 10 cut misses but delays its log times (docs/REALTIME.md).
 # phase_ms (realtime): the node steps at tick-0 wall time + phase + n periods. The phases form the
 # bus frame schedule, in data-flow order (controller -> kinematics -> actuators -> engine), so the
 # processes take turns on the CPUs instead of all waking at once, and each reads fresh inputs.
@@ -84,7 +84,6 @@ nodes:
     description: launches and watches the nodes; drives /clock in lockstep mode
   recorder:
     description: writes every topic to a rosbag2-compatible MCAP bag
-    nice: 10   # realtime: its Python thread yields the CPUs to the nodes' steps; log times are the DDS reception stamps
 
 topics:
   - name: /fcc/flight_condition

@@ -73,7 +73,7 @@ def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_
 
 
 def test_realtime_bag_times_are_receptions_after_the_stamps(realtime_bag, tmp_path, run_cli):
-    """Realtime log time = the DDS reception stamp at the recorder: after the header stamp, within
+    """Realtime log time = when the recorder received the message: after the header stamp, within
     milliseconds; the start and stop ticks are stamped and not judged as a periodic stream."""
     rep = json.loads(run_cli("analyze", str(realtime_bag), "--json", "--settle", "1", timeout=RUN_TIMEOUT_S).stdout)
     topics = rep["topics"]  # after the first second, where the readers are still being matched

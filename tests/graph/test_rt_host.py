@@ -41,8 +41,6 @@ def test_a_refused_setting_is_reported_and_the_process_runs_on() -> None:
     assert got["lines"][1] == "nice 2" and got["nice"] == 2
 
 
-def test_defaults_nice_only_the_recorder() -> None:
-    bus = load_bus()
-    assert bus.nodes["recorder"].nice == 10
-    assert all(spec.nice is None for name, spec in bus.nodes.items() if name != "recorder")
+def test_no_process_is_niced_by_default() -> None:
+    assert all(spec.nice is None for spec in load_bus().nodes.values())
     assert NodeSpec.model_fields["nice"].default is None

@@ -4,17 +4,8 @@ It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve``),
 view adds no subscriber to the bus; with ``out`` empty it writes no bag (``--no-record``).
 
 Log time: in lockstep the message's header stamp (simulation time, as rosbag2 records with
-use_sim_time); in realtime the DDS reception timestamp of the sample (``received_timestamp``, set
-by the middleware's receive thread: rosbag2's default). Publish time: the header stamp. The run
-manifest goes into the MCAP as a metadata record.
-
-No executor: every ``POLL_PERIOD_S`` the recorder takes what waits in each subscription's reader
-queue, with its MessageInfo (Jazzy's EventsExecutor cannot hand a raw message with it, and loses
-events under bursts: tvsim.bus.ros.Spinner). The readers keep up to ``READER_DEPTH`` samples, so
-nothing is lost between polls, and the log time does not depend on when Python got to the
-message. That lets the recorder's Python thread run at a lower priority (``nice`` in its
-config/bus.yaml entry, realtime only) without moving any time it writes: it yields the CPUs to the
-nodes' steps (docs/REALTIME.md).
+use_sim_time); in realtime the receive wall time (rosbag2's default). Publish time: the
+header stamp. The run manifest goes into the MCAP as a metadata record.
 """
 
 from __future__ import annotations
@@ -35,7 +26,6 @@ __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
 READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
 MATCH_TIMEOUT_S = 60.0  # the supervisor's own readiness timeout reports what is missing after that
-POLL_PERIOD_S = 0.002  # how often the reader queues are emptied
 
 
 
@@ -71,16 +61,12 @@ class RecorderNode(Node):
             self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
         self.received = 0
         self.wait_for = [x for x in str(self.get_parameter("wait_for").value).split(",") if x]
-        self._subs = []
-        self._bus = bus
+        self._subs: dict = {}
         for t in bus.topics:
-            self._subscribe(t)
+            qos = qos_profile(bus.qos_of(t))
+            qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
+            self._subs[t.name] = self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos, raw=True)
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
-
-    def _subscribe(self, t) -> None:
-        qos = qos_profile(self._bus.qos_of(t))
-        qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
-        self._subs.append((t.name, self.create_subscription(message_class(t.type), t.name, _never_called, qos, raw=True)))
 
     def unmatched(self) -> list[str]:
         """The ``wait_for`` topics whose reader here has not matched a publisher yet.
@@ -89,32 +75,21 @@ class RecorderNode(Node):
         both ways, apart), and a reliable volatile reader that matches late misses what was sent
         before. So the recorder says "recorder ready" (which the supervisor waits for before the
         run starts) only once each of these readers has matched a publisher."""
-        subs = dict(self._subs)
-        return [name for name in self.wait_for if name in subs and subs[name].get_publisher_count() < 1]
+        return [n for n in self.wait_for if n in self._subs and self._subs[n].get_publisher_count() < 1]
 
-    def poll(self) -> int:
-        """Take and write every waiting message of every topic; how many there were."""
-        n = 0
-        for topic, sub in self._subs:
-            while True:
-                with sub.handle:
-                    got = sub.handle.take_message(sub.msg_type, True)
-                if got is None:
-                    break
-                data, info = got
-                if self.bag is not None:
-                    stamp = header_stamp_ns(data)
-                    # lockstep: the simulated time of the stamp; realtime: when the middleware received it
-                    self.bag.write(topic, data, stamp if self.lockstep else int(info["received_timestamp"]), stamp)
-                if self.live is not None:
-                    self.live.feed(topic, data)
-                n += 1
-        self.received += n
-        return n
+    def _make_cb(self, topic: str):
+        def on_message(data: bytes) -> None:
+            if self.bag is not None:
+                stamp = header_stamp_ns(data)
+                # realtime: log time = when the events executor hands the message over (it runs the
+                # callback as the middleware signals it); lockstep: the simulated time of the stamp.
+                # (The Jazzy EventsExecutor cannot hand raw messages with their MessageInfo.)
+                self.bag.write(topic, data, stamp if self.lockstep else time.time_ns(), stamp)
+            if self.live is not None:
+                self.live.feed(topic, data)
+            self.received += 1
 
-
-def _never_called(_data: bytes) -> None:
-    """The subscriptions' callback: no executor runs them, :meth:`RecorderNode.poll` takes the messages."""
+        return on_message
 
 
 DRAIN_QUIET_S = 0.3  # after the stop signal: record until nothing has arrived for this long
@@ -133,38 +108,39 @@ def main(args=None) -> int:
         return 2
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda signum, _f: stop.append(signum))
-    node = None
+    node = ex = None
     try:
+        from tvsim.bus.ros import own_executor
+
         node = RecorderNode()
-        if not node.lockstep:  # after the middleware's threads started: the nice value is this thread's alone
+        if not node.lockstep:  # cpu_affinity / nice / sched_fifo_priority of its config/bus.yaml entry (off by default)
             from tvsim.graph.rt_host import apply_rt_settings
 
             for line in apply_rt_settings(load_bus().nodes["recorder"], "recorder"):
                 print(f"recorder: {line}", flush=True)
+        ex = own_executor(node)
         t_match = time.monotonic()
         while not stop and rclpy.ok() and node.unmatched() and time.monotonic() - t_match < MATCH_TIMEOUT_S:
-            if not node.poll():
-                time.sleep(POLL_PERIOD_S)
+            ex.spin_once(timeout_sec=0.02)
         if node.unmatched():
             print(f"recorder: no publisher matched after {MATCH_TIMEOUT_S:g} s on {', '.join(node.unmatched())}", flush=True)
         print("recorder ready", flush=True)
         while not stop and rclpy.ok():
-            if not node.poll():
-                time.sleep(POLL_PERIOD_S)
+            ex.spin_once(timeout_sec=0.1)
         t_end = time.monotonic() + DRAIN_MAX_S
-        quiet_since = time.monotonic()
+        seen, quiet_since = node.received, time.monotonic()
         while rclpy.ok() and time.monotonic() < t_end and time.monotonic() - quiet_since < DRAIN_QUIET_S:
-            if node.poll():
-                quiet_since = time.monotonic()
-            else:
-                time.sleep(POLL_PERIOD_S)
+            ex.spin_once(timeout_sec=0.02)
+            if node.received != seen:
+                seen, quiet_since = node.received, time.monotonic()
     finally:
         if node is not None:
             if node.bag is not None:
                 node.bag.finish()
             if node.live is not None:
                 node.live.close()
-            print(f"recorder wrote {node.received} messages", flush=True)
+            swept = f" ({ex.stranded} of them taken from a reader queue whose events were lost)" if ex is not None and ex.stranded else ""
+            print(f"recorder wrote {node.received} messages{swept}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -13,6 +13,7 @@ def _fake() -> dict:
            "actuator_bank_step_s": 0.000075, "runner_cruise_vector_20_baseline_real_time_factor": 5.0,
            "graph": {"lockstep_rtf": 0.6, "floor_loop": {"p99_ms": 6.0}, "floor_rclpy": {"p99_ms": 4.0},
                      "realtime": {"duration_s": 10.0, "jitter_p99_ms": 30.0, "deadline_miss_pct": 20.0,
+                                  "deadline_miss_pct_beyond_floor": 0.05,
                                   "e2e_latency_p99_ms": 40.0, "e2e_latency_p50_ms": 20.0, "e2e_latency_max_ms": 60.0,
                                   "e2e_chains": 900, "e2e_hop_p99_sum_ms": 55.0, "cpu_cores_total": 1.6,
                                   "cpu_pct_per_process": {"engine": 33.0},
@@ -35,6 +36,8 @@ def test_report_has_the_issue_keys_and_judges_each_target(tmp_path):
     assert "| engine_step_p50_ms | 0.7 | <= 1 ms | yes |" in text
     assert "| inprocess_rtf | 5 | >= 20x | no |" in text
     assert "| jitter_p99_ms | 30 | <= 1.5 x floor + 1 ms | no |" in text
+    assert "| deadline_miss_pct | 20 | < 0.1 % | no |" in text
+    assert "| deadline_miss_pct_beyond_floor | 0.05 | < 0.1 % (misses the bare loop beside did not share) | yes |" in text
     assert "/engine/state" in text and "engine 33" in text
     assert "900 chains: p50 20.00, p99 40.00, max 60.00 ms (sum of the five hops' own p99: 55.00 ms)" in text
     assert set(TARGETS) <= set(data)

@@ -44,10 +44,13 @@ TARGETS = {
     "inprocess_rtf": (">= 20x", lambda v, r: v >= 20.0),
     "lockstep_rtf": (">= 3x", lambda v, r: v >= 3.0),
     "jitter_p99_ms": ("<= 1.5 x floor + 1 ms", lambda v, r: v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0),
+    "wakeup_lateness_p99_ms": ("<= 1.5 x floor + 1 ms", lambda v, r: v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0),
     "deadline_miss_pct": ("< 0.1 %", lambda v, r: v < 0.1),
+    "deadline_miss_pct_beyond_floor": ("< 0.1 % (misses the bare loop beside did not share)", lambda v, r: v < 0.1),
     "e2e_latency_p99_ms": ("<= floor + 5 ms", lambda v, r: v <= r["rclpy_floor_latency_p99_ms"] + 5.0),
     "cpu_cores_total": ("< 1 core", lambda v, r: v < 1.0),
-    "parallel_graphs": (">= 2 within the deadline-miss limit", lambda v, r: v >= 2),
+    "parallel_graphs": (">= 2 within the limit, beyond the floor", lambda v, r: v >= 2),
+    "parallel_graphs_raw": (">= 2 within the limit, all misses", lambda v, r: v >= 2),
 }
 
 
@@ -59,10 +62,13 @@ def headline(out: dict) -> dict:
         "engine_step_p50_ms": out["transient_step_p50_s"] * 1e3, "engine_step_p99_ms": out["transient_step_p99_s"] * 1e3,
         "load_model_ms": out["nozzle_load_eval_s"] * 1e3, "actuator_period_ms": out["actuator_bank_step_s"] * 1e3,
         "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"], "lockstep_rtf": g.get("lockstep_rtf"),
-        "jitter_p99_ms": rt.get("jitter_p99_ms"), "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
-        "deadline_miss_pct": rt.get("deadline_miss_pct"), "e2e_latency_p99_ms": rt.get("e2e_latency_p99_ms"),
+        "jitter_p99_ms": rt.get("jitter_p99_ms"), "wakeup_lateness_p99_ms": rt.get("wakeup_lateness_p99_ms"),
+        "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
+        "deadline_miss_pct": rt.get("deadline_miss_pct"),
+        "deadline_miss_pct_beyond_floor": rt.get("deadline_miss_pct_beyond_floor"), "e2e_latency_p99_ms": rt.get("e2e_latency_p99_ms"),
         "e2e_latency_p50_ms": rt.get("e2e_latency_p50_ms"), "e2e_hop_p99_sum_ms": rt.get("e2e_hop_p99_sum_ms"),
-        "parallel_graphs": g.get("parallel", {}).get("graphs"),  # with every graph's deadline misses < 0.1 %
+        "parallel_graphs": g.get("parallel", {}).get("graphs"),  # every graph's misses beyond the floor < 0.1 %
+        "parallel_graphs_raw": g.get("parallel", {}).get("graphs_raw"),  # every graph's misses < 0.1 %
         "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
     }
 
@@ -198,15 +204,21 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
             lines += ["", f"A bare loop beside the graph (its own process, 200 Hz): wake-up lateness p50 {rt['floor_during_p50_ms']:.2f}, "
                       f"p99 {rt['floor_during_p99_ms']:.2f}, max {rt['floor_during_max_ms']:.2f} ms. Periods missed on the bus "
                       f"(a data topic's stamps over two periods apart): {rt['bus_missed_periods']}, of them "
-                      f"{rt['bus_missed_periods_in_machine_stalls']} while the bare loop was as late (the machine stalled)."]
+                      f"{rt['bus_missed_periods_in_machine_stalls']} while the bare loop was as late (the machine stalled). "
+                      f"Steps more than a period late (from the stamps and sequence numbers): {rt['late_steps']} of "
+                      f"{rt['steps']}, of them {rt['late_steps_in_machine_stalls']} while the bare loop missed the same deadline. "
+                      "Wake-up lateness per node p50 / p99 / max [ms]: "
+                      + ", ".join(f"{n} {v['p50']:.2f} / {v['p99']:.2f} / {v['max']:.2f}"
+                                  for n, v in rt.get("wakeup_lateness_ms", {}).items()) + "."]
     par = res.get("graph", {}).get("parallel", {})
     for k, rows in (par.get("stalls_by_count") or {}).items():
-        lines += [f"{k} graphs at once: periods missed on the bus per graph "
-                  + ", ".join(f"{r['bus_missed_periods']} ({r['bus_missed_periods_in_machine_stalls']} in machine stalls)" for r in rows)
+        rows = [r for r in rows if r]
+        lines += [f"{k} graphs at once: steps more than a period late per graph "
+                  + ", ".join(f"{r['late_steps']} of {r['steps']} ({r['late_steps_in_machine_stalls']} in machine stalls)" for r in rows)
                   + (f"; the bare loop beside them p99 {rows[0]['floor_during_p99_ms']:.2f}, max {rows[0]['floor_during_max_ms']:.2f} ms." if rows else ".")]
     lines += ["", "## Model figures", "", "| figure | value |", "|---|---|"]
     for k, v in res.items():
-        if k in TARGETS or k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "parallel_graphs", "graph"):
+        if k in TARGETS or k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "graph"):
             continue
         if isinstance(v, float):
             lines.append(f"| {k} | {v * 1e3:.3f} ms |" if k.endswith("_s") else f"| {k} | {v:.4g} |")

@@ -118,6 +118,7 @@ def _cpu_sampler(stop: threading.Event, out: dict) -> None:
     out.update({k: float(np.median(v[1:] or v)) for k, v in samples.items() if v})
 
 
+SENTINEL_HZ = 200.0  # the bare loop beside a realtime graph
 _SENTINEL = r"""
 import signal, sys, time
 period = 1.0 / float(sys.argv[1])
@@ -137,7 +138,7 @@ print(" ".join(out), flush=True)
 """
 
 
-def _sentinel(rate_hz: float = 200.0) -> subprocess.Popen:
+def _sentinel(rate_hz: float = SENTINEL_HZ) -> subprocess.Popen:
     """A bare loop in its own process beside the graph (until SIGTERM): the machine's own wake-up
     lateness in the same seconds."""
     p = subprocess.Popen([sys.executable, "-c", _SENTINEL, str(rate_hz)], stdout=subprocess.PIPE, text=True)
@@ -154,33 +155,74 @@ def _sentinel_result(p: subprocess.Popen) -> np.ndarray:
 
 
 def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_S) -> dict:
-    """Missed periods on the bus (a data topic's header stamps more than two periods apart: a step
-    started a full period late) and how many of them a bare loop beside the graph also saw: its
-    wake-up that late in the same interval (the whole machine stalled, not the node)."""
+    """Deadline misses told apart from the machine's stalls, with a bare loop beside the graph.
+
+    Two counts on the data topics of a realtime bag:
+
+    - missed periods: a topic's header stamps more than two periods apart (a step started a full
+      period late), and of them those where the bare loop was that late too, in the same gap;
+    - late steps, per stepped node (its first data topic, each step one message): from the
+      stamps and sequence numbers, each step's lateness behind the node's grid of absolute
+      deadlines (``step_lateness_ns``); a step more than one period late is a deadline miss,
+      as the node counts it. It is a miss of the machine when the bare loop, at a wake-up
+      between the step's deadline and its start, was also more than that period late: the
+      bare loop would have missed the same deadline. ``deadline_miss_pct_beyond_floor`` is
+      the rest, over all steps.
+
+    The same lateness gives each node's wake-up lateness p50/p99/max (``wakeup_lateness_ms``),
+    the figure the bare loop measures of itself. (It is taken from the node's earliest step
+    over the run, so it leaves out the few tens of microseconds by which even that one was late.)
+    """
     from tvsim.bag.reader import iter_raw
-    from tvsim.bag.timing import header_stamp_ns
+    from tvsim.bag.timing import header_fields, step_lateness_ns
     from tvsim.bus.topics import load_bus
 
-    rates = {t.name: t.rate_hz for t in load_bus().topics if t.rate_hz and t.name.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
-    stamps: dict[str, list[int]] = {n: [] for n in rates}
-    for topic, _t, _log, _pub, data in iter_raw(bag, list(rates)):
-        stamps[topic].append(header_stamp_ns(data))
+    bus = load_bus()
+    data = bus.data_topics()
+    rates = {t.name: t.rate_hz for t in data}
+    stepped = {t.publisher: t.name for t in reversed(data)}  # each node's first data topic
+    rows: dict[str, list[tuple[int, int]]] = {n: [] for n in rates}
+    for topic, _t, _log, _pub, raw in iter_raw(bag, list(rates)):
+        st, seq = header_fields(raw)
+        rows[topic].append((st, -1 if seq is None else seq))
     wake, late = (sentinel[:, 0], sentinel[:, 1]) if sentinel.size else (np.zeros(0), np.zeros(0))
-    every = [x for v in stamps.values() for x in v]
+    every = [x for v in rows.values() for x, _ in v]
     if every:  # the loop's figures over the steady run only (as the bus timing: start-up left out)
         keep = (wake >= min(every) + settle_s * 1e9) & (wake <= max(every))
         wake, late = wake[keep], late[keep]
-    missed = in_stalls = 0
-    for name, st_list in stamps.items():
-        st = np.sort(np.array(st_list, dtype=np.int64))
-        st = st[st >= st.min() + int(settle_s * 1e9)] if st.size else st
+
+    def machine_late(a: float, b: float, period_ns: float) -> bool:
+        sel = (wake > a) & (wake <= b)
+        return bool(np.any(late[sel] * 1e6 > period_ns))
+
+    missed = in_stalls = steps = late_steps = late_in_stalls = 0
+    lateness_ms: dict[str, dict[str, float]] = {}
+    for name, r in rows.items():
+        if not r:
+            continue
+        arr = np.array(sorted(r), dtype=np.int64)
+        arr = arr[arr[:, 0] >= arr[0, 0] + int(settle_s * 1e9)]
+        st, sq = arr[:, 0], arr[:, 1]
         period_ns = 1e9 / rates[name]
-        for a, b in zip(st[:-1][np.diff(st) > 2 * period_ns], st[1:][np.diff(st) > 2 * period_ns]):
+        gap = np.diff(st) > 2 * period_ns
+        for a, b in zip(st[:-1][gap], st[1:][gap]):
             missed += 1
-            sel = (wake > a) & (wake <= b + period_ns)  # the loop's wake-ups in that gap
-            if np.any(late[sel] * 1e6 > period_ns):
-                in_stalls += 1
+            in_stalls += machine_late(a, b + period_ns, period_ns)  # the loop's wake-ups in that gap
+        if stepped.get(bus.topic(name).publisher) == name and st.size and np.all(sq >= 0):
+            due, lateness = step_lateness_ns(st, sq, period_ns)
+            steps += st.size
+            lateness_ms[bus.topic(name).publisher] = {"p50": float(np.percentile(lateness, 50)) / 1e6,
+                                                       "p99": float(np.percentile(lateness, 99)) / 1e6,
+                                                       "max": float(lateness.max()) / 1e6}
+            for d, s in zip(due[lateness > period_ns], st[lateness > period_ns]):
+                late_steps += 1
+                late_in_stalls += machine_late(d, s + 1e9 / SENTINEL_HZ, period_ns)  # to one bare-loop period after the start
     return {"bus_missed_periods": missed, "bus_missed_periods_in_machine_stalls": in_stalls,
+            "wakeup_lateness_ms": lateness_ms,
+            "wakeup_lateness_p99_ms": max((v["p99"] for v in lateness_ms.values()), default=float("nan")),
+            "steps": steps, "late_steps": late_steps, "late_steps_in_machine_stalls": late_in_stalls,
+            "deadline_miss_pct_bag": 100.0 * late_steps / steps if steps else float("nan"),
+            "deadline_miss_pct_beyond_floor": 100.0 * (late_steps - late_in_stalls) / steps if steps else float("nan"),
             "floor_during_p50_ms": float(np.percentile(late, 50)) if late.size else float("nan"),
             "floor_during_p99_ms": float(np.percentile(late, 99)) if late.size else float("nan"),
             "floor_during_max_ms": float(late.max()) if late.size else float("nan")}
@@ -191,6 +233,7 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
     and a bare loop beside it (the machine's stalls in the same seconds)."""
     from tvsim.bag.analysis import analyze
     from tvsim.bag.timing import chain_latency
+    from tvsim.bus.topics import load_bus
     from tvsim.graph.supervisor import run
 
     with tempfile.TemporaryDirectory(prefix="tvsim-bench-") as tmp:
@@ -208,7 +251,8 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         rep, _ = analyze(bag, settle_s=SETTLE_S)
         chain = chain_latency(bag, E2E_CHAIN, settle_s=SETTLE_S)
         stalls = stall_attribution(bag, floor_during)
-    data = {n: t for n, t in rep["topics"].items() if n.startswith(("/fcc", "/fadec", "/nozzle", "/engine"))}
+    names = {t.name for t in load_bus().data_topics()}
+    data = {n: t for n, t in rep["topics"].items() if n in names}
     return {
         "duration_s": sim_s, "settle_s": SETTLE_S,
         "topics": {n: {k: t[k] for k in ("count", "rate_hz", "configured_hz", "jitter_p50_ms", "jitter_p99_ms", "jitter_max_ms",
@@ -238,18 +282,20 @@ def _miss_pct(bag: Path) -> float:
     return _miss_pct_of(analyze(bag, settle_s=SETTLE_S)[0])
 
 
-def parallel_graphs(single_miss_pct: float, sim_s: float, max_graphs: int = 3, limit_pct: float = 0.1) -> dict:
+def parallel_graphs(single: dict, sim_s: float, max_graphs: int = 3, limit_pct: float = 0.1) -> dict:
     """How many independent graphs (each on a free ROS domain of its own) run together in realtime
-    with every graph's deadline misses under ``limit_pct``; ``single_miss_pct`` is one graph alone."""
+    with every graph's deadline misses under ``limit_pct``; ``single`` is one graph alone (the
+    realtime figures). Counted twice: on the misses beyond the machine's own stalls (a bare
+    loop beside the graphs; ``graphs``) and on all misses (``graphs_raw``)."""
     import subprocess
     import sys
 
-    by_count = {1: single_miss_pct}
-    if not single_miss_pct < limit_pct:
-        return {"graphs": 0, "miss_pct_by_count": by_count, "limit_pct": limit_pct}
-    ok = 1
+    raw = {1: single.get("deadline_miss_pct", float("inf"))}
+    beyond = {1: single.get("deadline_miss_pct_beyond_floor", float("inf"))}
     stalls: dict[int, list[dict]] = {}
     for k in range(2, max_graphs + 1):
+        if not beyond[k - 1] < limit_pct:
+            break
         with tempfile.TemporaryDirectory(prefix="tvsim-bench-par-") as tmp:
             bags = [Path(tmp) / f"g{i}" for i in range(k)]
             sentinel = _sentinel()
@@ -259,12 +305,18 @@ def parallel_graphs(single_miss_pct: float, sim_s: float, max_graphs: int = 3, l
             codes = [p.wait() for p in procs]
             floor_during = _sentinel_result(sentinel)
             misses = [_miss_pct(b) if c == 0 else float("inf") for b, c in zip(bags, codes)]
-            stalls[k] = [stall_attribution(b, floor_during) for b, c in zip(bags, codes) if c == 0]
-        by_count[k] = max(misses)
-        if not by_count[k] < limit_pct:
-            break
-        ok = k
-    return {"graphs": ok, "miss_pct_by_count": by_count, "limit_pct": limit_pct, "stalls_by_count": stalls}
+            stalls[k] = [stall_attribution(b, floor_during) if c == 0 else {} for b, c in zip(bags, codes)]
+        raw[k] = max(misses)
+        beyond[k] = max(r.get("deadline_miss_pct_beyond_floor", float("inf")) for r in stalls[k])
+
+    def count(pct: dict[int, float]) -> int:
+        n = 0
+        while n + 1 in pct and pct[n + 1] < limit_pct:
+            n += 1
+        return n
+
+    return {"graphs": count(beyond), "graphs_raw": count(raw), "miss_pct_by_count": raw,
+            "miss_pct_beyond_floor_by_count": beyond, "limit_pct": limit_pct, "stalls_by_count": stalls}
 
 
 def graph_figures(quick: bool, progress=lambda s: None) -> dict:
@@ -278,5 +330,5 @@ def graph_figures(quick: bool, progress=lambda s: None) -> dict:
     progress("realtime graph")
     rt = realtime_graph(10.0 if quick else 60.0)
     progress("parallel graphs")
-    par = parallel_graphs(rt.get("deadline_miss_pct", float("inf")), 10.0 if quick else 30.0)
+    par = parallel_graphs(rt, 10.0 if quick else 30.0)
     return {"floor_loop": floor, "floor_rclpy": rfloor, "lockstep_rtf": ls, "realtime": rt, "parallel": par}

@@ -195,15 +195,6 @@ def parse_ramp(text: str) -> list[tuple[float, float]]:
     return pts
 
 
-def _interp(pts: list[tuple[float, float]], t: float) -> float:
-    if t <= pts[0][0]:
-        return pts[0][1]
-    for (t0, v0), (t1, v1) in zip(pts, pts[1:]):
-        if t <= t1:
-            return v0 + (v1 - v0) * (t - t0) / (t1 - t0)
-    return pts[-1][1]
-
-
 def engine_transient(
     fuel_ramp: str = typer.Option("0:0.9,1:0.9,3:1.5,8:1.5", "--fuel-ramp", help="Fuel schedule TIME:KG_S,... (linear between)."),
     duration: Optional[float] = typer.Option(None, "--duration", min=0.01, help="Length [s] (default: last breakpoint)."),
@@ -222,19 +213,21 @@ def engine_transient(
 
     from tvsim.models.engine.cycle import OperatingInputs
     from tvsim.models.engine.transient import Engine, EngineInputs
+    from tvsim.models.interp import interp1
 
     if integrator not in (None, "euler", "heun"):
         raise typer.BadParameter("must be euler or heun", param_hint="--integrator")
     pts = parse_ramp(fuel_ramp)
+    ts, wfs = tuple(t for t, _ in pts), tuple(v for _, v in pts)
     m = _model(engine)
     eng = Engine(m, integrator=integrator)
     op = OperatingInputs(altitude_m=alt, mach=mach, a8_m2=a8 or m.sizing.a8_m2)
     end = duration or pts[-1][0]
     n = int(round(end / eng.dt_s))
-    state = eng.initial_state(EngineInputs(_interp(pts, 0.0), op))
+    state = eng.initial_state(EngineInputs(interp1(0.0, ts, wfs), op))
     rows = []
     for _ in track(range(n), description="transient", transient=True):
-        wf = _interp(pts, state.t_s)
+        wf = interp1(state.t_s, ts, wfs)
         t = state.t_s
         state = eng.step(state, EngineInputs(wf, op))
         p = state.point

@@ -57,3 +57,36 @@ def test_missed_periods_are_attributed_to_machine_stalls_the_bare_loop_saw(tmp_p
     res = stall_attribution(tmp_path / "bag", np.column_stack([wake, late]), settle_s=0.5)
     assert res["bus_missed_periods"] == 2 and res["bus_missed_periods_in_machine_stalls"] == 1, res
     assert res["floor_during_max_ms"] == 24.0 and res["floor_during_p50_ms"] == pytest.approx(0.1)
+
+
+def _cdr_seq(stamp_ns: int, seq: int) -> bytes:
+    """CDR of a message that starts with std_msgs/Header (empty frame id) and a uint64 seq."""
+    return _cdr(stamp_ns) + b"\x00\x00\x00" + struct.pack("<Q", seq)
+
+
+def test_late_steps_are_counted_on_the_deadline_grid_and_told_apart_from_machine_stalls(tmp_path):
+    from tvsim.bag.timing import header_fields
+    from tvsim.bench_graph import stall_attribution
+
+    assert header_fields(_cdr_seq(5 * MS, 7)) == (5 * MS, 7)
+    t0, period = 1_000 * MS, 10 * MS  # /engine/state: 100 Hz in the bus table
+    start = {k: t0 + k * period + MS // 10 for k in range(400)}  # 0.1 ms after each deadline
+    for k in range(200, 204):  # the machine stalls 30 ms: steps 200-203 start together, at 203's deadline
+        start[k] = t0 + 203 * period + MS // 2
+    for k in (300, 301, 302):  # the node alone starts step 300 25 ms late, then catches up
+        start[k] = t0 + 300 * period + 25 * MS + (k - 300) * MS // 5
+    with BagWriter(tmp_path / "bag", [TopicInfo("/engine/state", "tvsim_msgs/msg/EngineState", [], "")]) as bag:
+        for k, st in start.items():
+            bag.write("/engine/state", _cdr_seq(st, k), st + MS, st)
+    wake = np.arange(t0, t0 + 4_100 * MS, 5 * MS, dtype=float)
+    late = np.full(wake.size, 0.1)
+    late[int(np.searchsorted(wake, start[200]))] = 31.0  # the bare loop woke 31 ms late as the stall ended
+    res = stall_attribution(tmp_path / "bag", np.column_stack([wake, late]), settle_s=0.5)
+    # steps 50-399 after the settling; more than a period late: 200-202 (30.5, 20.5, 10.5 ms) in the machine's
+    # stall, 300 and 301 (25, 15.2) the node's own
+    assert res["steps"] == 350 and res["late_steps"] == 5 and res["late_steps_in_machine_stalls"] == 3, res
+    assert res["deadline_miss_pct_bag"] == pytest.approx(100 * 5 / 350)
+    assert res["deadline_miss_pct_beyond_floor"] == pytest.approx(100 * 2 / 350)
+    assert res["bus_missed_periods"] == 2 and res["bus_missed_periods_in_machine_stalls"] == 1
+    assert res["wakeup_lateness_ms"]["engine"]["max"] == pytest.approx(30.4)  # 0.1 ms above the grid's earliest step
+    assert res["wakeup_lateness_ms"]["engine"]["p50"] == pytest.approx(0.0) and res["wakeup_lateness_p99_ms"] > 0

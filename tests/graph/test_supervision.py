@@ -75,8 +75,9 @@ def test_demo_runs_records_and_summarises(tmp_path, run_cli, ros_env):
     assert (bag / "metadata.yaml").is_file()
     assert (bag / "run.rrd").stat().st_size > 10_000 and "rerun" in proc.stdout
     rep = json.loads(run_cli("analyze", str(bag), "--json", timeout=120).stdout)
+    data = {t.name for t in load_bus().data_topics()}
     for name, t in rep["topics"].items():  # a realtime run: every data topic at its configured rate within 2 %
-        if name.startswith(("/fcc", "/fadec", "/nozzle", "/engine")):
+        if name in data:
             assert t["rate_hz"] == pytest.approx(t["configured_hz"], rel=0.02), (name, t)
             assert t["gaps"] == 0 and t["stamps_monotonic"], name
 

@@ -18,7 +18,8 @@ import numpy as np
 
 from tvsim.bag.reader import iter_raw
 
-__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency", "JITTER_BINS_MS"]
+__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency", "step_lateness_ns",
+           "JITTER_BINS_MS"]
 
 JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
@@ -118,6 +119,17 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
                                  bool(np.all(np.diff(st) > 0)) if st.size > 1 else True,
                                  [int(c) for c in np.histogram(jit, bins=JITTER_BINS_MS)[0]])
     return out
+
+
+def step_lateness_ns(stamps_ns: np.ndarray, seqs: np.ndarray, period_ns: float) -> tuple[np.ndarray, np.ndarray]:
+    """(due time, lateness) of each step of a realtime stream [ns], from its header stamps (the
+    wall time a step starts) and sequence numbers (the step's index on the node's grid of
+    absolute deadlines). A node waits for each deadline and is never early, so the grid is the
+    lower envelope of stamp - seq x period; the lateness is the stamp's distance above it, and
+    a step later than one period is a deadline miss, as the node counts it."""
+    offset = stamps_ns.astype(np.float64) - seqs.astype(np.float64) * period_ns
+    due = seqs.astype(np.float64) * period_ns + float(offset.min())
+    return due, stamps_ns - due
 
 
 def chain_latency(bag: Path, chain: tuple[str, ...], settle_s: float = 0.0) -> dict:

@@ -146,6 +146,11 @@ class BusConfig(StrictModel):
                 return t
         raise KeyError(name)
 
+    def data_topics(self) -> tuple[TopicSpec, ...]:
+        """The periodic data topics: those a stepped simulation node publishes at a rate (not the
+        heartbeat, the faults, the tick protocol or /clock)."""
+        return tuple(t for t in self.topics if t.rate_hz and t.publisher in self.nodes and self.nodes[t.publisher].step_rate_hz)
+
     def published_by(self, node: str) -> tuple[TopicSpec, ...]:
         """Topics a node publishes (including the every-node ones)."""
         return tuple(t for t in self.topics if t.publisher in (node, ANY_NODE))

@@ -42,7 +42,7 @@ class RecorderNode(Node):
         self.declare_parameter("wait_for", "")
         out_text = self.get_parameter("out").value
         self.lockstep = self.get_parameter("clock").value == "lockstep"
-        bus = load_bus()
+        self.bus = bus = load_bus()
         topics = [TopicInfo(t.name, t.type, qos_yaml(bus.qos_of(t)), schema_text(t.type)) for t in bus.topics]
         self.bag = BagWriter(Path(out_text), topics).start() if out_text else None
         self.live = None
@@ -116,7 +116,7 @@ def main(args=None) -> int:
         if not node.lockstep:  # cpu_affinity / nice / sched_fifo_priority of its config/bus.yaml entry (off by default)
             from tvsim.graph.rt_host import apply_rt_settings
 
-            for line in apply_rt_settings(load_bus().nodes["recorder"], "recorder"):
+            for line in apply_rt_settings(node.bus.nodes["recorder"], "recorder"):
                 print(f"recorder: {line}", flush=True)
         ex = own_executor(node)
         t_match = time.monotonic()

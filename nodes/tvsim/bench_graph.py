@@ -163,7 +163,7 @@ def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_
       period late), and of them those where the bare loop was that late too, in the same gap;
     - late steps, per stepped node (its first data topic, each step one message): from the
       stamps and sequence numbers, each step's lateness behind the node's grid of absolute
-      deadlines (``step_lateness_ns``); a step more than one period late is a deadline miss,
+      deadlines (``bag.timing.step_timing``); a step more than one period late is a deadline miss,
       as the node counts it. It is a miss of the machine when the bare loop, at a wake-up
       between the step's deadline and its start, was also more than that period late: the
       bare loop would have missed the same deadline. ``deadline_miss_pct_beyond_floor`` is
@@ -174,19 +174,16 @@ def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_
     over the run, so it leaves out the few tens of microseconds by which even that one was late.)
     """
     from tvsim.bag.reader import iter_raw
-    from tvsim.bag.timing import header_fields, step_lateness_ns
+    from tvsim.bag.timing import header_stamp_ns, step_timing
     from tvsim.bus.topics import load_bus
 
     bus = load_bus()
-    data = bus.data_topics()
-    rates = {t.name: t.rate_hz for t in data}
-    stepped = {t.publisher: t.name for t in reversed(data)}  # each node's first data topic
-    rows: dict[str, list[tuple[int, int]]] = {n: [] for n in rates}
+    rates = {t.name: t.rate_hz for t in bus.data_topics()}
+    stamps: dict[str, list[int]] = {n: [] for n in rates}
     for topic, _t, _log, _pub, raw in iter_raw(bag, list(rates)):
-        st, seq = header_fields(raw)
-        rows[topic].append((st, -1 if seq is None else seq))
+        stamps[topic].append(header_stamp_ns(raw))
     wake, late = (sentinel[:, 0], sentinel[:, 1]) if sentinel.size else (np.zeros(0), np.zeros(0))
-    every = [x for v in rows.values() for x, _ in v]
+    every = [x for v in stamps.values() for x in v]
     if every:  # the loop's figures over the steady run only (as the bus timing: start-up left out)
         keep = (wake >= min(every) + settle_s * 1e9) & (wake <= max(every))
         wake, late = wake[keep], late[keep]
@@ -195,34 +192,27 @@ def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_
         sel = (wake > a) & (wake <= b)
         return bool(np.any(late[sel] * 1e6 > period_ns))
 
-    missed = in_stalls = steps = late_steps = late_in_stalls = 0
-    lateness_ms: dict[str, dict[str, float]] = {}
-    for name, r in rows.items():
-        if not r:
-            continue
-        arr = np.array(sorted(r), dtype=np.int64)
-        arr = arr[arr[:, 0] >= arr[0, 0] + int(settle_s * 1e9)]
-        st, sq = arr[:, 0], arr[:, 1]
+    missed = in_stalls = 0
+    for name, st_list in stamps.items():
+        st = np.sort(np.array(st_list, dtype=np.int64))
+        st = st[st >= st.min() + int(settle_s * 1e9)] if st.size else st
         period_ns = 1e9 / rates[name]
         gap = np.diff(st) > 2 * period_ns
         for a, b in zip(st[:-1][gap], st[1:][gap]):
             missed += 1
             in_stalls += machine_late(a, b + period_ns, period_ns)  # the loop's wake-ups in that gap
-        if stepped.get(bus.topic(name).publisher) == name and st.size and np.all(sq >= 0):
-            due, lateness = step_lateness_ns(st, sq, period_ns)
-            steps += st.size
-            lateness_ms[bus.topic(name).publisher] = {"p50": float(np.percentile(lateness, 50)) / 1e6,
-                                                       "p99": float(np.percentile(lateness, 99)) / 1e6,
-                                                       "max": float(lateness.max()) / 1e6}
-            for d, s in zip(due[lateness > period_ns], st[lateness > period_ns]):
-                late_steps += 1
-                late_in_stalls += machine_late(d, s + 1e9 / SENTINEL_HZ, period_ns)  # to one bare-loop period after the start
+    steps = step_timing(bag, bus.step_topics(), settle_s)
+    n_steps = sum(s.steps for s in steps.values())
+    n_late = sum(s.late_steps for s in steps.values())
+    late_in_stalls = sum(machine_late(d, b + 1e9 / SENTINEL_HZ, s.period_ms * 1e6)  # to one bare-loop period after the start
+                         for s in steps.values() for d, b in zip(s.late_due_ns, s.late_start_ns))
     return {"bus_missed_periods": missed, "bus_missed_periods_in_machine_stalls": in_stalls,
-            "wakeup_lateness_ms": lateness_ms,
-            "wakeup_lateness_p99_ms": max((v["p99"] for v in lateness_ms.values()), default=float("nan")),
-            "steps": steps, "late_steps": late_steps, "late_steps_in_machine_stalls": late_in_stalls,
-            "deadline_miss_pct_bag": 100.0 * late_steps / steps if steps else float("nan"),
-            "deadline_miss_pct_beyond_floor": 100.0 * (late_steps - late_in_stalls) / steps if steps else float("nan"),
+            "wakeup_lateness_ms": {n: {"p50": s.lateness_p50_ms, "p99": s.lateness_p99_ms, "max": s.lateness_max_ms}
+                                   for n, s in steps.items()},
+            "wakeup_lateness_p99_ms": max((s.lateness_p99_ms for s in steps.values()), default=float("nan")),
+            "steps": n_steps, "late_steps": n_late, "late_steps_in_machine_stalls": late_in_stalls,
+            "deadline_miss_pct_bag": 100.0 * n_late / n_steps if n_steps else float("nan"),
+            "deadline_miss_pct_beyond_floor": 100.0 * (n_late - late_in_stalls) / n_steps if n_steps else float("nan"),
             "floor_during_p50_ms": float(np.percentile(late, 50)) if late.size else float("nan"),
             "floor_during_p99_ms": float(np.percentile(late, 99)) if late.size else float("nan"),
             "floor_during_max_ms": float(late.max()) if late.size else float("nan")}

@@ -83,6 +83,12 @@ def test_realtime_bag_times_are_receptions_after_the_stamps(realtime_bag, tmp_pa
     tick = topics["/tvsim/tick"]
     assert tick["count"] >= 1 and tick["configured_hz"] is None, tick  # the stop tick (the start is in the first second)
     assert 0.0 <= tick["latency_p99_ms"] < 1000.0 and tick["jitter_max_ms"] < 1000.0, tick
+    steps = rep["steps"]  # each stepped node's deadlines from its stamps and sequence numbers
+    assert set(steps) == {"flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine"}
+    for node, st in steps.items():
+        made = rep["health"][node]["step_count"]  # the node's own count (its last heartbeat, the first second too)
+        assert made - 1.5 * 1000 / st["period_ms"] <= st["steps"] <= made + 2, (node, st, made)
+        assert 0.0 <= st["lateness_p50_ms"] < 2.0 and st["late_steps"] <= rep["health"][node]["overruns"] + 2, (node, st)
 
 
 def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp_path, run_cli):
@@ -104,6 +110,7 @@ def test_analyze_of_a_lockstep_run_gives_the_inprocess_figures(lockstep_bag, tmp
         t = rep["topics"][name]
         assert t["rate_hz"] == pytest.approx(t["configured_hz"], rel=1e-6) and t["gaps"] == 0 and t["jitter_p99_ms"] < 1e-6
     assert set(rep["health"]) >= {"engine", "controller", "actuators"}
+    assert rep["steps"] == {}  # lockstep stamps are simulated time: no wall-clock deadlines to judge
     for f in ("report.json", "report.md", "fig17.png", "timing.png"):
         assert (tmp_path / "a" / f).stat().st_size > 500
 

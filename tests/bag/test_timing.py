@@ -90,3 +90,18 @@ def test_late_steps_are_counted_on_the_deadline_grid_and_told_apart_from_machine
     assert res["bus_missed_periods"] == 2 and res["bus_missed_periods_in_machine_stalls"] == 1
     assert res["wakeup_lateness_ms"]["engine"]["max"] == pytest.approx(30.4)  # 0.1 ms above the grid's earliest step
     assert res["wakeup_lateness_ms"]["engine"]["p50"] == pytest.approx(0.0) and res["wakeup_lateness_p99_ms"] > 0
+
+
+def test_a_restarted_node_starts_a_new_deadline_grid():
+    from tvsim.bag.timing import step_lateness_ns
+
+    period = 10 * MS
+    first = [1_000 * MS + k * period + MS // 10 for k in range(50)]  # seq 0-49, 0.1 ms late each
+    second = [1_700 * MS + 3 * MS + k * period for k in range(30)]  # restarted: seq from 0 again, on its own grid
+    stamps = np.array(first + second, dtype=np.int64)
+    seqs = np.array(list(range(50)) + list(range(30)), dtype=np.int64)
+    due, late = step_lateness_ns(stamps, seqs, period)
+    assert np.allclose(late, 0.0) and due[50] == stamps[50]  # not 700 ms late against the first grid
+    stamps[10] += 15 * MS  # one step 15 ms late: a miss, the others not
+    _, late = step_lateness_ns(stamps, seqs, period)
+    assert np.flatnonzero(late > period).tolist() == [10]

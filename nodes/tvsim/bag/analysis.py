@@ -79,16 +79,18 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     ``settle_s``: bus timing leaves out each topic's first seconds (see :func:`topic_timing`)."""
     from tvsim.bag.reader import read_manifest
     from tvsim.bag.signals import bag_summary
-    from tvsim.bag.timing import topic_timing
+    from tvsim.bag.timing import step_timing, topic_timing
     from tvsim.bus.topics import load_bus
 
     bag = Path(bag)
     state = bag_state(bag)
     bus = load_bus()
     rates = {t.name: t.rate_hz for t in bus.topics}
-    if read_manifest(bag).get("clock_mode") == "realtime":
+    realtime = read_manifest(bag).get("clock_mode") == "realtime"
+    if realtime:
         rates[TICK_TOPIC] = None  # realtime: the start, a restarted node's start and the stop; not a periodic stream
     timing = topic_timing(bag, rates, settle_s)
+    steps = step_timing(bag, bus.step_topics(), settle_s) if realtime else {}  # lockstep stamps are sim time
     unknown = sorted(set(timing) - {t.name for t in bus.topics})
     try:
         summary, run = bag_summary(bag)
@@ -103,6 +105,7 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     health, faults = _health_and_faults(bag)
     report = {"bag": str(bag), "state": state, "manifest": manifest, "metrics": metrics, "metrics_note": metrics_note,
               "topics": {k: v.to_dict() for k, v in sorted(timing.items())}, "unknown_topics": unknown,
+              "steps": {k: v.to_dict() for k, v in steps.items()},
               "health": health, "faults": faults}
     return report, signals
 
@@ -140,6 +143,14 @@ def _markdown(r: dict) -> str:
                      f"{t['latency_p50_ms']:.2f} / {t['latency_p99_ms']:.2f} |")
     if r["unknown_topics"]:
         lines += ["", f"Topics not in the bus table: {', '.join(r['unknown_topics'])}"]
+    if r.get("steps"):
+        lines += ["", "## Deadlines (realtime, from the stamps and sequence numbers)", "",
+                  "Each step's wake-up lateness behind its node's grid of absolute deadlines (the earliest step of the run "
+                  "on it); late: more than one period behind (a deadline miss).", "",
+                  "| node | from topic | period [ms] | steps | late | lateness p50/p99/max [ms] |", "|---|---|---|---|---|---|"]
+        for n, st in r["steps"].items():
+            lines.append(f"| {n} | `{st['topic']}` | {st['period_ms']:g} | {st['steps']} | {st['late_steps']} | "
+                         f"{st['lateness_p50_ms']:.2f} / {st['lateness_p99_ms']:.2f} / {st['lateness_max_ms']:.2f} |")
     lines += ["", "## Node health", "", "| node | steps | overruns | rejected inputs | max step [ms] | states seen |", "|---|---|---|---|---|---|"]
     names = {0: "starting", 1: "running", 2: "degraded", 3: "fault", 4: "stopped"}
     for n, h in sorted(r["health"].items()):

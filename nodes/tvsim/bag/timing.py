@@ -18,8 +18,8 @@ import numpy as np
 
 from tvsim.bag.reader import iter_raw
 
-__all__ = ["TopicTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency", "step_lateness_ns",
-           "JITTER_BINS_MS"]
+__all__ = ["TopicTiming", "StepTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency",
+           "step_lateness_ns", "step_timing", "JITTER_BINS_MS"]
 
 JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
@@ -126,10 +126,63 @@ def step_lateness_ns(stamps_ns: np.ndarray, seqs: np.ndarray, period_ns: float) 
     wall time a step starts) and sequence numbers (the step's index on the node's grid of
     absolute deadlines). A node waits for each deadline and is never early, so the grid is the
     lower envelope of stamp - seq x period; the lateness is the stamp's distance above it, and
-    a step later than one period is a deadline miss, as the node counts it."""
-    offset = stamps_ns.astype(np.float64) - seqs.astype(np.float64) * period_ns
-    due = seqs.astype(np.float64) * period_ns + float(offset.min())
-    return due, stamps_ns - due
+    a step later than one period is a deadline miss, as the node counts it. A sequence number
+    that falls (a restarted process counts from 0 again) starts a new grid."""
+    st = stamps_ns.astype(np.float64)
+    offset = st - seqs.astype(np.float64) * period_ns
+    seg = np.concatenate(([0], np.cumsum(np.diff(seqs) < 0)))
+    base = np.array([offset[seg == i].min() for i in range(int(seg[-1]) + 1)]) if st.size else np.zeros(0)
+    due = st - offset + base[seg] if st.size else st
+    return due, st - due
+
+
+@dataclass
+class StepTiming:
+    """A stepped node's deadlines, from one topic it publishes once per step (a realtime bag)."""
+
+    topic: str
+    period_ms: float
+    steps: int
+    late_steps: int  # started more than one period after their deadline (the node's overruns)
+    lateness_p50_ms: float
+    lateness_p99_ms: float
+    lateness_max_ms: float
+    late_due_ns: list[int]  # the late steps' deadlines
+    late_start_ns: list[int]  # and their starts
+
+    def to_dict(self) -> dict:
+        return {k: v for k, v in asdict(self).items() if k not in ("late_due_ns", "late_start_ns")}
+
+
+def step_timing(bag: Path, stepped: dict[str, tuple[str, float]], settle_s: float = 0.0) -> dict[str, StepTiming]:
+    """Per node, ``stepped`` node -> (a topic it publishes once per step, its rate [Hz]): the wake-up
+    lateness of every step behind the node's grid of absolute deadlines (:func:`step_lateness_ns`)
+    and the steps more than a period late. Messages without a sequence number are left out."""
+    by_topic = {topic: node for node, (topic, _hz) in stepped.items()}
+    rows: dict[str, list[tuple[int, int]]] = {t: [] for t in by_topic}
+    for topic, _typ, _log, _pub, data in iter_raw(bag, list(by_topic)):
+        try:
+            st, seq = header_fields(data)
+        except struct.error:
+            continue
+        if seq is not None:
+            rows[topic].append((st, seq))
+    out = {}
+    for topic, r in rows.items():
+        if not r:
+            continue
+        node, hz = by_topic[topic], stepped[by_topic[topic]][1]
+        arr = np.array(sorted(r), dtype=np.int64)
+        arr = arr[arr[:, 0] >= arr[0, 0] + int(settle_s * 1e9)]
+        if not arr.size:
+            continue
+        period_ns = 1e9 / hz
+        due, late = step_lateness_ns(arr[:, 0], arr[:, 1], period_ns)
+        miss = late > period_ns
+        out[node] = StepTiming(topic, period_ns / 1e6, int(arr.shape[0]), int(miss.sum()), _pct(late, 50) / 1e6,
+                               _pct(late, 99) / 1e6, float(late.max()) / 1e6, [int(x) for x in due[miss]],
+                               [int(x) for x in arr[miss, 0]])
+    return out
 
 
 def chain_latency(bag: Path, chain: tuple[str, ...], settle_s: float = 0.0) -> dict:

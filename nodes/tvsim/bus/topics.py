@@ -151,6 +151,13 @@ class BusConfig(StrictModel):
         heartbeat, the faults, the tick protocol or /clock)."""
         return tuple(t for t in self.topics if t.rate_hz and t.publisher in self.nodes and self.nodes[t.publisher].step_rate_hz)
 
+    def step_topics(self) -> dict[str, tuple[str, float]]:
+        """Stepped node -> (the first data topic it publishes, once per step, and its rate [Hz])."""
+        out: dict[str, tuple[str, float]] = {}
+        for t in self.data_topics():
+            out.setdefault(t.publisher, (t.name, float(t.rate_hz)))
+        return out
+
     def published_by(self, node: str) -> tuple[TopicSpec, ...]:
         """Topics a node publishes (including the every-node ones)."""
         return tuple(t for t in self.topics if t.publisher in (node, ANY_NODE))

@@ -101,3 +101,21 @@ def test_bag_summary_of_a_lockstep_run_equals_the_inprocess_summary(tmp_path, ro
     for key, val in ref.summary.items():
         if key not in ("wall_s", "real_time_factor"):
             assert got[key] == val, key
+
+
+def test_a_dds_profile_that_fast_dds_refuses_gets_one_line_not_a_traceback(tmp_path, ros_env):
+    xml = tmp_path / "bad.xml"  # a transport Fast DDS will not build: its message must not exceed its buffer
+    xml.write_text('<?xml version="1.0" encoding="UTF-8" ?>\n<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">'
+                   "<profiles><transport_descriptors><transport_descriptor><transport_id>u</transport_id><type>UDPv4</type>"
+                   "<maxMessageSize>65500</maxMessageSize><receiveBufferSize>8192</receiveBufferSize>"
+                   "<interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>"
+                   "</transport_descriptor></transport_descriptors><participant profile_name=\"p\" is_default_profile=\"true\">"
+                   "<rtps><userTransports><transport_id>u</transport_id></userTransports>"
+                   "<useBuiltinTransports>false</useBuiltinTransports></rtps></participant></profiles></dds>")
+    # the profile's transports apply when rmw does not set its own (localhost discovery does)
+    env = {**ros_env(), "FASTRTPS_DEFAULT_PROFILES_FILE": str(xml), "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    proc = subprocess.run([sys.executable, "-m", "tvsim", "run", "cruise_vector_20", "--duration", "0.2", "--quiet",
+                           "--record", str(tmp_path / "bag")], capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    assert "cannot join ROS domain" in proc.stderr and "FASTRTPS_DEFAULT_PROFILES_FILE" in proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -53,6 +53,9 @@ SPIN_GUARD_S = 0.001  # realtime: the last this-long before a deadline is slept,
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 REJECT_KINDS = ("nan_input", "range_input", "rejected_input", "late_input")
 ANSWER_BLOCK_TICKS = 4  # lockstep with a lead: a node answers at most once per block of this many ticks (or at the horizon)
+FLUSH_TIMEOUT_S = 4.0  # at exit, wait this long for every reader's acknowledgement: longer than Fast DDS's default
+# heartbeat period (3 s), after which a reader that lost a sample in transport asks for it again
+FLUSH_NOTE = "flush: not acknowledged by every reader within"  # the supervisor keeps lines starting so
 STARTUP_GRACE_S = 1.0  # realtime: no late-sample rejection while the endpoints settle (first-second latencies)
 
 
@@ -202,17 +205,22 @@ class BusNode(Node):
         self._frame0_ns = stamp_of(msg)
         self._horizon = max(self._horizon if self._horizon is not None else -1, int(msg.tick))
 
-    def flush(self, timeout_s: float = 2.0) -> None:
+    def flush(self, timeout_s: float = FLUSH_TIMEOUT_S) -> list[str]:
         """Before exiting: wait until every reliable reader has acknowledged what was published
-        (a writer that goes away takes its unacknowledged samples with it)."""
+        (a writer that goes away takes its unacknowledged samples with it). Prints, and returns,
+        the topics still not acknowledged at the timeout (the supervisor quotes them if the bag
+        then lacks messages)."""
         from rclpy.duration import Duration
 
         deadline = time.monotonic() + timeout_s
-        for pub in self._pubs.values():
+        late = []
+        for key, pub in self._pubs.items():
             left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            pub.wait_for_all_acked(Duration(seconds=left))
+            if left <= 0 or not pub.wait_for_all_acked(Duration(seconds=max(left, 0.0))):
+                late.append(f"{pub.topic_name} (seq {self.seq.get(key, 0)} sent)")
+        if late:
+            print(f"{FLUSH_NOTE} {timeout_s:g} s: {', '.join(late)}", flush=True)
+        return late
 
     def warm_up(self) -> None:
         """One throw-away step on a copy of the model, before the run: compiled kernels and caches

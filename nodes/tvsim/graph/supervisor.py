@@ -54,10 +54,15 @@ def _die_with_parent() -> None:
         pass
 
 
-def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Event | None = None) -> None:
+def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Event | None = None,
+          notes: list[str] | None = None) -> None:
+    from tvsim.graph.base import FLUSH_NOTE
+
     for line in proc.stdout:
         if ready is not None and line.strip() == f"{prefix} ready":
             ready.set()
+        if notes is not None and (line.startswith(FLUSH_NOTE) or line.startswith("recorder wrote")):
+            notes.append(f"{prefix}: {line.strip()}")  # quoted if the bag then lacks messages
         if not quiet or line.startswith("rerun live:"):  # where to watch is shown even when quiet
             sys.stderr.write(f"[{prefix}] {line}")
 
@@ -136,6 +141,8 @@ class _Graph:
         self.rejoining: dict[str, float] = {}  # node -> when its restart was launched
         self.due: dict[str, float] = {}  # node -> when to launch it again (back-off)
         self.events: list[str] = []
+        self.pumps: list[threading.Thread] = []
+        self.notes: list[str] = []  # what the processes said about delivery at their exit (unacknowledged samples, the bag's count)
         node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
         from tvsim_msgs.msg import FaultEvent
 
@@ -163,7 +170,9 @@ class _Graph:
         self.procs[name] = p
         self.states.pop(name, None)
         self.ready[name] = threading.Event()  # set when the process prints "NAME ready"
-        threading.Thread(target=_pump, args=(p, name, self.quiet, self.ready[name]), daemon=True).start()
+        pump = threading.Thread(target=_pump, args=(p, name, self.quiet, self.ready[name], self.notes), daemon=True)
+        pump.start()
+        self.pumps.append(pump)
 
     def _restart_or_stop(self, name: str, why: str) -> None:
         self.fault("node_exit" if "exited" in why else "node_silent", why, 2)
@@ -356,7 +365,17 @@ def _run(plan: _Plan, progress) -> RunResult:
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     from tvsim.bus.ros import own_executor
 
-    node = rclpy.create_node("supervisor")
+    try:
+        node = rclpy.create_node("supervisor")
+    except Exception as exc:  # noqa: BLE001 - no DDS participant: one line, not a traceback
+        rclpy.try_shutdown()
+        for s, h in old.items():
+            signal.signal(s, h)
+        why = str(exc).split(", at ")[0]
+        reason = (f"cannot join ROS domain {os.environ.get('ROS_DOMAIN_ID', '0')}: {why} (a Fast DDS profile "
+                  "file, FASTRTPS_DEFAULT_PROFILES_FILE, that it refuses? its own errors are printed above)")
+        sys.stderr.write(f"\ntvsim run: {reason}\n")
+        return RunResult(2, reason, None, 0.0, 0.0)
     ex = own_executor(node)
     t_wall0 = time.monotonic()
     code, reason = 0, "completed"
@@ -481,6 +500,8 @@ def _run(plan: _Plan, progress) -> RunResult:
         stop_ns = time.time_ns() if clock == "realtime" else last_tick_ns[0]
         tick_pub.publish(set_header(LockstepTick(tick=n_ticks if code == 0 and clock == "realtime" else 0, stop=True), stop_ns, 0))
         _stop_all(g.procs)
+        for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read
+            pump.join(timeout=1.0)
         node.destroy_node()
         rclpy.try_shutdown()
         for s, h in old.items():
@@ -492,7 +513,7 @@ def _run(plan: _Plan, progress) -> RunResult:
         short = lockstep_shortfall(bus, rates, record, n_ticks, launched, {t: rp.count_of(t) for t in replay_topics}
                                    if rp is not None else {})
         if short:  # a lockstep run's counts are exact: a shortfall is lost data, never a silent one
-            code, reason = 1, f"the bag lost messages: {short}"
+            code, reason = 1, f"the bag lost messages: {short}" + "".join(f"; {n}" for n in g.notes)
             sys.stderr.write(f"\ntvsim run: {reason}\n")
     if code == 0 and g.events:
         reason = "completed; " + "; ".join(g.events)
@@ -542,9 +563,13 @@ def _seq_ranges(bag: Path, topic: str) -> str:
 
 
 def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0) -> None:
-    """Nodes first (stop tick, then SIGINT), the recorder and the live viewer last."""
+    """Nodes first (stop tick, then SIGINT), the recorder and the live viewer last. A node exits by
+    itself after the stop tick once every reader has acknowledged its samples (``BusNode.flush``),
+    normally at once; it gets the whole flush window before a SIGINT would cut its flush short."""
+    from tvsim.graph.base import FLUSH_TIMEOUT_S
+
     nodes = {n: p for n, p in procs.items() if n not in SINKS}
-    deadline = time.monotonic() + 1.0
+    deadline = time.monotonic() + FLUSH_TIMEOUT_S + 1.0
     while time.monotonic() < deadline and any(p.poll() is None for p in nodes.values()):
         time.sleep(0.02)
     for p in nodes.values():

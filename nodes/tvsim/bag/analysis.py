@@ -70,9 +70,6 @@ def _health_and_faults(bag: Path) -> tuple[dict, list]:
     return health, faults
 
 
-TICK_TOPIC = "/tvsim/tick"
-
-
 def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     """(report, signals) of one bag; raises BadBag with a one-line reason.
 
@@ -87,8 +84,6 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
     bus = load_bus()
     rates = {t.name: t.rate_hz for t in bus.topics}
     realtime = read_manifest(bag).get("clock_mode") == "realtime"
-    if realtime:
-        rates[TICK_TOPIC] = None  # realtime: the start, a restarted node's start and the stop; not a periodic stream
     timing = topic_timing(bag, rates, settle_s)
     steps = step_timing(bag, bus.step_topics(), settle_s) if realtime else {}  # lockstep stamps are sim time
     unknown = sorted(set(timing) - {t.name for t in bus.topics})

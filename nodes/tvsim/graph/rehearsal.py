@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from tvsim.bus.topics import ANY_NODE
 from tvsim.graph.rehearsal_spec import RehearsalConfig, Stimulus, get_path, set_path
 
 __all__ = ["Check", "RehearsalReport", "rehearse", "render"]
@@ -347,9 +348,6 @@ def _discover(node, h: _Harness, timeout_s: float, proc, rep: RehearsalReport) -
     return offered
 
 
-HEALTH_TOPIC = "/tvsim/health"
-
-
 def _gap_ms(rows: list, a: float, b: float) -> float:
     """Longest silence of an output within [a, b] (monotonic) [ms]."""
     ts = [a] + [r[0] for r in rows if a <= r[0] <= b] + [b]
@@ -370,7 +368,7 @@ def _judge(rep: RehearsalReport, h: _Harness, tl: _Timeline, t0: float, end: flo
         err = 100.0 * (rate / t.rate_hz - 1.0)
         rep.checks.append(Check(f"rate {t.name}", abs(err) <= lim.rate_tolerance_pct, f"{rate:.2f} Hz ({err:+.2f} %)",
                                 f"{t.rate_hz:g} Hz +- {lim.rate_tolerance_pct:g} %"))
-        if t.name == HEALTH_TOPIC:  # a heartbeat: judged by its QoS deadline (liveliness), not as a control signal's period
+        if t.publisher == ANY_NODE:  # every node's heartbeat: judged by its QoS deadline (liveliness), not as a control period
             gap = float(np.max(np.diff(stamps))) * 1e-6
             dl = h.bus.qos_of(t).deadline_ms or 1000.0
             rep.checks.append(Check(f"heartbeat {t.name}", gap <= dl, f"longest interval {gap:.1f} ms", f"<= {dl:g} ms (QoS deadline)"))

@@ -499,7 +499,9 @@ def _run(plan: _Plan, progress) -> RunResult:
         # stamped like the ticks before it: wall time in realtime, the last tick's simulated time in lockstep
         stop_ns = time.time_ns() if clock == "realtime" else last_tick_ns[0]
         tick_pub.publish(set_header(LockstepTick(tick=n_ticks if code == 0 and clock == "realtime" else 0, stop=True), stop_ns, 0))
-        _stop_all(g.procs)
+        # the whole flush window where every sample must arrive; a run that injects faults or lost a
+        # node (its readers may be gone without a goodbye, which a writer would wait for) gets 1 s
+        _stop_all(g.procs, own_exit_s=1.0 if faults or plan.sc.faults or g.events or code != 0 else None)
         for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read
             pump.join(timeout=1.0)
         node.destroy_node()
@@ -562,14 +564,15 @@ def _seq_ranges(bag: Path, topic: str) -> str:
     return "seq " + ", ".join(runs)
 
 
-def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0) -> None:
+def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0, own_exit_s: float | None = None) -> None:
     """Nodes first (stop tick, then SIGINT), the recorder and the live viewer last. A node exits by
     itself after the stop tick once every reader has acknowledged its samples (``BusNode.flush``),
-    normally at once; it gets the whole flush window before a SIGINT would cut its flush short."""
+    normally at once; by default it gets the whole flush window before a SIGINT would cut its
+    flush short, else ``own_exit_s``."""
     from tvsim.graph.base import FLUSH_TIMEOUT_S
 
     nodes = {n: p for n, p in procs.items() if n not in SINKS}
-    deadline = time.monotonic() + FLUSH_TIMEOUT_S + 1.0
+    deadline = time.monotonic() + (FLUSH_TIMEOUT_S + 1.0 if own_exit_s is None else own_exit_s)
     while time.monotonic() < deadline and any(p.poll() is None for p in nodes.values()):
         time.sleep(0.02)
     for p in nodes.values():

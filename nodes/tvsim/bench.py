@@ -188,6 +188,9 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
         lines.append(f"| {k} | {v if v is None else f'{v:.3g}'} | {target} | {met} |")
     for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms"):
         lines.append(f"| {k} | {res.get(k) if res.get(k) is None else f'{res[k]:.3g}'} | (reference) | |")
+    lines += ["", "deadline_miss_pct is the nodes' own count (their health) over the whole run; "
+              "deadline_miss_pct_beyond_floor is from the bag's stamps and sequence numbers after the first second, "
+              "less the steps whose deadline the bare loop beside the graph missed too."]
     rt = res.get("graph", {}).get("realtime", {})
     if rt.get("topics"):
         lines += ["", f"## Realtime graph, {rt['duration_s']:g} s", "",

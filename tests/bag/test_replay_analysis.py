@@ -123,6 +123,18 @@ def test_compare_a_run_with_itself_shows_zero_differences(lockstep_bag, tmp_path
     assert (tmp_path / "c" / "overlay.png").stat().st_size > 10_000
 
 
+def test_compare_of_realtime_runs_shows_both_runs_deadlines_and_timing(realtime_bag, lockstep_bag, tmp_path, run_cli):
+    proc = run_cli("compare", str(lockstep_bag), str(realtime_bag), "--out", str(tmp_path / "c"), "--json",
+                   timeout=RUN_TIMEOUT_S)
+    assert proc.returncode == 0, proc.stderr
+    cmp = json.loads(proc.stdout)
+    steps = cmp["steps"]["actuators"]  # the lockstep run has no wall-clock deadlines, the realtime one does
+    assert steps["steps"]["a"] is None and steps["steps"]["b"] > 100 and steps["late_steps"]["b"] >= 0
+    text = (tmp_path / "c" / "comparison.md").read_text()
+    assert "## Deadlines, realtime (A / B)" in text and "| actuators | - / " in text
+    assert "## Bus timing (A / B)" in text and "`/engine/state`" in text
+
+
 def test_rrd_holds_the_entities_values_and_a_blueprint_naming_every_view(lockstep_bag, tmp_path, run_cli):
     import rerun as rr
 

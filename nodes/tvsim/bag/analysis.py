@@ -218,7 +218,12 @@ def compare(a: Path, b: Path) -> tuple[dict, dict, dict]:
     for name in sorted(set(ra["topics"]) | set(rb["topics"])):
         ta, tb = ra["topics"].get(name, {}), rb["topics"].get(name, {})
         timing[name] = {f: {"a": ta.get(f), "b": tb.get(f)} for f in ("count", "rate_hz", "jitter_p99_ms", "gaps", "latency_p99_ms")}
-    return {"a": str(a), "b": str(b), "metrics": rows, "topics": timing, "labels": dict(_METRICS)}, sa, sb
+    steps = {}  # realtime bags: each node's deadlines in both runs
+    for node in sorted(set(ra["steps"]) | set(rb["steps"])):
+        sta, stb = ra["steps"].get(node, {}), rb["steps"].get(node, {})
+        steps[node] = {f: {"a": sta.get(f), "b": stb.get(f)} for f in ("steps", "late_steps", "lateness_p50_ms", "lateness_p99_ms",
+                                                                     "lateness_max_ms")}
+    return {"a": str(a), "b": str(b), "metrics": rows, "topics": timing, "steps": steps, "labels": dict(_METRICS)}, sa, sb
 
 
 def write_comparison(cmp: dict, sa: dict, sb: dict, out: Path) -> list[Path]:
@@ -232,6 +237,19 @@ def write_comparison(cmp: dict, sa: dict, sb: dict, out: Path) -> list[Path]:
     lines = [f"# Comparison\n\nA: `{cmp['a']}`  \nB: `{cmp['b']}`\n", "| figure | A | B | B - A |", "|---|---|---|---|"]
     for k, v in cmp["metrics"].items():
         lines.append(f"| {cmp['labels'][k]} | {_f(v['a'])} | {_f(v['b'])} | {_f(v['diff'])} |")
+    lines += ["", "## Bus timing (A / B)", "", "| topic | count | rate [Hz] | jitter p99 [ms] | seq gaps | latency p99 [ms] |",
+              "|---|---|---|---|---|---|"]
+    for name, t in cmp["topics"].items():
+        lines.append(f"| `{name}` | " + " | ".join(f"{_f(t[f]['a'])} / {_f(t[f]['b'])}" for f in
+                                                  ("count", "rate_hz", "jitter_p99_ms", "gaps", "latency_p99_ms")) + " |")
+    if cmp["steps"]:
+        lines += ["", "## Deadlines, realtime (A / B)", "", "| node | steps | late | lateness p50 / p99 / max [ms] |",
+                  "|---|---|---|---|"]
+        for node, st in cmp["steps"].items():
+            lat = " / ".join(f"{_f(st[f]['a'])}" for f in ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms"))
+            lat_b = " / ".join(f"{_f(st[f]['b'])}" for f in ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms"))
+            lines.append(f"| {node} | {_f(st['steps']['a'])} / {_f(st['steps']['b'])} | "
+                         f"{_f(st['late_steps']['a'])} / {_f(st['late_steps']['b'])} | {lat} (A); {lat_b} (B) |")
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     (out / "comparison.json").write_text(dumps(cmp))
     files = [out / "comparison.json", out / "comparison.md"]

@@ -35,6 +35,11 @@ def _reference_loop() -> None:
     return None
 
 
+def _within_floor(v: float, r: dict) -> bool:
+    """A lateness figure against the bare loop's floor of the same run: 1.5 x floor + 1 ms."""
+    return v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0
+
+
 # headline figure -> (target text, comparison) for the summary table (issue 10's targets)
 TARGETS = {
     "engine_step_p50_ms": ("<= 1 ms", lambda v, r: v <= 1.0),
@@ -43,8 +48,8 @@ TARGETS = {
     "actuator_period_ms": ("<= 0.5 ms per 5 ms period", lambda v, r: v <= 0.5),
     "inprocess_rtf": (">= 20x", lambda v, r: v >= 20.0),
     "lockstep_rtf": (">= 3x", lambda v, r: v >= 3.0),
-    "jitter_p99_ms": ("<= 1.5 x floor + 1 ms", lambda v, r: v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0),
-    "wakeup_lateness_p99_ms": ("<= 1.5 x floor + 1 ms", lambda v, r: v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0),
+    "jitter_p99_ms": ("<= 1.5 x floor + 1 ms", _within_floor),
+    "wakeup_lateness_p99_ms": ("<= 1.5 x floor + 1 ms", _within_floor),
     "deadline_miss_pct": ("< 0.1 %", lambda v, r: v < 0.1),
     "deadline_miss_pct_beyond_floor": ("< 0.1 % (misses the bare loop beside did not share)", lambda v, r: v < 0.1),
     "e2e_latency_p99_ms": ("<= floor + 5 ms", lambda v, r: v <= r["rclpy_floor_latency_p99_ms"] + 5.0),

@@ -173,15 +173,13 @@ def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_
     the figure the bare loop measures of itself. (It is taken from the node's earliest step
     over the run, so it leaves out the few tens of microseconds by which even that one was late.)
     """
-    from tvsim.bag.reader import iter_raw
-    from tvsim.bag.timing import header_stamp_ns, step_timing
+    from tvsim.bag.timing import step_rows, step_timing
     from tvsim.bus.topics import load_bus
 
     bus = load_bus()
     rates = {t.name: t.rate_hz for t in bus.data_topics()}
-    stamps: dict[str, list[int]] = {n: [] for n in rates}
-    for topic, _t, _log, _pub, raw in iter_raw(bag, list(rates)):
-        stamps[topic].append(header_stamp_ns(raw))
+    rows = step_rows(bag, list(rates))  # one read of the bag: the gaps of every data topic, the steps of each node
+    stamps = {n: [st for st, _seq in r] for n, r in rows.items()}
     wake, late = (sentinel[:, 0], sentinel[:, 1]) if sentinel.size else (np.zeros(0), np.zeros(0))
     every = [x for v in stamps.values() for x in v]
     if every:  # the loop's figures over the steady run only (as the bus timing: start-up left out)
@@ -201,7 +199,7 @@ def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_
         for a, b in zip(st[:-1][gap], st[1:][gap]):
             missed += 1
             in_stalls += machine_late(a, b + period_ns, period_ns)  # the loop's wake-ups in that gap
-    steps = step_timing(bag, bus.step_topics(), settle_s)
+    steps = step_timing(bag, bus.step_topics(), settle_s, rows)
     n_steps = sum(s.steps for s in steps.values())
     n_late = sum(s.late_steps for s in steps.values())
     late_in_stalls = sum(machine_late(d, b + 1e9 / SENTINEL_HZ, s.period_ms * 1e6)  # to one bare-loop period after the start

@@ -246,10 +246,10 @@ def write_comparison(cmp: dict, sa: dict, sb: dict, out: Path) -> list[Path]:
         lines += ["", "## Deadlines, realtime (A / B)", "", "| node | steps | late | lateness p50 / p99 / max [ms] |",
                   "|---|---|---|---|"]
         for node, st in cmp["steps"].items():
-            lat = " / ".join(f"{_f(st[f]['a'])}" for f in ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms"))
-            lat_b = " / ".join(f"{_f(st[f]['b'])}" for f in ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms"))
+            lat = "; ".join(" / ".join(_f(st[f][run]) for f in ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms"))
+                            + f" ({run.upper()})" for run in ("a", "b"))
             lines.append(f"| {node} | {_f(st['steps']['a'])} / {_f(st['steps']['b'])} | "
-                         f"{_f(st['late_steps']['a'])} / {_f(st['late_steps']['b'])} | {lat} (A); {lat_b} (B) |")
+                         f"{_f(st['late_steps']['a'])} / {_f(st['late_steps']['b'])} | {lat} |")
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     (out / "comparison.json").write_text(dumps(cmp))
     files = [out / "comparison.json", out / "comparison.md"]

@@ -19,7 +19,7 @@ import numpy as np
 from tvsim.bag.reader import iter_raw
 
 __all__ = ["TopicTiming", "StepTiming", "header_fields", "header_stamp_ns", "topic_timing", "chain_latency",
-           "step_lateness_ns", "step_timing", "JITTER_BINS_MS"]
+           "step_lateness_ns", "step_rows", "step_timing", "JITTER_BINS_MS"]
 
 JITTER_BINS_MS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1e9]
 
@@ -154,24 +154,35 @@ class StepTiming:
         return {k: v for k, v in asdict(self).items() if k not in ("late_due_ns", "late_start_ns")}
 
 
-def step_timing(bag: Path, stepped: dict[str, tuple[str, float]], settle_s: float = 0.0) -> dict[str, StepTiming]:
-    """Per node, ``stepped`` node -> (a topic it publishes once per step, its rate [Hz]): the wake-up
-    lateness of every step behind the node's grid of absolute deadlines (:func:`step_lateness_ns`)
-    and the steps more than a period late. Messages without a sequence number are left out."""
-    by_topic = {topic: node for node, (topic, _hz) in stepped.items()}
-    rows: dict[str, list[tuple[int, int]]] = {t: [] for t in by_topic}
-    for topic, _typ, _log, _pub, data in iter_raw(bag, list(by_topic)):
+NO_SEQ = -1  # step_rows' seq of a message that carries none
+
+
+def step_rows(bag: Path, topics: list[str]) -> dict[str, list[tuple[int, int]]]:
+    """(header stamp [ns], seq, or ``NO_SEQ``) of every message of ``topics``."""
+    rows: dict[str, list[tuple[int, int]]] = {t: [] for t in topics}
+    for topic, _typ, _log, _pub, data in iter_raw(bag, topics):
         try:
             st, seq = header_fields(data)
         except struct.error:
             continue
-        if seq is not None:
-            rows[topic].append((st, seq))
+        rows[topic].append((st, NO_SEQ if seq is None else seq))
+    return rows
+
+
+def step_timing(bag: Path, stepped: dict[str, tuple[str, float]], settle_s: float = 0.0,
+                rows: dict[str, list[tuple[int, int]]] | None = None) -> dict[str, StepTiming]:
+    """Per node, ``stepped`` node -> (a topic it publishes once per step, its rate [Hz]): the wake-up
+    lateness of every step behind the node's grid of absolute deadlines (:func:`step_lateness_ns`)
+    and the steps more than a period late. Messages without a sequence number are left out.
+    ``rows`` (of :func:`step_rows`, covering those topics) when the caller has read the bag already."""
+    by_topic = {topic: node for node, (topic, _hz) in stepped.items()}
+    rows = step_rows(bag, list(by_topic)) if rows is None else rows
     out = {}
-    for topic, r in rows.items():
+    for topic, node in by_topic.items():
+        r = [x for x in rows.get(topic, ()) if x[1] != NO_SEQ]
         if not r:
             continue
-        node, hz = by_topic[topic], stepped[by_topic[topic]][1]
+        hz = stepped[node][1]
         arr = np.array(sorted(r), dtype=np.int64)
         arr = arr[arr[:, 0] >= arr[0, 0] + int(settle_s * 1e9)]
         if not arr.size:

@@ -216,7 +216,7 @@ class BusNode(Node):
         late = []
         for key, pub in self._pubs.items():
             left = deadline - time.monotonic()
-            if left <= 0 or not pub.wait_for_all_acked(Duration(seconds=max(left, 0.0))):
+            if left <= 0 or not pub.wait_for_all_acked(Duration(seconds=left)):
                 late.append(f"{pub.topic_name} (seq {self.seq.get(key, 0)} sent)")
         if late:
             print(f"{FLUSH_NOTE} {timeout_s:g} s: {', '.join(late)}", flush=True)

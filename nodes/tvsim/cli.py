@@ -176,11 +176,11 @@ def bench(
     con.print(f"wrote {js} and {md}")
 
 
-from tvsim import actuator_cli, bag_cli, engine_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
+from tvsim import actuator_cli, bag_cli, engine_cli, euler_cli, graph_cli, nozzle_cli, sim_cli  # noqa: E402  (commands are registered below)
 
 COMMANDS = {  # name -> function; the order is the order of --help
     "engine-design": engine_cli.engine_design, "steady": engine_cli.steady, "engine-transient": engine_cli.engine_transient,
-    "loads": nozzle_cli.loads, "kinematics": nozzle_cli.kinematics,
+    "loads": nozzle_cli.loads, "kinematics": nozzle_cli.kinematics, "euler": euler_cli.euler,
     "sim": sim_cli.sim, "paper": sim_cli.paper, "sweep": sim_cli.sweep,
     "run": graph_cli.run_cmd, "node": graph_cli.node_cmd, "record": graph_cli.record_cmd, "demo": graph_cli.demo_cmd,
     "graph": graph_cli.graph_cmd, "rehearse": graph_cli.rehearse_cmd,

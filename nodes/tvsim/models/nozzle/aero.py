@@ -60,7 +60,7 @@ from tvsim.models.nozzle.aero_kernels import (area_mach_table, k_channel, k_exit
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
-__all__ = ["NozzleInlet", "FlapLoads", "StartFlow", "NozzleAero"]
+__all__ = ["NozzleInlet", "FlapLoads", "StartFlow", "NozzleAero", "check_inlet", "ideal_thrust"]
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,7 @@ class NozzleInlet:
     p_amb_pa: float
 
 
-def _check_inlet(inlet: NozzleInlet) -> None:
+def check_inlet(inlet: NozzleInlet) -> None:
     """The model's domain: a finite state with outflow (Pt7 above ambient), hot gas, gamma above 1."""
     v = (inlet.pt_pa, inlet.tt_k, inlet.gamma, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa)
     if not all(math.isfinite(x) for x in v) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
@@ -87,6 +87,14 @@ def _check_inlet(inlet: NozzleInlet) -> None:
                           "p_amb 100 Pa-200 kPa, W <= 10 t/s, gamma <= 2)")
     if inlet.pt_pa <= inlet.p_amb_pa:
         raise DomainError(f"nozzle inlet Pt7 {inlet.pt_pa:.0f} Pa not above ambient {inlet.p_amb_pa:.0f} Pa: no outflow")
+
+
+def ideal_thrust(inlet: NozzleInlet) -> float:
+    """W7 times the velocity of the full isentropic expansion to ambient [N] (eq 20)."""
+    gm = float(inlet.gamma)
+    cp = gm * inlet.r_j_kg_k / (gm - 1)
+    v = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm)))
+    return max(inlet.w_kg_s * v, 1e-9)
 
 
 @dataclass(frozen=True)
@@ -176,7 +184,7 @@ class NozzleAero:
         """(c_a8e, npr, choked, wall pressures conv upper/conv lower/div upper/div lower, separated upper/lower);
         ``c_a8e`` that of ``pose`` when the caller has it."""
         g, gm, a = self.g, float(inlet.gamma), self.g.aero
-        _check_inlet(inlet)
+        check_inlet(inlet)
         w = g.width_m
         (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
         dux, duy, dlx, dly, pux, puy, plx, ply = (float(v) for v in (dux, duy, dlx, dly, pux, puy, plx, ply))
@@ -288,19 +296,11 @@ class NozzleAero:
                              self._fe, self.g.width_m, float(inlet.pt_pa), float(inlet.tt_k), float(inlet.gamma),
                              float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
 
-    @staticmethod
-    def _ideal_thrust(inlet: NozzleInlet) -> float:
-        """W7 times the velocity of the full isentropic expansion to ambient [N] (eq 20)."""
-        gm = float(inlet.gamma)
-        cp = gm * inlet.r_j_kg_k / (gm - 1)
-        v = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm)))
-        return max(inlet.w_kg_s * v, 1e-9)
-
     def c_th(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None) -> float:
         """Thrust coefficient |F| / F_ideal at one pose (eq 19-20); ``c_a8e`` that of ``pose`` if known."""
         _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet, c_a8e)
         _, fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)
-        return math.hypot(fx, fz) / self._ideal_thrust(inlet)
+        return math.hypot(fx, fz) / ideal_thrust(inlet)
 
     def loads(self, pose: NozzlePose, inlet: NozzleInlet, with_reference: bool = True,
               reference_pose: NozzlePose | None = None) -> FlapLoads:
@@ -312,7 +312,7 @@ class NozzleAero:
         g = self.g
         c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
         (pe_u, xe_u, pe_l, xe_l, f_u, xc_u, f_l, xc_l), fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)  # eq 17, 21-23
-        c_th = math.hypot(fx, fz) / self._ideal_thrust(inlet)  # eq 19-20
+        c_th = math.hypot(fx, fz) / ideal_thrust(inlet)  # eq 19-20
         c_th_axis = c_th
         if with_reference and abs(float(pose.vector_geom_rad)) > 1e-12 and reference_pose is not None:
             # same Pt, Tt; the undeflected throat passes its own (larger) flow

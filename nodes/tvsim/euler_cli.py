@@ -1,0 +1,201 @@
+"""`./tvsim euler`: the reference 2D Euler solution against the load model, at a point or over the spectrum."""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from tvsim.jsonio import dumps
+from tvsim.nozzle_cli import ANGLES, SPECTRUM, load_point
+
+__all__ = ["euler"]
+
+SIDES = ("upper", "lower")
+ACTUATORS = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
+
+
+def _settings(cells: str, iterations: int):
+    from tvsim.models.nozzle.euler import EulerSettings
+
+    try:
+        nc, nd, nj = (int(v) for v in cells.split(","))
+        return EulerSettings(nc, nd, nj, iterations=iterations, first_order_iterations=min(500, iterations // 4))
+    except ValueError as exc:
+        msg = str(exc) if "must" in str(exc) else f"must be three integers N_CONV,N_DIV,N_ACROSS (got {cells!r})"
+        raise typer.BadParameter(msg, param_hint="--cells") from None
+
+
+def _solve(job):
+    """One Euler solve in a worker process: (geometry, settings, pose, inlet) -> EulerSolution."""
+    from tvsim.models.nozzle.euler import EulerChannel
+
+    geom, settings, pose, inlet = job
+    return EulerChannel(geom, settings).solve(pose, inlet)
+
+
+def _side_by_side(noz, est, inlet, sol, ref_sol, ref_inlet) -> dict:
+    """Euler and model figures of one point: C_A8e and C_thR against the undeflected point of the same A8, A9."""
+    from tvsim.models.nozzle.aero import ideal_thrust
+    from tvsim.models.nozzle.mechanics import actuator_forces
+
+    up, lo = actuator_forces(noz.kin, est.pose, sol)
+    v_ideal = ideal_thrust(inlet) / inlet.w_kg_s  # the same for the reference (same Pt, Tt, p_amb)
+    c_th = sol.thrust_n / (sol.mass_flow_kg_s * v_ideal)
+    c_th_ref = ref_sol.thrust_n / (ref_sol.mass_flow_kg_s * v_ideal)
+    L = est.loads
+    flaps = lambda o: {f"{k}_{s}": v for k in ("conv", "div") for s, v in zip(SIDES, getattr(o, f"{k}_force_n"))}  # noqa: E731
+    return {
+        "euler": {
+            "mass_flow_kg_s": sol.mass_flow_kg_s, "c_a8e": sol.mass_flow_kg_s / ref_sol.mass_flow_kg_s,
+            "c_d8": ref_sol.mass_flow_kg_s / ref_inlet.w_kg_s, "c_th": c_th, "c_thr": c_th / c_th_ref,
+            "vector_eff_deg": math.degrees(sol.vector_eff_rad), "thrust_n": sol.thrust_n, "flap_force_n": flaps(sol),
+            "actuator_force_n": dict(zip(ACTUATORS, (up.f_a8_n, lo.f_a8_n, up.f_a9_n, lo.f_a9_n))),
+            "residual": sol.residual, "mass_imbalance": sol.mass_imbalance, "iterations": sol.iterations,
+            "converged": sol.converged,
+        },
+        "model": {
+            "mass_flow_kg_s": inlet.w_kg_s, "c_a8e": L.c_a8e, "c_th": L.c_th, "c_thr": L.c_thr,
+            "vector_eff_deg": math.degrees(L.vector_eff_rad), "thrust_n": L.thrust_n, "flap_force_n": flaps(L),
+            "actuator_force_n": est.actuator_forces_n,
+        },
+    }
+
+
+def euler(
+    alt: Optional[float] = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
+    mach: Optional[float] = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach number."),
+    pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg]."),
+    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg]."),
+    spectrum: bool = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg."),
+    out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for euler.csv and euler_vs_model.png."),
+    cells: str = typer.Option("60,120,60", "--cells", help="Cells along the convergent flaps, the divergent flaps, across."),
+    iterations: int = typer.Option(12000, "--iterations", min=100, max=200000, help="Iterations at most."),
+    workers: int = typer.Option(min(2, os.cpu_count() or 1), "--workers", min=1, max=64, help="Solver processes."),
+    engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
+    nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON (SI units)."),
+) -> None:
+    """The nozzle channel by the 2D Euler equations (finite volumes, seconds per point) beside the load model.
+
+    The check of the reduced-order load model: the same pose, inlet total state and ambient
+    pressure; C_A8e (eq 34) and C_thR (eq 36) against the undeflected point of the same A8 and
+    A9. Exit 1 when a solve did not converge.
+
+    Examples: ./tvsim euler --alt 0 --mach 0 --pla 110 --vector-deg 20  |  ./tvsim euler --spectrum --out docs/nozzle-euler
+    """
+    from rich.progress import track
+
+    from tvsim.loaders import load_engine, load_nozzle
+    from tvsim.models.engine.cycle import CycleModel
+
+    if not spectrum and (alt is None or mach is None or pla is None):
+        raise typer.BadParameter("give --alt, --mach and --pla (or --spectrum)", param_hint="flight condition")
+    settings = _settings(cells, iterations)
+    em = CycleModel(*load_engine(engine))
+    noz = load_nozzle(nozzle_file)
+    conds = SPECTRUM if spectrum else (("point", alt, mach, pla),)
+    angles = ANGLES if spectrum else tuple(sorted({0.0, vector_deg}))
+    cases, jobs = [], []
+    for name, h, m, p in conds:
+        for ang in angles:
+            est, _, inlet = load_point(em, noz, h, m, p, ang)
+            cases.append((name, h, m, p, ang, est, inlet))
+            jobs.append((noz.aero.g, settings, est.pose, inlet))
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+        sols = list(track(pool.map(_solve, jobs), total=len(jobs), description="2D Euler", transient=True, disable=as_json))
+    points = []
+    for (name, h, m, p, ang, est, inlet), sol in zip(cases, sols):
+        i0 = next(i for i, c in enumerate(cases) if c[0] == name and c[4] == 0.0)
+        row = {"condition": name, "alt_m": h, "mach": m, "pla_deg": p, "vector_deg": ang}
+        row.update(_side_by_side(noz, est, inlet, sol, sols[i0], cases[i0][6]))
+        points.append(row)
+    if not spectrum:
+        points = [q for q in points if q["vector_deg"] == vector_deg]
+    if out is not None:
+        _write(points, out)
+    bad = [q for q in points if not q["euler"]["converged"]]
+    if as_json:
+        typer.echo(dumps({"settings": vars(settings), "points": points}))
+    else:
+        _print(points)
+        if out is not None:
+            typer.echo(f"wrote {out}/euler.csv and {out}/euler_vs_model.png")
+    if bad:
+        where = ", ".join(f"{q['condition']} {q['vector_deg']:g} deg" for q in bad)
+        typer.echo(f"tvsim: euler: {len(bad)} of {len(points)} solves did not converge ({where}); raise --iterations",
+                   err=True)
+        raise typer.Exit(1)
+
+
+def _print(points: list[dict]) -> None:
+    typer.echo(f"{'condition':<18} {'deg':>4} {'C_A8e E/M':>15} {'C_thR E/M':>15} {'veff E/M':>13} "
+               f"{'A8 up/0 E/M':>13} {'A8 lo/0 E/M':>13}")
+    for q in points:
+        e, mo = q["euler"], q["model"]
+        zero = next(z for z in points if z["condition"] == q["condition"] and z["vector_deg"] == 0.0) \
+            if any(z["vector_deg"] == 0.0 and z["condition"] == q["condition"] for z in points) else None
+        ratio = lambda src, k: (f"{q[src]['actuator_force_n'][k] / zero[src]['actuator_force_n'][k]:.3f}"  # noqa: E731
+                                if zero else "-")
+        typer.echo(f"{q['condition']:<18} {q['vector_deg']:>4.0f} {e['c_a8e']:>7.4f}/{mo['c_a8e']:<7.4f} "
+                   f"{e['c_thr']:>7.4f}/{mo['c_thr']:<7.4f} {e['vector_eff_deg']:>6.2f}/{mo['vector_eff_deg']:<6.2f} "
+                   f"{ratio('euler', 'a8_upper'):>6}/{ratio('model', 'a8_upper'):<6} "
+                   f"{ratio('euler', 'a8_lower'):>6}/{ratio('model', 'a8_lower'):<6}")
+
+
+def _flat(q: dict) -> dict:
+    row = {k: v for k, v in q.items() if not isinstance(v, dict)}
+    for src in ("euler", "model"):
+        for k, v in q[src].items():
+            if isinstance(v, dict):
+                row.update({f"{src}_{k[:-2]}_{kk}{k[-2:]}": vv for kk, vv in v.items()})
+            else:
+                row[f"{src}_{k}"] = v
+    return row
+
+
+def _write(points: list[dict], out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    flat = [_flat(q) for q in points]
+    with (out / "euler.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(flat[0]))
+        w.writeheader()
+        w.writerows(flat)
+    conds = list(dict.fromkeys(q["condition"] for q in points))
+    panels = [("vector_eff_deg", None, "effective vector angle [deg]"), ("c_a8e", None, "C_A8e (eq 34)"),
+              ("c_thr", None, "C_thR (eq 36)"), ("actuator_force_n", "a8_upper", "A8 upper / 0 deg"),
+              ("actuator_force_n", "a8_lower", "A8 lower / 0 deg"), ("actuator_force_n", "a9_upper", "A9 upper [kN]"),
+              ("actuator_force_n", "a9_lower", "A9 lower [kN]")]
+    fig, axes = plt.subplots(2, 4, figsize=(16, 7.2))
+    for ax, (key, sub, title) in zip(axes.flat, panels):
+        for i, c in enumerate(conds):
+            qs = [q for q in points if q["condition"] == c]
+            for src, style in (("euler", "-"), ("model", "--")):
+                ys = [q[src][key] if sub is None else q[src][key][sub] for q in qs]
+                if sub and sub.startswith("a8"):
+                    ys = [y / ys[0] for y in ys]
+                elif sub:
+                    ys = [y / 1e3 for y in ys]
+                ax.plot([q["vector_deg"] for q in qs], ys, style, marker="o" if src == "euler" else None, color=f"C{i}",
+                        label=f"{c} ({'Euler' if src == 'euler' else 'model'})")
+        if key == "vector_eff_deg":
+            ax.plot([0, 20], [0, 20], ":", color="grey", label="geometric")
+        ax.set_title(title)
+        ax.set_xlabel("geometric vector angle [deg]")
+        ax.grid(alpha=0.3)
+    axes.flat[-1].axis("off")
+    axes.flat[-1].legend(*axes.flat[0].get_legend_handles_labels(), fontsize=7, loc="center")
+    fig.suptitle("2D Euler (solid, markers) against the load model (dashed)")
+    fig.tight_layout()
+    fig.savefig(out / "euler_vs_model.png", dpi=100)
+    plt.close(fig)

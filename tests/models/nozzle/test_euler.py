@@ -1,0 +1,123 @@
+"""The reference 2D Euler solver: conservation, symmetry, mirror, and the committed comparison with the load model."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tvsim.loaders import load_engine, load_nozzle
+from tvsim.models.engine.cycle import CycleModel
+from tvsim.models.nozzle.euler import EulerChannel, EulerSettings
+from tvsim.nozzle_cli import SPECTRUM, load_point
+
+ROOT = Path(__file__).resolve().parents[3]
+COARSE = EulerSettings(16, 32, 16, iterations=2500, first_order_iterations=400)
+COMMITTED = ROOT / "docs/nozzle-euler/euler.csv"
+
+
+@pytest.fixture(scope="module")
+def nozzle():
+    return load_nozzle()
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return CycleModel(*load_engine())
+
+
+def _solve(engine, nozzle, pla, deg, settings=COARSE, alt=0.0, mach=0.0):
+    est, _, inlet = load_point(engine, nozzle, alt, mach, pla, deg)
+    return est, inlet, EulerChannel(nozzle.aero.g, settings).solve(est.pose, inlet)
+
+
+def test_undeflected_flow_is_symmetric_and_conserved(engine, nozzle):
+    est, inlet, sol = _solve(engine, nozzle, 110.0, 0.0)
+    assert sol.converged and sol.mass_imbalance < 1e-6
+    assert abs(sol.vector_eff_rad) < 1e-9
+    np.testing.assert_allclose(sol.p_div_pa[0], sol.p_div_pa[1], rtol=1e-9)
+    np.testing.assert_allclose(sol.p_conv_pa[0], sol.p_conv_pa[1], rtol=1e-9)
+    # the sharp 2D throat passes a little less than the 1D choked flow of A8 (the model's W7 undeflected)
+    assert 0.93 < sol.mass_flow_kg_s / inlet.w_kg_s < 1.0
+    # and the same thrust per unit flow as the model's within 2 %
+    assert sol.thrust_n / sol.mass_flow_kg_s == pytest.approx(est.loads.thrust_n / inlet.w_kg_s, rel=0.02)
+    # the wall pressures fall along the convergent flaps, and the flow is supersonic on the divergent ones
+    assert np.all(np.diff(sol.p_conv_pa[0]) < 0)
+    assert sol.p_div_pa[0].max() < inlet.pt_pa / 1.8
+
+
+def test_minus_delta_is_the_mirror_of_plus_delta(engine, nozzle):
+    _, _, up = _solve(engine, nozzle, 90.0, 20.0)
+    _, _, dn = _solve(engine, nozzle, 90.0, -20.0)
+    assert up.converged and dn.converged
+    assert math.degrees(up.vector_eff_rad) > 15.0
+    assert up.vector_eff_rad == pytest.approx(-dn.vector_eff_rad, abs=1e-9)
+    assert up.div_force_n == pytest.approx(dn.div_force_n[::-1], rel=1e-9)
+    assert up.conv_force_n == pytest.approx(dn.conv_force_n[::-1], rel=1e-9)
+
+
+def test_settings_are_checked():
+    with pytest.raises(ValueError, match="cells_across: must be 4-2000"):
+        EulerSettings(cells_across=2)
+    with pytest.raises(ValueError, match="cfl"):
+        EulerSettings(cfl=1.5)
+
+
+def _committed() -> list[dict]:
+    with COMMITTED.open() as fh:
+        return [{k: (float(v) if k not in ("condition", "euler_converged") else v) for k, v in r.items()}
+                for r in csv.DictReader(fh)]
+
+
+def test_committed_comparison_is_current(engine, nozzle):
+    """docs/nozzle-euler/euler.csv: its model columns are today's model, and a coarser Euler solve of one of its
+    points lands within the grid's error of its Euler columns."""
+    rows = _committed()
+    assert len(rows) == 25 and all(r["euler_converged"] == "True" for r in rows)
+    cond = {name: (h, m, p) for name, h, m, p in SPECTRUM}
+    for r in rows[::6]:
+        est, _, inlet = load_point(engine, nozzle, *cond[r["condition"]], r["vector_deg"])
+        assert r["model_vector_eff_deg"] == pytest.approx(math.degrees(est.loads.vector_eff_rad), abs=1e-9), \
+            "docs/nozzle-euler is stale: run ./tvsim euler --spectrum --out docs/nozzle-euler"
+        assert r["model_actuator_force_a8_upper_n"] == pytest.approx(est.actuator_forces_n["a8_upper"], rel=1e-9)
+    r = next(r for r in rows if r["condition"] == "ground_pla110" and r["vector_deg"] == 20.0)
+    _, _, sol = _solve(engine, nozzle, 110.0, 20.0, EulerSettings(30, 60, 30, iterations=6000))
+    assert math.degrees(sol.vector_eff_rad) == pytest.approx(r["euler_vector_eff_deg"], abs=0.6)
+    assert sol.mass_flow_kg_s == pytest.approx(r["euler_mass_flow_kg_s"], rel=0.005)
+
+
+def test_load_model_follows_the_euler_solution():
+    """The reduced-order model against the committed Euler spectrum (docs/NOZZLE.md): the jet angle within
+    2.5 deg (the largest gap, 2.0 deg, at ground PLA 70), the A8 load ratios within 4 %."""
+    rows = _committed()
+    for r in rows:
+        zero = next(z for z in rows if z["condition"] == r["condition"] and z["vector_deg"] == 0.0)
+        assert r["model_vector_eff_deg"] == pytest.approx(r["euler_vector_eff_deg"], abs=2.5)
+        for k in ("a8_upper", "a8_lower"):
+            e = r[f"euler_actuator_force_{k}_n"] / zero[f"euler_actuator_force_{k}_n"]
+            m = r[f"model_actuator_force_{k}_n"] / zero[f"model_actuator_force_{k}_n"]
+            assert m == pytest.approx(e, rel=0.04), (r["condition"], r["vector_deg"], k)
+    for name, *_ in SPECTRUM:  # both solutions: the lower A8 load falls from the first degrees (not the paper's rise)
+        qs = [r for r in rows if r["condition"] == name]
+        for src in ("euler", "model"):
+            lo = [abs(q[f"{src}_actuator_force_a8_lower_n"]) for q in qs]
+            assert all(b < a for a, b in zip(lo, lo[1:])), (name, src)
+
+
+def test_cli_point_and_bad_arguments(run_cli):
+    proc = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--cells", "16,32,16",
+                   "--iterations", "2500", "--json", check_rc=0)
+    out = json.loads(proc.stdout)
+    (p,) = out["points"]
+    assert p["vector_deg"] == 20.0 and p["euler"]["converged"]
+    assert 0.9 < p["euler"]["c_a8e"] < 0.98 and 0.98 < p["euler"]["c_thr"] < 1.0
+    assert set(p["euler"]["actuator_force_n"]) == {"a8_upper", "a8_lower", "a9_upper", "a9_lower"}
+    bad = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--cells", "16,x,16", check_rc=2)
+    assert "--cells" in bad.stderr and "Traceback" not in bad.stderr
+    few = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--cells", "16,32,16", "--iterations", "100",
+                  check_rc=1)
+    assert "did not converge" in few.stderr and "Traceback" not in few.stderr

@@ -20,12 +20,13 @@ SIDES = ("upper", "lower")
 ACTUATORS = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
 
 
-def _settings(cells: str, iterations: int):
+def _settings(cells: str, iterations: int, throat_arc: bool):
     from tvsim.models.nozzle.euler import EulerSettings
 
     try:
         nc, nd, nj = (int(v) for v in cells.split(","))
-        return EulerSettings(nc, nd, nj, iterations=iterations, first_order_iterations=min(500, iterations // 4))
+        return EulerSettings(nc, nd, nj, iterations=iterations, first_order_iterations=min(500, iterations // 4),
+                             throat_arc=throat_arc)
     except ValueError as exc:
         msg = str(exc) if "must" in str(exc) else f"must be three integers N_CONV,N_DIV,N_ACROSS (got {cells!r})"
         raise typer.BadParameter(msg, param_hint="--cells") from None
@@ -76,6 +77,8 @@ def euler(
     out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for euler.csv and euler_vs_model.png."),
     cells: str = typer.Option("60,120,60", "--cells", help="Cells along the convergent flaps, the divergent flaps, across."),
     iterations: int = typer.Option(12000, "--iterations", min=100, max=200000, help="Iterations at most."),
+    throat_arc: bool = typer.Option(False, "--throat-arc", help="Round the throat corners with the geometry's R_w "
+                                    "(default: sharp, the load model's walls)."),
     workers: int = typer.Option(min(2, os.cpu_count() or 1), "--workers", min=1, max=64, help="Solver processes."),
     engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
     nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
@@ -87,7 +90,8 @@ def euler(
     pressure; C_A8e (eq 34) and C_thR (eq 36) against the undeflected point of the same A8 and
     A9. Exit 1 when a solve did not converge.
 
-    Examples: ./tvsim euler --alt 0 --mach 0 --pla 110 --vector-deg 20  |  ./tvsim euler --spectrum --out docs/nozzle-euler
+    Examples: ./tvsim euler --alt 0 --mach 0 --pla 110 --vector-deg 20 --throat-arc  |
+    ./tvsim euler --spectrum --out docs/nozzle-euler
     """
     from rich.progress import track
 
@@ -96,7 +100,7 @@ def euler(
 
     if not spectrum and (alt is None or mach is None or pla is None):
         raise typer.BadParameter("give --alt, --mach and --pla (or --spectrum)", param_hint="flight condition")
-    settings = _settings(cells, iterations)
+    settings = _settings(cells, iterations, throat_arc)
     em = CycleModel(*load_engine(engine))
     noz = load_nozzle(nozzle_file)
     conds = SPECTRUM if spectrum else (("point", alt, mach, pla),)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -58,6 +59,19 @@ def test_minus_delta_is_the_mirror_of_plus_delta(engine, nozzle):
     assert up.vector_eff_rad == pytest.approx(-dn.vector_eff_rad, abs=1e-9)
     assert up.div_force_n == pytest.approx(dn.div_force_n[::-1], rel=1e-9)
     assert up.conv_force_n == pytest.approx(dn.conv_force_n[::-1], rel=1e-9)
+
+
+def test_throat_arc_rounds_the_hinge_corner(engine, nozzle):
+    """The geometry's R_w as a fillet at D: a wider throat (more flow), less over-expansion past the corner, and
+    the arc's faces still load their flaps over the flaps' whole lengths."""
+    settings = EulerSettings(30, 60, 30, iterations=4000)
+    _, _, sharp = _solve(engine, nozzle, 110.0, 0.0, settings)
+    _, _, arc = _solve(engine, nozzle, 110.0, 0.0, dataclasses.replace(settings, throat_arc=True))
+    assert sharp.converged and arc.converged
+    assert 1.005 < arc.mass_flow_kg_s / sharp.mass_flow_kg_s < 1.05
+    assert arc.p_div_pa[0][:8].min() > 1.08 * sharp.p_div_pa[0][:8].min()  # 1.13 at 30 x 90 cells
+    assert arc.s_conv_m[0][-1] < nozzle.aero.g.l_ed_m and arc.s_div_m[0][0] > 0.0
+    assert abs(arc.vector_eff_rad) < 1e-9
 
 
 def test_settings_are_checked():

@@ -9,8 +9,11 @@ Assumptions:
 
 1. Planar, inviscid, calorically perfect gas at the inlet's gamma and R (as ``aero.py``);
    the side walls parallel (width W), no boundary layers.
-2. The walls are the four flaps as straight lines with sharp hinges (no throat arc): the
-   convergent flaps from E (x = 0, y = +-H7/2) to D, the divergent flaps from D to P.
+2. The walls are the four flaps as straight lines, the convergent flaps from E (x = 0,
+   y = +-H7/2) to D, the divergent flaps from D to P, with the corner at D rounded by the
+   geometry's throat arc R_w (tangent to both flaps; ``throat_arc=False`` keeps it sharp, as
+   the load model has it). A wall face on the arc loads the flap it is on, by its length
+   projected on that flap, at its projected station.
 3. Inlet (the plane of the two E hinges): the total state Pt7, Tt7, axial flow, with the
    outgoing Riemann invariant un - 2a/(gamma - 1) taken from the first cell.
 4. Exit (the line P_l-P_u): extrapolated where the normal flow is supersonic, ambient
@@ -54,6 +57,7 @@ class EulerSettings:
     cfl: float = 0.6
     stop_residual: float = 1e-10  # rms relative density change per iteration
     mass_tolerance: float = 1e-3  # converged when inflow and outflow agree within this fraction
+    throat_arc: bool = False  # round the corner at D with the geometry's throat arc R_w (default: sharp, the load model's walls)
 
     def __post_init__(self) -> None:
         for name in ("cells_convergent", "cells_divergent", "cells_across"):
@@ -252,22 +256,50 @@ def _march(U, ix, iy, li, jx, jy, lj, gm, rg, pt, tt, p_amb, cfl, iterations, fi
     return res, k
 
 
-class _Grid:
-    """The H-grid: the faces' unit normals and lengths, the columns' directions and heights."""
+def _wall(e: np.ndarray, d: np.ndarray, p: np.ndarray, radius: float, outward: float, nc: int, nd: int):
+    """One wall's points (nc + nd + 1, 2), the convergent part E->D then the divergent D->P, the corner at D
+    rounded by the throat arc (tangent to both flaps), each part at equal steps of its length; and, per wall
+    face, its midpoint's station along its own flap (from E or D) and its length projected on that flap."""
+    a, b = (d - e) / np.linalg.norm(d - e), (p - d) / np.linalg.norm(p - d)
+    turn = math.atan2(a[0] * b[1] - a[1] * b[0], a @ b)  # signed, + counterclockwise
+    t = radius * math.tan(abs(turn) / 2)
+    rot = lambda v, ang: np.array([v[0] * math.cos(ang) - v[1] * math.sin(ang),  # noqa: E731
+                                   v[0] * math.sin(ang) + v[1] * math.cos(ang)])
+    n0 = rot(a, outward * math.pi / 2)
+    centre = d - t * a + radius * n0
 
-    def __init__(self, pose: NozzlePose, e_half: float, s: EulerSettings) -> None:
-        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = (tuple(float(v) for v in p) for p in
-                                                          (pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower))
-        fc = np.linspace(0.0, 1.0, s.cells_convergent + 1)
-        fd = np.linspace(0.0, 1.0, s.cells_divergent + 1)[1:]
-        ux = np.concatenate([fc * dux, dux + fd * (pux - dux)])
-        uy = np.concatenate([e_half + fc * (duy - e_half), duy + fd * (puy - duy)])
-        lx = np.concatenate([fc * dlx, dlx + fd * (plx - dlx)])
-        ly = np.concatenate([-e_half + fc * (dly + e_half), dly + fd * (ply - dly)])
+    def arc(phi):
+        return [centre - radius * rot(n0, math.copysign(f, turn)) for f in phi]
+
+    def resample(pts: list, n: int) -> np.ndarray:
+        q = np.array(pts)
+        cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(q, axis=0).T))])
+        f = np.linspace(0.0, cum[-1], n + 1)
+        return np.column_stack([np.interp(f, cum, q[:, 0]), np.interp(f, cum, q[:, 1])])
+
+    phi = np.linspace(0.0, abs(turn) / 2, 16)
+    conv = resample([e, d - t * a, *arc(phi)] if t > 0 else [e, d], nc)
+    div = resample([*arc(phi + abs(turn) / 2), d + t * b, p] if t > 0 else [d, p], nd)
+    out = []
+    for pts, origin, axis in ((conv, e, a), (div, d, b)):
+        st = (pts - origin) @ axis
+        out.append((0.5 * (st[1:] + st[:-1]), np.diff(st)))
+    return np.vstack([conv, div[1:]]), out
+
+
+class _Grid:
+    """The H-grid between the two walls: the faces' unit normals and lengths, the columns' directions and
+    heights, and the wall faces' flap stations."""
+
+    def __init__(self, pose: NozzlePose, e_half: float, radius: float, s: EulerSettings) -> None:
+        nc, nd = s.cells_convergent, s.cells_divergent
+        pt = lambda v: np.array([float(v[0]), float(v[1])])  # noqa: E731
+        up, self.up_faces = _wall(np.array([0.0, e_half]), pt(pose.d_upper), pt(pose.p_upper), radius, 1.0, nc, nd)
+        lo, self.lo_faces = _wall(np.array([0.0, -e_half]), pt(pose.d_lower), pt(pose.p_lower), radius, -1.0, nc, nd)
         t = np.linspace(0.0, 1.0, s.cells_across + 1)
-        x = lx[:, None] + t[None, :] * (ux - lx)[:, None]
-        y = ly[:, None] + t[None, :] * (uy - ly)[:, None]
-        self.n_conv = s.cells_convergent
+        x = lo[:, 0, None] + t[None, :] * (up[:, 0] - lo[:, 0])[:, None]
+        y = lo[:, 1, None] + t[None, :] * (up[:, 1] - lo[:, 1])[:, None]
+        self.n_conv = nc
         # i-faces, (i, j) -> (i, j+1), normals downstream
         dx, dy = np.diff(x, axis=1), np.diff(y, axis=1)
         self.li = np.hypot(dx, dy)
@@ -323,7 +355,7 @@ class EulerChannel:
         the channel passes what its throat passes)."""
         check_inlet(inlet)
         s, g, gm = self.s, self.g, float(inlet.gamma)
-        gr = _Grid(pose, g.h7_m / 2, s)
+        gr = _Grid(pose, g.h7_m / 2, g.throat_arc_radius_m if s.throat_arc else 0.0, s)
         U = self._initial(gr, inlet, s.cells_across)
         ni = U.shape[1]
         fi, pw = np.zeros((4, ni + 1, s.cells_across)), np.zeros((2, ni))
@@ -338,10 +370,9 @@ class EulerChannel:
         fx = float((fi[1, -1] - pa * gr.ix[-1] * gr.li[-1]).sum()) * w  # eq 17 on the exit faces
         fz = float((fi[2, -1] - pa * gr.iy[-1] * gr.li[-1]).sum()) * w
         parts = {}
-        for side, p, lens in (("upper", p_up, gr.lj[:, -1]), ("lower", p_lo, gr.lj[:, 0])):
-            for flap, sl in (("conv", slice(0, nc)), ("div", slice(nc, None))):
-                q, ln = p[sl] - pa, lens[sl]
-                st = np.cumsum(ln) - 0.5 * ln
+        for side, p, faces in (("upper", p_up, gr.up_faces), ("lower", p_lo, gr.lo_faces)):
+            for flap, sl, (st, ln) in zip(("conv", "div"), (slice(0, nc), slice(nc, None)), faces):
+                q = p[sl] - pa  # eq 21-23 along the flap: the wall faces' gauge pressure x projected length
                 f = float((q * ln).sum()) * w
                 mom = float((q * ln * st).sum()) * w
                 parts[flap, side] = (f, mom / f if f != 0.0 else 0.0, st, p[sl])

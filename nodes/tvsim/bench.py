@@ -130,6 +130,19 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool
     out["kinematics_inverse_s"] = _median_time(lambda: noz.kin.inverse(0.3, 0.42, 15.0), 500)
     out["kinematics_forward_s"] = _median_time(lambda: noz.kin.forward(pose.strokes_m), 500)
     out["nozzle_load_eval_over_50hz_period"] = out["nozzle_load_eval_s"] / 0.02
+    progress("2D Euler reference, 300 iterations")
+    import dataclasses
+
+    from tvsim.models.nozzle.euler import EulerChannel, EulerSettings
+
+    full = EulerSettings()
+    short = dataclasses.replace(full, iterations=300, first_order_iterations=100, stop_residual=0.0)
+    EulerChannel(noz.aero.g, dataclasses.replace(short, iterations=120)).solve(pose, inlet)  # compiled before it is timed
+    t0 = time.perf_counter()
+    EulerChannel(noz.aero.g, short).solve(pose, inlet)
+    out["euler_iteration_s"] = (time.perf_counter() - t0) / short.iterations
+    out["euler_point_at_default_iterations_s"] = out["euler_iteration_s"] * full.iterations
+    out["euler_point_over_load_model"] = out["euler_point_at_default_iterations_s"] / out["nozzle_load_eval_with_cthr_reference_s"]
     progress("actuators")
     from tvsim.loaders import load_actuators
     from tvsim.models.hydraulics.bank import ActuatorBank

@@ -28,7 +28,10 @@ def _faults(run_cli, env, bag) -> list[tuple[str, str, str]]:
     return [(e["source"], e["kind"], e["detail"]) for e in rep["faults"]]
 
 
-@pytest.mark.parametrize("kind,node", [("kill", n) for n in GRAPH_NODES] + [("hang", "engine")])
+# The supervisor watches every node the same way (its process, its heartbeat), and the restart test below kills
+# each node in turn; so the abort policy runs on one node per kind of loss and one more (each run about 20 s of
+# the suite's 15 min budget).
+@pytest.mark.parametrize("kind,node", [("kill", "actuators"), ("kill", "load_estimator"), ("hang", "engine")])
 def test_abort_policy_stops_the_run_with_the_reason_and_a_readable_bag(kind, node, tmp_path, ros_env, run_cli):
     env = ros_env()
     bag = tmp_path / "bag"

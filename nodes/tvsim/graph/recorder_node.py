@@ -94,6 +94,7 @@ class RecorderNode(Node):
 
 DRAIN_QUIET_S = 0.3  # after the stop signal: record until nothing has arrived for this long
 DRAIN_MAX_S = 3.0
+RECORDER_NOTE = "recorder wrote"  # its last line, with the count; the supervisor keeps lines starting so
 
 
 def main(args=None) -> int:
@@ -140,7 +141,7 @@ def main(args=None) -> int:
             if node.live is not None:
                 node.live.close()
             swept = f" ({ex.stranded} of them taken from a reader queue whose events were lost)" if ex is not None and ex.stranded else ""
-            print(f"recorder wrote {node.received} messages{swept}", flush=True)
+            print(f"{RECORDER_NOTE} {node.received} messages{swept}", flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -57,11 +57,12 @@ def _die_with_parent() -> None:
 def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Event | None = None,
           notes: list[str] | None = None) -> None:
     from tvsim.graph.base import FLUSH_NOTE
+    from tvsim.graph.recorder_node import RECORDER_NOTE
 
     for line in proc.stdout:
         if ready is not None and line.strip() == f"{prefix} ready":
             ready.set()
-        if notes is not None and (line.startswith(FLUSH_NOTE) or line.startswith("recorder wrote")):
+        if notes is not None and (line.startswith((FLUSH_NOTE, RECORDER_NOTE))):
             notes.append(f"{prefix}: {line.strip()}")  # quoted if the bag then lacks messages
         if not quiet or line.startswith("rerun live:"):  # where to watch is shown even when quiet
             sys.stderr.write(f"[{prefix}] {line}")

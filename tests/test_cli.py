@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -24,6 +25,16 @@ def test_help_has_examples(run_cli):
     top = run_cli("--help", check_rc=0).stdout
     assert "Examples" in top and "doctor" in top and "icd" in top
     assert "./tvsim icd --out" in run_cli("icd", "--help", check_rc=0).stdout
+
+
+def test_help_shows_the_units_in_brackets(run_cli):
+    """rich would take [m], [deg], [s] for markup and drop them; every command's help is escaped at registration."""
+    loads = run_cli("loads", "--help", check_rc=0, env={**os.environ, "COLUMNS": "200"}).stdout
+    assert "Altitude [m]." in loads and "Power-lever angle [deg]." in loads
+    euler = run_cli("euler", "--help", check_rc=0, env={**os.environ, "COLUMNS": "200"}).stdout
+    assert "Altitude [m]." in euler  # an option object shared with loads, escaped once
+    step = run_cli("actuator", "step", "--help", check_rc=0, env={**os.environ, "COLUMNS": "200"}).stdout
+    assert "Hold time of each step [s]." in step
 
 
 def test_bad_cli_argument_is_a_usage_error(run_cli):

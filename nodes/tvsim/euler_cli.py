@@ -12,7 +12,8 @@ from typing import Optional
 import typer
 
 from tvsim.jsonio import dumps
-from tvsim.nozzle_cli import ANGLES, SPECTRUM, load_point
+from tvsim.nozzle_cli import (ALT_OPTION, ANGLES, MACH_OPTION, PLA_OPTION, SPECTRUM, SPECTRUM_OPTION, VECTOR_OPTION,
+                              load_point)
 
 __all__ = ["euler"]
 
@@ -69,11 +70,11 @@ def _side_by_side(noz, est, inlet, sol, ref_sol, ref_inlet) -> dict:
 
 
 def euler(
-    alt: Optional[float] = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
-    mach: Optional[float] = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach number."),
-    pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg]."),
-    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg]."),
-    spectrum: bool = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg."),
+    alt: Optional[float] = ALT_OPTION,
+    mach: Optional[float] = MACH_OPTION,
+    pla: Optional[float] = PLA_OPTION,
+    vector_deg: float = VECTOR_OPTION,
+    spectrum: bool = SPECTRUM_OPTION,
     out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for euler.csv and euler_vs_model.png."),
     cells: str = typer.Option("60,120,60", "--cells", help="Cells along the convergent flaps, the divergent flaps, across."),
     iterations: int = typer.Option(12000, "--iterations", min=100, max=200000, help="Iterations at most."),

@@ -22,6 +22,12 @@ SPECTRUM = (
     ("supersonic_cruise", 10000.0, 1.2, 110.0),
 )
 ANGLES = (0.0, 5.0, 10.0, 15.0, 20.0)
+# the options of a point or the spectrum, shared by ./tvsim loads and ./tvsim euler
+ALT_OPTION = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m].")
+MACH_OPTION = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach number.")
+PLA_OPTION = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg].")
+VECTOR_OPTION = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg].")
+SPECTRUM_OPTION = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg.")
 
 
 def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float):
@@ -67,11 +73,11 @@ def _point_dict(est, condition: str, alt: float, mach: float, pla: float, vector
 
 
 def loads(
-    alt: Optional[float] = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
-    mach: Optional[float] = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach number."),
-    pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg]."),
-    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg]."),
-    spectrum: bool = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg."),
+    alt: Optional[float] = ALT_OPTION,
+    mach: Optional[float] = MACH_OPTION,
+    pla: Optional[float] = PLA_OPTION,
+    vector_deg: float = VECTOR_OPTION,
+    spectrum: bool = SPECTRUM_OPTION,
     out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for spectrum.csv and the PNG plots."),
     engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
     nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),

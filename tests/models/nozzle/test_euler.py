@@ -11,24 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tvsim.loaders import load_engine, load_nozzle
-from tvsim.models.engine.cycle import CycleModel
 from tvsim.models.nozzle.euler import EulerChannel, EulerSettings
 from tvsim.nozzle_cli import SPECTRUM, load_point
 
 ROOT = Path(__file__).resolve().parents[3]
 COARSE = EulerSettings(16, 32, 16, iterations=2500, first_order_iterations=400)
 COMMITTED = ROOT / "docs/nozzle-euler/euler.csv"
-
-
-@pytest.fixture(scope="module")
-def nozzle():
-    return load_nozzle()
-
-
-@pytest.fixture(scope="module")
-def engine():
-    return CycleModel(*load_engine())
 
 
 def _solve(engine, nozzle, pla, deg, settings=COARSE, alt=0.0, mach=0.0):

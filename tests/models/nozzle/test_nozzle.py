@@ -10,22 +10,11 @@ import pytest
 import yaml
 
 from tvsim.errors import ConfigError
-from tvsim.loaders import load_engine, load_nozzle
-from tvsim.models.engine.cycle import CycleModel
+from tvsim.loaders import load_nozzle
 from tvsim.models.nozzle.mechanics import side_forces
 from tvsim.nozzle_cli import load_point
 
 ROOT = Path(__file__).resolve().parents[3]
-
-
-@pytest.fixture(scope="module")
-def nozzle():
-    return load_nozzle()
-
-
-@pytest.fixture(scope="module")
-def engine():
-    return CycleModel(*load_engine())
 
 
 def test_round_trip_over_the_envelope(nozzle):

@@ -42,6 +42,10 @@ Assumptions (also in docs/NOZZLE.md):
 9. Check of eq 17 (not used downstream): the exit plane alone, with the wall pressures at the
    exit interpolated across it and the flow angle linear from wall to wall (``thrust_exit_n``,
    ``vector_exit_rad``). Undeflected it gives the thrust within 1 % (a test).
+
+Checked against the planar Euler equations in the same channel (``euler.py``, ``./tvsim euler``):
+over the paper's spectrum the jet angle within 2.0 deg and the A8 load ratios within 3.2 %
+(docs/NOZZLE.md).
 """
 
 from __future__ import annotations

@@ -75,7 +75,8 @@ def euler(
     pla: Optional[float] = PLA_OPTION,
     vector_deg: float = VECTOR_OPTION,
     spectrum: bool = SPECTRUM_OPTION,
-    out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for euler.csv and euler_vs_model.png."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Folder for euler.csv and euler_vs_model.png (--spectrum) or "
+                                       "field.png (a point: the Mach number field and the wall pressures)."),
     cells: str = typer.Option("60,120,60", "--cells", help="Cells along the convergent flaps, the divergent flaps, across."),
     iterations: int = typer.Option(12000, "--iterations", min=100, max=200000, help="Iterations at most."),
     throat_arc: bool = typer.Option(False, "--throat-arc", help="Round the throat corners with the geometry's R_w "
@@ -123,14 +124,19 @@ def euler(
     if not spectrum:
         points = [q for q in points if q["vector_deg"] == vector_deg]
     if out is not None:
-        _write(points, out)
+        _write_csv(points, out)
+        if spectrum:
+            _plot_spectrum(points, out)
+        else:
+            i = next(i for i, c in enumerate(cases) if c[4] == vector_deg)
+            _plot_field(sols[i], cases[i][5].loads, cases[i][6], points[0], out)
     bad = [q for q in points if not q["euler"]["converged"]]
     if as_json:
         typer.echo(dumps({"settings": vars(settings), "points": points}))
     else:
         _print(points)
         if out is not None:
-            typer.echo(f"wrote {out}/euler.csv and {out}/euler_vs_model.png")
+            typer.echo(f"wrote {out}/euler.csv and {out}/{'euler_vs_model' if spectrum else 'field'}.png")
     if bad:
         where = ", ".join(f"{q['condition']} {q['vector_deg']:g} deg" for q in bad)
         typer.echo(f"tvsim: euler: {len(bad)} of {len(points)} solves did not converge ({where}); raise --iterations",
@@ -164,18 +170,55 @@ def _flat(q: dict) -> dict:
     return row
 
 
-def _write(points: list[dict], out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def _write_csv(points: list[dict], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     flat = [_flat(q) for q in points]
     with (out / "euler.csv").open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(flat[0]))
         w.writeheader()
         w.writerows(flat)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _plot_field(sol, loads, inlet, point: dict, out: Path) -> None:
+    """One point: the Euler solution's Mach number field, and its wall pressures beside the load model's."""
+    plt = _pyplot()
+    fig, (ax, ac, ad) = plt.subplots(1, 3, figsize=(16, 4.4), gridspec_kw={"width_ratios": [1.6, 1, 1]})
+    mesh = ax.pcolormesh(sol.x_m, sol.y_m, sol.mach, shading="flat", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="Mach number")
+    for j in (0, -1):
+        ax.plot(sol.x_m[:, j], sol.y_m[:, j], color="k", lw=1.2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x from the convergent hinges [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"Euler: jet {point['euler']['vector_eff_deg']:.2f} deg (model {point['model']['vector_eff_deg']:.2f})")
+    for axis, s_e, p_e, s_m, p_m, name in ((ac, sol.s_conv_m, sol.p_conv_pa, loads.s_conv_m, loads.p_conv_pa, "convergent"),
+                                          (ad, sol.s_div_m, sol.p_div_pa, loads.s_div_m, loads.p_div_pa, "divergent")):
+        for k, (side, colour) in enumerate((("upper", "C0"), ("lower", "C1"))):
+            axis.plot(s_e[k], p_e[k] / 1e3, color=colour, label=f"Euler {side}")
+            axis.plot(s_m, p_m[k] / 1e3, "--", color=colour, label=f"model {side}")
+        axis.axhline(inlet.p_amb_pa / 1e3, color="grey", lw=0.6, label="ambient")
+        axis.set_title(f"{name} flaps")
+        axis.set_xlabel("distance from hinge [m]")
+        axis.set_ylabel("wall static pressure [kPa]")
+        axis.grid(alpha=0.3)
+    ac.legend(fontsize=7)
+    fig.suptitle(f"{point['alt_m']:g} m, Mach {point['mach']:g}, PLA {point['pla_deg']:g}, vector {point['vector_deg']:g} deg")
+    fig.tight_layout()
+    fig.savefig(out / "field.png", dpi=100)
+    plt.close(fig)
+
+
+def _plot_spectrum(points: list[dict], out: Path) -> None:
+    plt = _pyplot()
     conds = list(dict.fromkeys(q["condition"] for q in points))
     panels = [("vector_eff_deg", None, "effective vector angle [deg]"), ("c_a8e", None, "C_A8e (eq 34)"),
               ("c_thr", None, "C_thR (eq 36)"), ("actuator_force_n", "a8_upper", "A8 upper / 0 deg"),

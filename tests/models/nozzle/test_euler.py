@@ -110,11 +110,14 @@ def test_load_model_follows_the_euler_solution():
             assert all(b < a for a, b in zip(lo, lo[1:])), (name, src)
 
 
-def test_cli_point_and_bad_arguments(run_cli):
+def test_cli_point_and_bad_arguments(run_cli, tmp_path):
     proc = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--cells", "16,32,16",
-                   "--iterations", "2500", "--json", check_rc=0)
+                   "--iterations", "2500", "--json", "--out", str(tmp_path), check_rc=0)
     out = json.loads(proc.stdout)
     (p,) = out["points"]
+    assert (tmp_path / "field.png").stat().st_size > 10000  # the Mach number field and the wall pressures
+    (row,) = list(csv.DictReader((tmp_path / "euler.csv").open()))
+    assert float(row["euler_vector_eff_deg"]) == pytest.approx(p["euler"]["vector_eff_deg"], abs=1e-9)
     assert p["vector_deg"] == 20.0 and p["euler"]["converged"]
     assert 0.9 < p["euler"]["c_a8e"] < 0.98 and 0.98 < p["euler"]["c_thr"] < 1.0
     assert set(p["euler"]["actuator_force_n"]) == {"a8_upper", "a8_lower", "a9_upper", "a9_lower"}

@@ -87,6 +87,9 @@ class EulerSolution:
     p_conv_pa: np.ndarray = field(repr=False)
     s_div_m: np.ndarray = field(repr=False)  # from D
     p_div_pa: np.ndarray = field(repr=False)
+    x_m: np.ndarray = field(repr=False)  # grid vertices, shape (cells along + 1, cells across + 1)
+    y_m: np.ndarray = field(repr=False)
+    mach: np.ndarray = field(repr=False)  # per cell, shape (cells along, cells across)
     residual: float = 0.0  # the last iteration's rms relative density change
     mass_imbalance: float = 0.0  # |outflow - inflow| / outflow
     iterations: int = 0
@@ -299,7 +302,7 @@ class _Grid:
         t = np.linspace(0.0, 1.0, s.cells_across + 1)
         x = lo[:, 0, None] + t[None, :] * (up[:, 0] - lo[:, 0])[:, None]
         y = lo[:, 1, None] + t[None, :] * (up[:, 1] - lo[:, 1])[:, None]
-        self.n_conv = nc
+        self.x, self.y, self.n_conv = x, y, nc
         # i-faces, (i, j) -> (i, j+1), normals downstream
         dx, dy = np.diff(x, axis=1), np.diff(y, axis=1)
         self.li = np.hypot(dx, dy)
@@ -362,9 +365,12 @@ class EulerChannel:
         res, k = _march(U, gr.ix, gr.iy, gr.li, gr.jx, gr.jy, gr.lj, gm, float(inlet.r_j_kg_k),
                         float(inlet.pt_pa), float(inlet.tt_k), float(inlet.p_amb_pa), s.cfl, s.iterations,
                         s.first_order_iterations, s.stop_residual, fi, pw)
-        return self._solution(gr, inlet, fi, pw[0], pw[1], res, k)
+        W = _prim(U, gm)
+        mach = np.hypot(W[1], W[2]) / np.sqrt(gm * W[3] / W[0])
+        return self._solution(gr, inlet, fi, pw[0], pw[1], mach, res, k)
 
-    def _solution(self, gr: _Grid, inlet: NozzleInlet, fi, p_lo, p_up, res: float, iters: int) -> EulerSolution:
+    def _solution(self, gr: _Grid, inlet: NozzleInlet, fi, p_lo, p_up, mach, res: float,
+                  iters: int) -> EulerSolution:
         w, pa, nc = self.g.width_m, float(inlet.p_amb_pa), gr.n_conv
         m_in, m_out = float(fi[0, 0].sum()) * w, float(fi[0, -1].sum()) * w
         fx = float((fi[1, -1] - pa * gr.ix[-1] * gr.li[-1]).sum()) * w  # eq 17 on the exit faces
@@ -383,6 +389,6 @@ class EulerChannel:
             vector_eff_rad=math.atan2(-fz, fx), conv_force_n=two("conv", 0), conv_centre_m=two("conv", 1),
             div_force_n=two("div", 0), div_centre_m=two("div", 1),
             s_conv_m=np.vstack(two("conv", 2)), p_conv_pa=np.vstack(two("conv", 3)),
-            s_div_m=np.vstack(two("div", 2)), p_div_pa=np.vstack(two("div", 3)),
+            s_div_m=np.vstack(two("div", 2)), p_div_pa=np.vstack(two("div", 3)), x_m=gr.x, y_m=gr.y, mach=mach,
             residual=res, mass_imbalance=abs(m_out - m_in) / m_out if m_out > 0 else math.inf, iterations=iters,
             converged=bool(ok))

@@ -121,6 +121,7 @@ def euler(
         row = {"condition": name, "alt_m": h, "mach": m, "pla_deg": p, "vector_deg": ang}
         row.update(_side_by_side(noz, est, inlet, sol, sols[i0], cases[i0][6]))
         points.append(row)
+    every = points  # with the undeflected reference of a single point
     if not spectrum:
         points = [q for q in points if q["vector_deg"] == vector_deg]
     if out is not None:
@@ -134,7 +135,7 @@ def euler(
     if as_json:
         typer.echo(dumps({"settings": vars(settings), "points": points}))
     else:
-        _print(points)
+        _print(points, every)
         if out is not None:
             typer.echo(f"wrote {out}/euler.csv and {out}/{'euler_vs_model' if spectrum else 'field'}.png")
     if bad:
@@ -144,15 +145,14 @@ def euler(
         raise typer.Exit(1)
 
 
-def _print(points: list[dict]) -> None:
+def _print(points: list[dict], every: list[dict]) -> None:
+    """The table: Euler / model per point; the A8 loads over the undeflected point's (in ``every``)."""
     typer.echo(f"{'condition':<18} {'deg':>4} {'C_A8e E/M':>15} {'C_thR E/M':>15} {'veff E/M':>13} "
                f"{'A8 up/0 E/M':>13} {'A8 lo/0 E/M':>13}")
     for q in points:
         e, mo = q["euler"], q["model"]
-        zero = next(z for z in points if z["condition"] == q["condition"] and z["vector_deg"] == 0.0) \
-            if any(z["vector_deg"] == 0.0 and z["condition"] == q["condition"] for z in points) else None
-        ratio = lambda src, k: (f"{q[src]['actuator_force_n'][k] / zero[src]['actuator_force_n'][k]:.3f}"  # noqa: E731
-                                if zero else "-")
+        zero = next(z for z in every if z["condition"] == q["condition"] and z["vector_deg"] == 0.0)
+        ratio = lambda src, k: f"{q[src]['actuator_force_n'][k] / zero[src]['actuator_force_n'][k]:.3f}"  # noqa: E731
         typer.echo(f"{q['condition']:<18} {q['vector_deg']:>4.0f} {e['c_a8e']:>7.4f}/{mo['c_a8e']:<7.4f} "
                    f"{e['c_thr']:>7.4f}/{mo['c_thr']:<7.4f} {e['vector_eff_deg']:>6.2f}/{mo['vector_eff_deg']:<6.2f} "
                    f"{ratio('euler', 'a8_upper'):>6}/{ratio('model', 'a8_upper'):<6} "

@@ -57,7 +57,7 @@ class EulerSettings:
     cfl: float = 0.6
     stop_residual: float = 1e-10  # rms relative density change per iteration
     mass_tolerance: float = 1e-3  # converged when inflow and outflow agree within this fraction
-    throat_arc: bool = False  # round the corner at D with the geometry's throat arc R_w (default: sharp, the load model's walls)
+    throat_arc: bool = False  # round the corner at D by the throat arc R_w (default sharp: the load model's walls)
 
     def __post_init__(self) -> None:
         for name in ("cells_convergent", "cells_divergent", "cells_across"):

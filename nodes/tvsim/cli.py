@@ -191,25 +191,25 @@ for _name, _fn in COMMANDS.items():
 app.add_typer(actuator_cli.app, name="actuator")
 
 
-def _show_units(fn) -> None:
-    """Escape a command's help (docstring and parameters) for rich, which would take the units in brackets
-    ([m], [deg], [s]) for markup and drop them."""
+def _show_units(callbacks) -> None:
+    """Escape the commands' help (docstrings and parameters) for rich, which would take the units in
+    brackets ([m], [deg], [s]) for markup and drop them; an option object two commands share, once."""
     import inspect
 
     from rich.markup import escape
 
-    if fn.__doc__ and not getattr(fn, "_units_shown", False):
-        fn.__doc__ = escape(fn.__doc__)
-        fn._units_shown = True
-    for p in inspect.signature(fn).parameters.values():
-        info = p.default
-        if isinstance(info, typer.models.ParameterInfo) and info.help and not getattr(info, "_units_shown", False):
-            info.help = escape(info.help)
-            info._units_shown = True  # an option object shared by two commands is escaped once
+    infos = {}
+    for fn in callbacks:
+        if fn.__doc__:
+            fn.__doc__ = escape(fn.__doc__)
+        for p in inspect.signature(fn).parameters.values():
+            if isinstance(p.default, typer.models.ParameterInfo) and p.default.help:
+                infos[id(p.default)] = p.default
+    for info in infos.values():
+        info.help = escape(info.help)
 
 
-for _cmd in (*app.registered_commands, *actuator_cli.app.registered_commands):
-    _show_units(_cmd.callback)
+_show_units({c.callback for c in (*app.registered_commands, *actuator_cli.app.registered_commands)})
 
 
 def main() -> None:

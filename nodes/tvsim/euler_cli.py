@@ -7,7 +7,7 @@ import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Optional
+from typing import Any, NamedTuple, Optional
 
 import typer
 
@@ -18,6 +18,19 @@ from tvsim.nozzle_cli import (ALT_OPTION, ANGLES, MACH_OPTION, PLA_OPTION, SPECT
 __all__ = ["euler"]
 
 SIDES = ("upper", "lower")
+
+
+class _Case(NamedTuple):
+    """One point of the run: its condition, the load model's estimate there and the nozzle inlet state."""
+
+    name: str
+    alt_m: float
+    mach: float
+    pla_deg: float
+    vector_deg: float
+    est: Any
+    inlet: Any
+
 ACTUATORS = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
 
 
@@ -111,15 +124,16 @@ def euler(
     for name, h, m, p in conds:
         for ang in angles:
             est, _, inlet = load_point(em, noz, h, m, p, ang)
-            cases.append((name, h, m, p, ang, est, inlet))
+            cases.append(_Case(name, h, m, p, ang, est, inlet))
             jobs.append((noz.aero.g, settings, est.pose, inlet))
     with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
         sols = list(track(pool.map(_solve, jobs), total=len(jobs), description="2D Euler", transient=True, disable=as_json))
+    zero = {c.name: i for i, c in enumerate(cases) if c.vector_deg == 0.0}  # each condition's undeflected point
     points = []
-    for (name, h, m, p, ang, est, inlet), sol in zip(cases, sols):
-        i0 = next(i for i, c in enumerate(cases) if c[0] == name and c[4] == 0.0)
-        row = {"condition": name, "alt_m": h, "mach": m, "pla_deg": p, "vector_deg": ang}
-        row.update(_side_by_side(noz, est, inlet, sol, sols[i0], cases[i0][6]))
+    for c, sol in zip(cases, sols):
+        i0 = zero[c.name]
+        row = {"condition": c.name, "alt_m": c.alt_m, "mach": c.mach, "pla_deg": c.pla_deg, "vector_deg": c.vector_deg}
+        row.update(_side_by_side(noz, c.est, c.inlet, sol, sols[i0], cases[i0].inlet))
         points.append(row)
     every = points  # with the undeflected reference of a single point
     if not spectrum:
@@ -129,8 +143,8 @@ def euler(
         if spectrum:
             _plot_spectrum(points, out)
         else:
-            i = next(i for i, c in enumerate(cases) if c[4] == vector_deg)
-            _plot_field(sols[i], cases[i][5].loads, cases[i][6], points[0], out)
+            i = next(i for i, c in enumerate(cases) if c.vector_deg == vector_deg)
+            _plot_field(sols[i], cases[i].est.loads, cases[i].inlet, points[0], out)
     bad = [q for q in points if not q["euler"]["converged"]]
     if as_json:
         typer.echo(dumps({"settings": vars(settings), "points": points}))

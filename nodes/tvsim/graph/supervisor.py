@@ -62,7 +62,7 @@ def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Eve
     for line in proc.stdout:
         if ready is not None and line.strip() == f"{prefix} ready":
             ready.set()
-        if notes is not None and (line.startswith((FLUSH_NOTE, RECORDER_NOTE))):
+        if notes is not None and line.startswith((FLUSH_NOTE, RECORDER_NOTE)):
             notes.append(f"{prefix}: {line.strip()}")  # quoted if the bag then lacks messages
         if not quiet or line.startswith("rerun live:"):  # where to watch is shown even when quiet
             sys.stderr.write(f"[{prefix}] {line}")

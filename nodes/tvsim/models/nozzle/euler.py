@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from tvsim.models.gas.flow import mach_from_area_ratio, pt_over_ps, tt_over_ts
 from tvsim.models.nozzle.aero import NozzleInlet, check_inlet
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
@@ -335,17 +336,9 @@ class EulerChannel:
         gm, r = float(inlet.gamma), inlet.r_j_kg_k
         imin = int(np.argmin(gr.col_height))
         ar = gr.col_height / gr.col_height[imin]
-        lo = np.where(np.arange(ar.size) > imin, 1.0, 1e-3)
-        hi = np.where(np.arange(ar.size) > imin, 6.0, 1.0)
-        sup = lo >= 1.0
-        for _ in range(60):  # bisection of A/A*(M) on each branch
-            m = 0.5 * (lo + hi)
-            f = ((2 / (gm + 1)) * (1 + 0.5 * (gm - 1) * m * m)) ** ((gm + 1) / (2 * (gm - 1))) / m
-            low = (f > ar) != sup
-            lo, hi = np.where(low, m, lo), np.where(low, hi, m)
-        m = np.maximum(0.5 * (lo + hi), 0.05)
-        t = inlet.tt_k / (1 + 0.5 * (gm - 1) * m * m)
-        p = inlet.pt_pa * (t / inlet.tt_k) ** (gm / (gm - 1))
+        m = np.array([max(mach_from_area_ratio(float(a), gm, bool(i > imin)), 0.05) for i, a in enumerate(ar)])
+        t = inlet.tt_k / np.array([tt_over_ts(float(v), gm) for v in m])
+        p = inlet.pt_pa / np.array([pt_over_ps(float(v), gm) for v in m])
         vel = m * np.sqrt(gm * r * t)
         one = np.ones((1, nj))
         W = np.stack([(p / (r * t))[:, None] * one, (vel * np.cos(gr.col_dir))[:, None] * one,

@@ -82,10 +82,19 @@ def _start(args: list[str], env: dict) -> subprocess.Popen:
                             stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
 
 
+def _cmdline(p: psutil.Process) -> str:
+    """A process's command line; empty for one that exited while the children were listed (a zombie not yet
+    reaped, or gone): it is not a running child."""
+    try:
+        return " ".join(p.cmdline())
+    except (psutil.ZombieProcess, psutil.NoSuchProcess):
+        return ""
+
+
 def _wait_children(pid: int, n: int, timeout: float = 60.0) -> list[psutil.Process]:
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
-        kids = [c for c in psutil.Process(pid).children(recursive=True) if "tvsim" in " ".join(c.cmdline())]
+        kids = [c for c in psutil.Process(pid).children(recursive=True) if "tvsim" in _cmdline(c)]
         if len(kids) >= n:
             return kids
         time.sleep(0.2)

@@ -11,6 +11,7 @@ import numpy as np
 import typer
 
 from tvsim.jsonio import dumps
+from tvsim.outputs import pyplot
 
 __all__ = ["app"]
 
@@ -44,10 +45,7 @@ def _write_csv(rec: dict, ch: int, path: Path) -> None:
 
 
 def _plot(rec: dict, ch: int, path: Path, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     t = rec["t_s"]
     fig, ax = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
@@ -214,10 +212,7 @@ def bode(
          "freqs_hz": freqs.tolist(), "gain_db": db.tolist(), "phase_deg": phases.tolist(),
          "stiffness": stiffness(bank.cfg)}
     if out is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         out.mkdir(parents=True, exist_ok=True)
         fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 from typing import Optional
@@ -12,6 +11,7 @@ import typer
 from tvsim.jsonio import dumps
 from tvsim.models.engine.cycle import CycleModel, CyclePoint
 from tvsim.models.gas import GAS, mach_from_flow_function, pt_over_ps
+from tvsim.outputs import pyplot, write_rows_csv
 
 __all__ = ["engine_design", "steady", "engine_transient", "point_json", "parse_ramp"]
 
@@ -237,19 +237,13 @@ def engine_transient(
                      "sm_fan_pct": p.sm_fan_pct, "sm_hpc_pct": p.sm_hpc_pct, "converged": int(state.converged),
                      "iterations": state.iterations})
     out.mkdir(parents=True, exist_ok=True)
-    with (out / "transient.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(out / "transient.csv", rows)
     _plot_transient(rows, out / "transient.png", m.spec.name)
     typer.echo(f"wrote {out / 'transient.csv'} and {out / 'transient.png'} ({n} steps, {state.failed_steps} failed)")
 
 
 def _plot_transient(rows: list[dict], path: Path, name: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     t = [r["t_s"] for r in rows]
     fig, ax = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)

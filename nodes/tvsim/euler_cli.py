@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from concurrent.futures import ProcessPoolExecutor
@@ -12,8 +11,9 @@ from typing import Any, NamedTuple, Optional
 import typer
 
 from tvsim.jsonio import dumps
-from tvsim.nozzle_cli import (ALT_OPTION, ANGLES, MACH_OPTION, PLA_OPTION, SPECTRUM, SPECTRUM_OPTION, VECTOR_OPTION,
-                              load_point)
+from tvsim.nozzle_cli import (A9_RATIO_OPTION, ALT_OPTION, ANGLES, MACH_OPTION, PLA_OPTION, SPECTRUM, SPECTRUM_OPTION,
+                              VECTOR_OPTION, check_a9_ratio, load_point)
+from tvsim.outputs import pyplot, write_rows_csv
 
 __all__ = ["euler"]
 
@@ -88,6 +88,7 @@ def euler(
     pla: Optional[float] = PLA_OPTION,
     vector_deg: float = VECTOR_OPTION,
     spectrum: bool = SPECTRUM_OPTION,
+    a9_ratio: Optional[float] = A9_RATIO_OPTION,
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for euler.csv and euler_vs_model.png (--spectrum) or "
                                        "field.png (a point: the Mach number field and the wall pressures)."),
     cells: str = typer.Option("60,120,60", "--cells", help="Cells along the convergent flaps, the divergent flaps, across."),
@@ -106,7 +107,7 @@ def euler(
     A9. Exit 1 when a solve did not converge.
 
     Examples: ./tvsim euler --alt 0 --mach 0 --pla 110 --vector-deg 20 --throat-arc  |
-    ./tvsim euler --spectrum --out docs/nozzle-euler
+    ./tvsim euler --spectrum --out docs/nozzle-euler  |  ./tvsim euler --spectrum --a9-ratio 1.1 --out docs/nozzle-euler/a9-1.1
     """
     from rich.progress import track
 
@@ -118,12 +119,13 @@ def euler(
     settings = _settings(cells, iterations, throat_arc)
     em = CycleModel(*load_engine(engine))
     noz = load_nozzle(nozzle_file)
+    a9_ratio = check_a9_ratio(noz, a9_ratio)
     conds = SPECTRUM if spectrum else (("point", alt, mach, pla),)
     angles = ANGLES if spectrum else tuple(sorted({0.0, vector_deg}))
     cases, jobs = [], []
     for name, h, m, p in conds:
         for ang in angles:
-            est, _, inlet = load_point(em, noz, h, m, p, ang)
+            est, _, inlet = load_point(em, noz, h, m, p, ang, a9_ratio)
             cases.append(_Case(name, h, m, p, ang, est, inlet))
             jobs.append((noz.aero.g, settings, est.pose, inlet))
     with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
@@ -132,7 +134,8 @@ def euler(
     points = []
     for c, sol in zip(cases, sols):
         i0 = zero[c.name]
-        row = {"condition": c.name, "alt_m": c.alt_m, "mach": c.mach, "pla_deg": c.pla_deg, "vector_deg": c.vector_deg}
+        row = {"condition": c.name, "alt_m": c.alt_m, "mach": c.mach, "pla_deg": c.pla_deg, "vector_deg": c.vector_deg,
+               "a9_over_a8": c.est.pose.a9_m2 / c.est.pose.a8_m2}
         row.update(_side_by_side(noz, c.est, c.inlet, sol, sols[i0], cases[i0].inlet))
         points.append(row)
     every = points  # with the undeflected reference of a single point
@@ -145,7 +148,7 @@ def euler(
         else:
             i = next(i for i, c in enumerate(cases) if c.vector_deg == vector_deg)
             _plot_field(sols[i], cases[i].est.loads, cases[i].inlet, points[0], out)
-    bad = [q for q in points if not q["euler"]["converged"]]
+    bad = [q for q in every if not q["euler"]["converged"]]  # a point's undeflected reference too
     if as_json:
         typer.echo(dumps({"settings": vars(settings), "points": points}))
     else:
@@ -154,7 +157,7 @@ def euler(
             typer.echo(f"wrote {out}/euler.csv and {out}/{'euler_vs_model' if spectrum else 'field'}.png")
     if bad:
         where = ", ".join(f"{q['condition']} {q['vector_deg']:g} deg" for q in bad)
-        typer.echo(f"tvsim: euler: {len(bad)} of {len(points)} solves did not converge ({where}); raise --iterations",
+        typer.echo(f"tvsim: euler: {len(bad)} of {len(every)} solves did not converge ({where}); raise --iterations",
                    err=True)
         raise typer.Exit(1)
 
@@ -187,24 +190,12 @@ def _flat(q: dict) -> dict:
 def _write_csv(points: list[dict], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     flat = [_flat(q) for q in points]
-    with (out / "euler.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(flat[0]))
-        w.writeheader()
-        w.writerows(flat)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    write_rows_csv(out / "euler.csv", flat)
 
 
 def _plot_field(sol, loads, inlet, point: dict, out: Path) -> None:
     """One point: the Euler solution's Mach number field, and its wall pressures beside the load model's."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax, ac, ad) = plt.subplots(1, 3, figsize=(16, 4.4), gridspec_kw={"width_ratios": [1.6, 1, 1]})
     mesh = ax.pcolormesh(sol.x_m, sol.y_m, sol.mach, shading="flat", cmap="viridis")
     fig.colorbar(mesh, ax=ax, label="Mach number")
@@ -232,7 +223,7 @@ def _plot_field(sol, loads, inlet, point: dict, out: Path) -> None:
 
 
 def _plot_spectrum(points: list[dict], out: Path) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     conds = list(dict.fromkeys(q["condition"] for q in points))
     panels = [("vector_eff_deg", None, "effective vector angle [deg]"), ("c_a8e", None, "C_A8e (eq 34)"),
               ("c_thr", None, "C_thR (eq 36)"), ("actuator_force_n", "a8_upper", "A8 upper / 0 deg"),

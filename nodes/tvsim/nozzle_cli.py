@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 from typing import Optional
@@ -10,6 +9,7 @@ from typing import Optional
 import typer
 
 from tvsim.jsonio import dumps
+from tvsim.outputs import pyplot, write_rows_csv
 
 __all__ = ["loads", "kinematics", "SPECTRUM", "load_point"]
 
@@ -28,13 +28,26 @@ MACH_OPTION = typer.Option(None, "--mach", min=0.0, max=2.5, help="Flight Mach n
 PLA_OPTION = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg].")
 VECTOR_OPTION = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg].")
 SPECTRUM_OPTION = typer.Option(False, "--spectrum", help="The paper's matrix: 5 conditions x 0, 5, 10, 15, 20 deg.")
+A9_RATIO_OPTION = typer.Option(None, "--a9-ratio", help="Hold A9/A8 at this value instead of the ideal-expansion "
+                               "schedule (within the nozzle's envelope).")
 
 
-def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float):
+def check_a9_ratio(nozzle, a9_over_a8: float | None) -> float | None:
+    """``--a9-ratio`` checked against the nozzle's envelope (a usage error outside it)."""
+    lo, hi = nozzle.kin.g.envelope.a9_over_a8
+    if a9_over_a8 is not None and not lo <= a9_over_a8 <= hi:
+        raise typer.BadParameter(f"{a9_over_a8:g} is outside the nozzle envelope's A9/A8 range {lo:g}-{hi:g}",
+                                 param_hint="--a9-ratio")
+    return a9_over_a8
+
+
+def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float,
+               a9_over_a8: float | None = None):
     """Loads at a flight condition, PLA and vector angle, as the paper's CFD set them up.
 
     The engine at the undeflected PLA schedule gives the nozzle inlet total state (the
-    CFD's pressure inlet) and A8; A9 follows the A9/A8 schedule for the NPR. The deflected
+    CFD's pressure inlet) and A8; A9 follows the A9/A8 schedule for the NPR (the ideal
+    expansion ratio), or is A8 times ``a9_over_a8`` when that is given. The deflected
     nozzle then sees the same Pt7, Tt7 and ambient pressure and passes the flow of its
     effective throat (W7 scaled by C_A8e), i.e. the loads of the deflection itself, before
     any control action. Returns (LoadEstimate, engine SteadyResult, nozzle inlet).
@@ -48,7 +61,8 @@ def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector
     a8 = res.point.a8_eff_m2 / engine_model.spec.nozzle.cd8
     fs7 = res.point.stations["7"]
     g7 = GAS.gamma(fs7.tt, fs7.far)
-    a9 = a9_for_npr(a8, fs7.pt / res.point.p_amb_pa, g7, nozzle.kin.g.envelope.a9_over_a8)
+    a9 = a9_for_npr(a8, fs7.pt / res.point.p_amb_pa, g7, nozzle.kin.g.envelope.a9_over_a8) if a9_over_a8 is None \
+        else a8 * a9_over_a8
     pose = nozzle.kin.inverse(a8, a9, vector_deg)
     inlet = NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w * nozzle.aero.c_a8e(pose), res.point.p_amb_pa)
     return nozzle.at_pose(pose, inlet), res, inlet
@@ -78,6 +92,7 @@ def loads(
     pla: Optional[float] = PLA_OPTION,
     vector_deg: float = VECTOR_OPTION,
     spectrum: bool = SPECTRUM_OPTION,
+    a9_ratio: Optional[float] = A9_RATIO_OPTION,
     out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for spectrum.csv and the PNG plots."),
     engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
     nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
@@ -86,6 +101,7 @@ def loads(
     """Flap loads and actuator forces (eq 1-23), C_A8e and C_thR, from the engine state.
 
     Examples: ./tvsim loads --alt 10000 --mach 0.8 --pla 70 --vector-deg 20  |  ./tvsim loads --spectrum --out docs/nozzle-spectrum
+    |  ./tvsim loads --alt 0 --mach 0 --pla 110 --vector-deg 20 --a9-ratio 1.4
     """
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
@@ -94,8 +110,9 @@ def loads(
         raise typer.BadParameter("give --alt, --mach and --pla (or --spectrum)", param_hint="flight condition")
     em = CycleModel(*load_engine(engine))
     noz = load_nozzle(nozzle_file)
+    a9_ratio = check_a9_ratio(noz, a9_ratio)
     if not spectrum:
-        est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg)
+        est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg, a9_ratio)
         d = _point_dict(est, "point", alt, mach, pla, vector_deg)
         d["engine_converged"] = res.success
         if as_json:
@@ -109,7 +126,7 @@ def loads(
     points, profiles = [], {}
     cases = [(c, a) for c in SPECTRUM for a in ANGLES]
     for (name, h, m, p), ang in track(cases, description="load spectrum", transient=True, disable=as_json):
-        est, res, _ = load_point(em, noz, h, m, p, ang)
+        est, res, _ = load_point(em, noz, h, m, p, ang, a9_ratio)
         points.append(_point_dict(est, name, h, m, p, ang))
         profiles[(name, ang)] = est.loads
     if out is not None:
@@ -127,10 +144,7 @@ def loads(
 
 
 def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out.mkdir(parents=True, exist_ok=True)
     flat = []
@@ -140,10 +154,7 @@ def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
             row.update({f"{group[:-2] if group.endswith('_n') or group.endswith('_m') else group}_{k}{group[-2:]}": v
                         for k, v in q[group].items()})
         flat.append(row)
-    with (out / "spectrum.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(flat[0]))
-        w.writeheader()
-        w.writerows(flat)
+    write_rows_csv(out / "spectrum.csv", flat)
     conds = [c[0] for c in SPECTRUM]
 
     def panel(key: str, fields: list[tuple[str, str]], title: str, fname: str) -> None:

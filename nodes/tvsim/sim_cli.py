@@ -11,6 +11,7 @@ import numpy as np
 import typer
 
 from tvsim.jsonio import dumps
+from tvsim.outputs import pyplot
 
 __all__ = ["sim", "paper", "build_runner", "sweep"]
 
@@ -52,10 +53,7 @@ def _write(res, out: Path, name: str) -> None:
 
 
 def _plot(s: dict, path: Path, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     t = s["t_s"]
     panels = [

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from tvsim.jsonio import dumps
+from tvsim.outputs import pyplot
 
 __all__ = ["bag_state", "analyze", "write_report", "compare", "write_comparison", "BadBag"]
 
@@ -158,10 +159,7 @@ def _markdown(r: dict) -> str:
 
 def _timing_plot(r: dict, path: Path) -> None:
     """Left: rate error per topic; right: the period-jitter histogram of every periodic topic."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from tvsim.bag.timing import JITTER_BINS_MS
 
@@ -228,10 +226,7 @@ def compare(a: Path, b: Path) -> tuple[dict, dict, dict]:
 
 def write_comparison(cmp: dict, sa: dict, sb: dict, out: Path) -> list[Path]:
     """comparison.json, comparison.md and overlay.png (the Fig 17 panels of both runs)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out.mkdir(parents=True, exist_ok=True)
     lines = [f"# Comparison\n\nA: `{cmp['a']}`  \nB: `{cmp['b']}`\n", "| figure | A | B | B - A |", "|---|---|---|---|"]

@@ -16,7 +16,9 @@ from tvsim.nozzle_cli import SPECTRUM, load_point
 
 ROOT = Path(__file__).resolve().parents[3]
 COARSE = EulerSettings(16, 32, 16, iterations=2500, first_order_iterations=400)
-COMMITTED = ROOT / "docs/nozzle-euler/euler.csv"
+COMMITTED = ROOT / "docs/nozzle-euler/euler.csv"  # the A9/A8 schedule (ideal expansion)
+HELD = {1.1: ROOT / "docs/nozzle-euler/a9-1.1/euler.csv", 1.4: ROOT / "docs/nozzle-euler/a9-1.4/euler.csv"}
+CONDITIONS = {name: (h, m, p) for name, h, m, p in SPECTRUM}
 
 
 def _solve(engine, nozzle, pla, deg, settings=COARSE, alt=0.0, mach=0.0):
@@ -69,27 +71,77 @@ def test_settings_are_checked():
         EulerSettings(cfl=1.5)
 
 
-def _committed() -> list[dict]:
-    with COMMITTED.open() as fh:
+def _committed(path: Path = COMMITTED) -> list[dict]:
+    with path.open() as fh:
         return [{k: (float(v) if k not in ("condition", "euler_converged") else v) for k, v in r.items()}
                 for r in csv.DictReader(fh)]
+
+
+def _assert_model_columns_current(engine, nozzle, rows: list[dict], a9_over_a8: float | None, folder: str) -> None:
+    """Every fifth row's model columns are today's model (A9/A8 held at ``a9_over_a8``, or the schedule)."""
+    assert len(rows) == 25 and all(r["euler_converged"] == "True" for r in rows)
+    for r in rows[::6]:
+        est, _, _ = load_point(engine, nozzle, *CONDITIONS[r["condition"]], r["vector_deg"], a9_over_a8)
+        hint = f"{folder} is stale: run ./tvsim euler --spectrum{f' --a9-ratio {a9_over_a8:g}' if a9_over_a8 else ''} --out {folder}"
+        assert r["model_vector_eff_deg"] == pytest.approx(math.degrees(est.loads.vector_eff_rad), abs=1e-9), hint
+        assert r["model_actuator_force_a8_upper_n"] == pytest.approx(est.actuator_forces_n["a8_upper"], rel=1e-9), hint
+        assert r["a9_over_a8"] == pytest.approx(est.pose.a9_m2 / est.pose.a8_m2, rel=1e-12), hint
 
 
 def test_committed_comparison_is_current(engine, nozzle):
     """docs/nozzle-euler/euler.csv: its model columns are today's model, and a coarser Euler solve of one of its
     points lands within the grid's error of its Euler columns."""
     rows = _committed()
-    assert len(rows) == 25 and all(r["euler_converged"] == "True" for r in rows)
-    cond = {name: (h, m, p) for name, h, m, p in SPECTRUM}
-    for r in rows[::6]:
-        est, _, inlet = load_point(engine, nozzle, *cond[r["condition"]], r["vector_deg"])
-        assert r["model_vector_eff_deg"] == pytest.approx(math.degrees(est.loads.vector_eff_rad), abs=1e-9), \
-            "docs/nozzle-euler is stale: run ./tvsim euler --spectrum --out docs/nozzle-euler"
-        assert r["model_actuator_force_a8_upper_n"] == pytest.approx(est.actuator_forces_n["a8_upper"], rel=1e-9)
+    _assert_model_columns_current(engine, nozzle, rows, None, "docs/nozzle-euler")
     r = next(r for r in rows if r["condition"] == "ground_pla110" and r["vector_deg"] == 20.0)
     _, _, sol = _solve(engine, nozzle, 110.0, 20.0, EulerSettings(30, 60, 30, iterations=6000))
     assert math.degrees(sol.vector_eff_rad) == pytest.approx(r["euler_vector_eff_deg"], abs=0.6)
     assert sol.mass_flow_kg_s == pytest.approx(r["euler_mass_flow_kg_s"], rel=0.005)
+
+
+@pytest.mark.parametrize("ratio", sorted(HELD))
+def test_committed_held_ratio_comparisons_are_current(engine, nozzle, ratio):
+    rows = _committed(HELD[ratio])
+    assert all(r["a9_over_a8"] == pytest.approx(ratio, rel=1e-12) for r in rows)
+    _assert_model_columns_current(engine, nozzle, rows, ratio, f"docs/nozzle-euler/a9-{ratio:g}")
+
+
+def test_the_jet_angle_follows_the_expansion_ratio():
+    """The jet is set by A9/A8 as much as by the flaps (docs/NOZZLE.md): where the divergent flaps are short
+    (L/H8 1.4-1.6: ground PLA 90, 110, supersonic cruise) it turns 5-7 deg further at 20 deg with A9/A8 held at
+    1.4 than at 1.1, in the Euler solution and in the model alike; and the model follows the Euler solution at
+    the held ratios as at the schedule (within 2 deg, the A8 load ratios within 4 %)."""
+    held = {ratio: _committed(path) for ratio, path in HELD.items()}
+    at20 = {ratio: {r["condition"]: r for r in rows if r["vector_deg"] == 20.0} for ratio, rows in held.items()}
+    for src in ("euler", "model"):
+        for c in ("ground_pla90", "ground_pla110", "supersonic_cruise"):
+            rise = at20[1.4][c][f"{src}_vector_eff_deg"] - at20[1.1][c][f"{src}_vector_eff_deg"]
+            assert 4.5 < rise < 8.0, (src, c, rise)
+    for rows in held.values():
+        for r in rows:
+            zero = next(z for z in rows if z["condition"] == r["condition"] and z["vector_deg"] == 0.0)
+            assert r["model_vector_eff_deg"] == pytest.approx(r["euler_vector_eff_deg"], abs=2.0), (r["condition"], r["vector_deg"])
+            for k in ("a8_upper", "a8_lower"):
+                e = r[f"euler_actuator_force_{k}_n"] / zero[f"euler_actuator_force_{k}_n"]
+                m = r[f"model_actuator_force_{k}_n"] / zero[f"model_actuator_force_{k}_n"]
+                assert m == pytest.approx(e, rel=0.04), (r["condition"], r["vector_deg"], k)
+
+
+def test_a_low_held_ratio_gives_the_papers_flow_and_vector_trends(engine, nozzle):
+    """Paper V-A, with A9/A8 held at 1.1 (the paper gives no A9 schedule; its control plan moves A8 only): at
+    20 deg the flow capacity is 6-7.5 % below undeflected in every flight state, and the jet is below the
+    geometric angle (Euler: within 0.2 deg of it at ground PLA 110), further below at altitude than on the ground,
+    and closest at the highest power; in the committed Euler solution and in today's model."""
+    euler = {r["condition"]: r for r in _committed(HELD[1.1]) if r["vector_deg"] == 20.0}
+    model = {c: load_point(engine, nozzle, *CONDITIONS[c], 20.0, 1.1)[0].loads for c in CONDITIONS}
+    for src, c_a8e, jet in (("euler", {c: r["euler_c_a8e"] for c, r in euler.items()},
+                             {c: r["euler_vector_eff_deg"] for c, r in euler.items()}),
+                            ("model", {c: L.c_a8e for c, L in model.items()},
+                             {c: math.degrees(L.vector_eff_rad) for c, L in model.items()})):
+        assert all(0.925 < v < 0.94 for v in c_a8e.values()), (src, c_a8e)
+        assert max(jet.values()) < 20.2, (src, jet)
+        assert max(jet["subsonic_cruise"], jet["supersonic_cruise"]) < min(jet[f"ground_pla{p}"] for p in (70, 90, 110)), (src, jet)
+        assert jet["ground_pla110"] == max(jet.values()), (src, jet)
 
 
 def test_load_model_follows_the_euler_solution():
@@ -126,3 +178,9 @@ def test_cli_point_and_bad_arguments(run_cli, tmp_path):
     few = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--cells", "16,32,16", "--iterations", "100",
                   check_rc=1)
     assert "did not converge" in few.stderr and "Traceback" not in few.stderr
+    # a deflected point whose undeflected reference (C_A8e, C_thR) did not converge exits 1 too
+    ref = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "5", "--cells", "16,32,16",
+                  "--iterations", "100", check_rc=1)
+    assert "2 of 2 solves" in ref.stderr and "point 0 deg" in ref.stderr
+    outside = run_cli("euler", "--alt", "0", "--mach", "0", "--pla", "110", "--a9-ratio", "1.05", check_rc=2)
+    assert "--a9-ratio" in outside.stderr and "Traceback" not in outside.stderr

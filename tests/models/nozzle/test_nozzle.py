@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -256,3 +257,18 @@ def test_committed_spectrum_is_current(run_cli, tmp_path):
     assert (tmp_path / "flap_loads.png").stat().st_size > 1000
     assert (tmp_path / "spectrum.csv").read_text() == (ROOT / "docs/nozzle-spectrum/spectrum.csv").read_text(), \
         "docs/nozzle-spectrum is stale: run ./tvsim loads --spectrum --out docs/nozzle-spectrum"
+
+
+def test_loads_at_a_held_a9_ratio(run_cli, engine, nozzle):
+    """--a9-ratio holds A9/A8 instead of the ideal-expansion schedule: the same A8 and inlet, the pose's A9/A8 as
+    asked, the loads those of load_point at that ratio; outside the nozzle's envelope it is a usage error."""
+    proc = run_cli("loads", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--a9-ratio", "1.4",
+                   "--json", check_rc=0)
+    held = json.loads(proc.stdout)
+    est = load_point(engine, nozzle, 0.0, 0.0, 110.0, 20.0)[0]
+    assert held["a8_m2"] == pytest.approx(est.pose.a8_m2, rel=1e-12)
+    assert held["a9_m2"] / held["a8_m2"] == pytest.approx(1.4, rel=1e-12) != est.pose.a9_m2 / est.pose.a8_m2
+    ref = load_point(engine, nozzle, 0.0, 0.0, 110.0, 20.0, 1.4)[0]
+    assert held["vector_eff_deg"] == pytest.approx(math.degrees(ref.loads.vector_eff_rad), abs=1e-9)
+    bad = run_cli("loads", "--alt", "0", "--mach", "0", "--pla", "110", "--a9-ratio", "2.5", check_rc=2)
+    assert "--a9-ratio" in bad.stderr and "1.1-2" in bad.stderr and "Traceback" not in bad.stderr

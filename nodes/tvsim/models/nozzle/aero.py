@@ -19,8 +19,8 @@ Assumptions (also in docs/NOZZLE.md):
    turning force W V0 (cos th0 - cos th_c, sin th0 - sin th_c) comes from a subsonic pressure
    pocket at that flap's hinge, on the end of its convergent flap and the
    start of its divergent flap (solved for the two normal forces; where the force lies outside
-   their two normals, all of it on the nearer one, along its normal: a compression loss of
-   2-2.6 % of the thrust at 20 deg on the ground), each falling linearly from the hinge over 0.5 H8
+   their two normals, the divergent flap's projection of it, along its normal: a compression
+   loss of 2-2.6 % of the thrust at 20 deg on the ground), each falling linearly from the hinge over 0.5 H8
    (longer where the hinge pressure would pass Pt).
 4. Unchoked: subsonic diffusion in the divergent section (the nozzle acts as a venturi).
 5. Over-expansion: Summerfield's criterion, the wall separates where p < k p_amb
@@ -249,8 +249,8 @@ class NozzleAero:
         W V0 (cos th0 - cos th_c, sin th0 - sin th_c) from the walls. The subsonic pocket at the
         hinge of the side it turns towards gives it: its pressure acts on the end of that side's
         convergent flap and the start of its divergent flap, the two normal forces solved so that
-        their sum is that force (one of them 0 where the force lies outside the two normals; the
-        other then takes its projection). Each part falls linearly from the hinge over the
+        their sum is that force (where it lies outside the two normals, the divergent flap takes its
+        projection and the convergent flap none). Each part falls linearly from the hinge over the
         configured span, longer where the hinge pressure would pass Pt (a subsonic pocket cannot
         exceed stagnation), at most the flap.
         """
@@ -270,9 +270,9 @@ class NozzleAero:
         nc, nd = (sgn * math.sin(tc), -sgn * math.cos(tc)), (sgn * math.sin(td), -sgn * math.cos(td))
         det = nd[0] * nc[1] - nd[1] * nc[0]
         f_d, f_c = (fx * nc[1] - fz * nc[0]) / det, (nd[0] * fz - nd[1] * fx) / det
-        if f_d < 0 or f_c < 0:  # outside the cone of the two normals: all on the one nearer the force
-            on_d = fx * nd[0] + fz * nd[1] >= fx * nc[0] + fz * nc[1]
-            f_d, f_c = (max(fx * nd[0] + fz * nd[1], 0.0), 0.0) if on_d else (0.0, max(fx * nc[0] + fz * nc[1], 0.0))
+        if f_d < 0 or f_c < 0:  # outside the cone of the two normals: the divergent flap, turning the flow, takes its
+            # projection (where the flaps are near collinear too: the 2D Euler solution's pocket is there, docs/NOZZLE.md)
+            f_d, f_c = max(fx * nd[0] + fz * nd[1], 0.0), 0.0
         head = inlet.pt_pa * (1 - 1 / pt_over_ps(m0, float(inlet.gamma)))  # Pt less the start pressure
         span_d = min(max(span, 2 * f_d / (g.width_m * head)), g.l_dp_m)
         span_c = min(max(span, 2 * f_c / (g.width_m * head)), g.l_ed_m)

@@ -144,7 +144,7 @@ def euler(
     if out is not None:
         _write_csv(points, out)
         if spectrum:
-            _plot_spectrum(points, out)
+            _plot_spectrum(points, out, "ideal-expansion schedule" if a9_ratio is None else f"held at {a9_ratio:g}")
         else:
             i = next(i for i, c in enumerate(cases) if c.vector_deg == vector_deg)
             _plot_field(sols[i], cases[i].est.loads, cases[i].inlet, points[0], out)
@@ -222,7 +222,7 @@ def _plot_field(sol, loads, inlet, point: dict, out: Path) -> None:
     plt.close(fig)
 
 
-def _plot_spectrum(points: list[dict], out: Path) -> None:
+def _plot_spectrum(points: list[dict], out: Path, a9_label: str) -> None:
     plt = pyplot()
     conds = list(dict.fromkeys(q["condition"] for q in points))
     panels = [("vector_eff_deg", None, "effective vector angle [deg]"), ("c_a8e", None, "C_A8e (eq 34)"),
@@ -248,7 +248,7 @@ def _plot_spectrum(points: list[dict], out: Path) -> None:
         ax.grid(alpha=0.3)
     axes.flat[-1].axis("off")
     axes.flat[-1].legend(*axes.flat[0].get_legend_handles_labels(), fontsize=7, loc="center")
-    fig.suptitle("2D Euler (solid, markers) against the load model (dashed)")
+    fig.suptitle(f"2D Euler (solid, markers) against the load model (dashed); A9/A8 {a9_label}")
     fig.tight_layout()
     fig.savefig(out / "euler_vs_model.png", dpi=100)
     plt.close(fig)

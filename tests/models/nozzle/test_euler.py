@@ -78,7 +78,7 @@ def _committed(path: Path = COMMITTED) -> list[dict]:
 
 
 def _assert_model_columns_current(engine, nozzle, rows: list[dict], a9_over_a8: float | None, folder: str) -> None:
-    """Every fifth row's model columns are today's model (A9/A8 held at ``a9_over_a8``, or the schedule)."""
+    """Every sixth row's model columns are today's model (A9/A8 held at ``a9_over_a8``, or the schedule)."""
     assert len(rows) == 25 and all(r["euler_converged"] == "True" for r in rows)
     for r in rows[::6]:
         est, _, _ = load_point(engine, nozzle, *CONDITIONS[r["condition"]], r["vector_deg"], a9_over_a8)

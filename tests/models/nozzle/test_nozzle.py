@@ -272,3 +272,15 @@ def test_loads_at_a_held_a9_ratio(run_cli, engine, nozzle):
     assert held["vector_eff_deg"] == pytest.approx(math.degrees(ref.loads.vector_eff_rad), abs=1e-9)
     bad = run_cli("loads", "--alt", "0", "--mach", "0", "--pla", "110", "--a9-ratio", "2.5", check_rc=2)
     assert "--a9-ratio" in bad.stderr and "1.1-2" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_compression_pocket_is_continuous_where_the_flaps_pass_collinear(engine, nozzle):
+    """With A9/A8 held at 1.1 the upper divergent flap passes the upper convergent flap's direction between 17
+    and 18 deg at ground PLA 110 (the hinge angle changes sign). The pocket's force, outside the two normals,
+    stays on the divergent flap (the 2D Euler solution's is there too): no jump in the flap resultants (a rule
+    that took the nearer normal moved it all to the convergent flap, +28 % there)."""
+    a, b = (load_point(engine, nozzle, 0.0, 0.0, 110.0, d, 1.1)[0] for d in (17.0, 18.0))
+    hinge = [e.pose.upper.ups + e.pose.upper.eps for e in (a, b)]  # divergent minus convergent flap direction
+    assert hinge[0] > 0 > hinge[1]
+    assert b.loads.conv_force_n[0] == pytest.approx(a.loads.conv_force_n[0], rel=0.01)
+    assert b.loads.div_force_n[0] == pytest.approx(a.loads.div_force_n[0], rel=0.03)

@@ -86,14 +86,18 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     if path in ("tt_k", "pt_pa", "w_kg_s", "far"):  # an array: corrupt one element
         path = f"{path}[5]"
     value = data.draw(_values(node, topic, path), label=path)
-    msg = to_msg(node.initial[key], time.time_ns(), 0)  # fresh: a realtime node rejects late samples
+    stamp = time.time_ns()
+    msg = to_msg(node.initial[key], stamp, 0)  # fresh: a realtime node rejects late samples
     set_path(msg, path, value)
     held = node.latest[key]
     before = node.rejected
     node._make_input(key)(msg)  # the subscription's callback, as rclpy calls it
+    stalled = (time.time_ns() - stamp) / 1e9 > node._deadline_s[key]  # this process stalled (a loaded machine)
     bad = range_problem(msg, node.bus.topic(topic).valid) is not None or not math.isfinite(get_path(msg, path))
     if bad:
         assert node.rejected == before + 1 and node.latest[key] is held  # rejected, counted, last valid held
+    elif stalled:  # the sample may have reached the callback past its deadline: taken, or rejected as late
+        assert node.latest[key] is not held or (node.rejected == before + 1 and node.latest[key] is held)
     else:
         assert node.latest[key] is not held  # taken
     node._step(0, 0.0, 0)  # the node's step (publishes on the real publishers; a domain error is counted, outputs held)

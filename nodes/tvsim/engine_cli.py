@@ -236,7 +236,6 @@ def engine_transient(
                      "thrust_net_n": p.thrust_net_n, "t41_k": p.t41_k, "airflow_kg_s": p.airflow_kg_s,
                      "sm_fan_pct": p.sm_fan_pct, "sm_hpc_pct": p.sm_hpc_pct, "converged": int(state.converged),
                      "iterations": state.iterations})
-    out.mkdir(parents=True, exist_ok=True)
     write_rows_csv(out / "transient.csv", rows)
     _plot_transient(rows, out / "transient.png", m.spec.name)
     typer.echo(f"wrote {out / 'transient.csv'} and {out / 'transient.png'} ({n} steps, {state.failed_steps} failed)")

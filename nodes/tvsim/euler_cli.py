@@ -119,7 +119,7 @@ def euler(
     settings = _settings(cells, iterations, throat_arc)
     em = CycleModel(*load_engine(engine))
     noz = load_nozzle(nozzle_file)
-    a9_ratio = check_a9_ratio(noz, a9_ratio)
+    check_a9_ratio(noz, a9_ratio)
     conds = SPECTRUM if spectrum else (("point", alt, mach, pla),)
     angles = ANGLES if spectrum else tuple(sorted({0.0, vector_deg}))
     cases, jobs = [], []
@@ -188,9 +188,7 @@ def _flat(q: dict) -> dict:
 
 
 def _write_csv(points: list[dict], out: Path) -> None:
-    out.mkdir(parents=True, exist_ok=True)
-    flat = [_flat(q) for q in points]
-    write_rows_csv(out / "euler.csv", flat)
+    write_rows_csv(out / "euler.csv", [_flat(q) for q in points])
 
 
 def _plot_field(sol, loads, inlet, point: dict, out: Path) -> None:

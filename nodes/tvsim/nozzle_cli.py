@@ -32,13 +32,12 @@ A9_RATIO_OPTION = typer.Option(None, "--a9-ratio", help="Hold A9/A8 at this valu
                                "schedule (within the nozzle's envelope).")
 
 
-def check_a9_ratio(nozzle, a9_over_a8: float | None) -> float | None:
+def check_a9_ratio(nozzle, a9_over_a8: float | None) -> None:
     """``--a9-ratio`` checked against the nozzle's envelope (a usage error outside it)."""
     lo, hi = nozzle.kin.g.envelope.a9_over_a8
     if a9_over_a8 is not None and not lo <= a9_over_a8 <= hi:
         raise typer.BadParameter(f"{a9_over_a8:g} is outside the nozzle envelope's A9/A8 range {lo:g}-{hi:g}",
                                  param_hint="--a9-ratio")
-    return a9_over_a8
 
 
 def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float,
@@ -110,7 +109,7 @@ def loads(
         raise typer.BadParameter("give --alt, --mach and --pla (or --spectrum)", param_hint="flight condition")
     em = CycleModel(*load_engine(engine))
     noz = load_nozzle(nozzle_file)
-    a9_ratio = check_a9_ratio(noz, a9_ratio)
+    check_a9_ratio(noz, a9_ratio)
     if not spectrum:
         est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg, a9_ratio)
         d = _point_dict(est, "point", alt, mach, pla, vector_deg)
@@ -146,7 +145,6 @@ def loads(
 def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
     plt = pyplot()
 
-    out.mkdir(parents=True, exist_ok=True)
     flat = []
     for q in points:
         row = {k: v for k, v in q.items() if not isinstance(v, dict)}

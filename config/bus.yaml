@@ -132,7 +132,8 @@ topics:
     subscribers: [engine, load_estimator, recorder]
     rate_hz: 100
     qos: control
-    valid: {a8_m2: [0.05, 1.0], a9_m2: [0.05, 2.5], h8_m: [0.01, 2], h9_m: [0.01, 3], conv_angle_upper_rad: [-0.2, 0.8], conv_angle_lower_rad: [-0.2, 0.8], div_angle_upper_rad: [-0.6, 1.0], div_angle_lower_rad: [-0.6, 1.0], throat_tilt_rad: [-0.5, 0.5], vector_geom_deg: [-40, 40], vector_eff_deg: [-40, 40], c_a8e: [0.3, 1.5], c_thr: [0.3, 1.5]}
+    # every pose the linkage takes within its stroke limits (an actuator failed onto its stop too; a test checks)
+    valid: {a8_m2: [0.05, 1.0], a9_m2: [0.0005, 2.5], h8_m: [0.01, 2], h9_m: [0.0005, 3], conv_angle_upper_rad: [-0.2, 0.8], conv_angle_lower_rad: [-0.2, 0.8], div_angle_upper_rad: [-1.8, 1.0], div_angle_lower_rad: [-1.8, 1.0], throat_tilt_rad: [-0.5, 0.5], vector_geom_deg: [-80, 80], vector_eff_deg: [-80, 80], c_a8e: [0.3, 1.5], c_thr: [0.3, 1.5]}
     description: real A8, A9, flap angles and vector angle from the sensed strokes, C_A8e and C_thR
   - name: /nozzle/loads
     type: tvsim_msgs/msg/ActuatorLoads

@@ -68,3 +68,30 @@ def run_cli():
         return proc
 
     return _run
+
+
+RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
+SHARED_LOCKSTEP_S = "1.5"
+
+
+@pytest.fixture(scope="session")
+def lockstep_bag(tmp_path_factory, ros_env, run_cli) -> Path:
+    """One lockstep run of cruise_vector_20 (1.5 s, the default lead), recorded: for every test that only
+    reads a lockstep bag (lockstep == in-process, analysis, comparison, replay, Rerun conversion)."""
+    bag = tmp_path_factory.mktemp("shared") / "ls"
+    proc = run_cli("run", "cruise_vector_20", "--duration", SHARED_LOCKSTEP_S, "--record", str(bag), "--quiet",
+                   env=ros_env(), timeout=RUN_TIMEOUT_S)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return bag
+
+
+@pytest.fixture(scope="session")
+def realtime_bag(tmp_path_factory, ros_env, run_cli) -> Path:
+    """One realtime run of cruise_vector_20 (4 s), recorded, with its live Rerun recording beside it
+    (``live.rrd``): for every test that only reads a realtime run (rates, sequences, stamps, timing,
+    deadlines, replay, the live Rerun feed)."""
+    bag = tmp_path_factory.mktemp("shared") / "rt"
+    proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "4", "--record", str(bag),
+                   "--rerun", str(bag.parent / "live.rrd"), "--quiet", env=ros_env(), timeout=RUN_TIMEOUT_S)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return bag

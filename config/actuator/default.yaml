@@ -12,6 +12,15 @@ supply:
   # 4000 psi (27.6 MPa) systems of current fighters (F-22, F-35); 3000 psi (20.7 MPa) older
   pressure_pa: 27.6e6
   return_pa: 0.35e6
+relief:
+  # a port relief valve on each chamber, to return: cracks at 4500 psi (113 % of supply, inside the
+  # 110-125 % usual for aircraft system relief settings) and passes its rated flow at 5000 psi;
+  # rated at twice the servo valve's flow, so a piston driven back at the valve's own speed is
+  # relieved. The load the actuator takes is bounded by the full-flow pressure on each chamber
+  # (A8: 328 kN compression, 260 kN tension; A9: 108 / 80 kN).
+  cracking_pa: 31.0e6
+  full_flow_pa: 34.5e6
+  rated_flow_m3_s: 3.0e-3
 integration:
   # fixed RK4 substep; ./tvsim actuator bode and docs/ACTUATORS.md show the eigenvalues:
   # the stiffest mode (hydraulic resonance at the smallest chamber volume, ~6000 rad/s) times
@@ -27,7 +36,7 @@ types:
     # with margin: cap side 27.6 MPa x 9.50e-3 m^2 = 262 kN (1.5x)
     cap_bore_m: 0.110
     rod_diameter_m: 0.050
-    end_stops_m: [-0.075, 0.075]   # mechanical stops; the nozzle uses +-0.060
+    end_stops_m: [-0.075, 0.075]   # the actuator's own stops (bench); on the nozzle the linkage's stroke_limits_m are tighter
     dead_volume_m3: 1.5e-4         # per chamber: ports, manifold, hose
     moving_mass_kg: 35.0           # piston, rod and linkage mass reflected to the rod
     viscous_n_s_m: 8000.0
@@ -50,7 +59,7 @@ types:
     # largest A9 load of the spectrum 35 kN; 27.6 MPa x 3.12e-3 m^2 = 86 kN (2.5x)
     cap_bore_m: 0.063
     rod_diameter_m: 0.032
-    end_stops_m: [-0.200, 0.200]   # the nozzle uses +-0.180
+    end_stops_m: [-0.200, 0.200]   # on the nozzle: its stroke_limits_m, tighter
     dead_volume_m3: 1.0e-4
     moving_mass_kg: 20.0
     viscous_n_s_m: 4000.0

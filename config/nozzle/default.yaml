@@ -35,9 +35,14 @@ l_h_m: 0.06                # L_h, bracket height B-C (outward normal to the flap
 reference:
   a8_m2: 0.26
   a9_over_a8: 1.4
+# The linkage's mechanical stroke limits: the actuators mounted on it stop here (their own stops,
+# config/actuator, are wider), and every stroke within them is a pose (validated at load). A8: the
+# rocker toggles (rod G-H in line with arm N-H) at -45.4 mm, beyond which no pose exists, and as the
+# A8 stroke nears it the A9 pull rod reaches less far (+170 mm at -40.5 mm, +115 mm at -42.5 mm).
+# The envelope below needs -40.0 to +40.9 mm of A8 stroke and -149 to +165 mm of A9 stroke.
 stroke_limits_m:
-  a8: [-0.060, 0.060]
-  a9: [-0.180, 0.180]
+  a8: [-0.0405, 0.060]
+  a9: [-0.180, 0.170]
 rate_limits_m_s:
   a8: 0.25
   a9: 0.40

@@ -76,7 +76,7 @@ def step(
     load_n: float = typer.Option(50000.0, "--load-n", help="Constant load force [N], tension positive (paper: 50 kN)."),
     steps_m: str = typer.Option("0.05,0.05,-0.10", "--steps-m", help="Command increments [m], each held --hold-s."),
     start_m: float = typer.Option(-0.05, "--start-m", help="Initial position and command [m]."),
-    hold_s: float = typer.Option(0.6, "--hold-s", min=0.05, help="Hold time of each step [s]."),
+    hold_s: float = typer.Option(0.6, "--hold-s", min=0.05, max=60.0, help="Hold time of each step [s]."),
     channel: str = typer.Option("a8_upper", "--channel", help=CHANNEL_HELP),
     actuator_file: Optional[str] = typer.Option(None, "--actuator", help="Actuator file (default config/actuator/default.yaml)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for step.csv and step.png."),
@@ -92,16 +92,26 @@ def step(
         incs = [float(s) for s in steps_m.split(",")]
     except ValueError:
         raise typer.BadParameter("must be comma-separated numbers", param_hint="--steps-m") from None
+    from tvsim.cli_ranges import check_range
+
     ch = _channel(channel)
     bank = _bank(actuator_file)
+    lo, hi = bank.cfg.load_range_n(ch)
+    check_range("--load-n", load_n, lo, hi, "N", f"what {channel} takes: the relief valves' full-flow pressure on each chamber")
+    x_lo, x_hi = bank.cfg.of(ch).stops_m
+    check_range("--start-m", start_m, x_lo, x_hi, "m", f"the end stops of {channel}")
     t_steps = [hold_s * (k + 1) for k in range(len(incs))]
     levels = list(np.cumsum([start_m] + incs))
+    for level in levels[1:]:
+        check_range("--steps-m", float(level), x_lo, x_hi, "m", f"each level reached, within the end stops of {channel}")
 
     def cmd(t: float):
         k = sum(1 for ts in t_steps if t >= ts)
         return np.full(4, levels[k])
 
-    rec = run_profile(bank, hold_s * (len(incs) + 1), 0.005, cmd, lambda t: np.full(4, load_n))
+    loads = np.zeros(4)
+    loads[ch] = load_n  # the channel under test (the four are independent; the others idle unloaded)
+    rec = run_profile(bank, hold_s * (len(incs) + 1), 0.005, cmd, lambda t: loads)
     m = step_metrics(rec, ch, t_steps[0], t_steps[1] if len(t_steps) > 1 else hold_s * 2, levels[0], levels[1])
     over_all = 0.0
     for k in range(len(incs)):
@@ -121,7 +131,7 @@ def step(
 def load_disturbance(
     condition: str = typer.Option("ground_pla70", "--condition", help="A load-spectrum condition (./tvsim loads --spectrum lists them)."),
     vector_deg: float = typer.Option(20.0, "--vector-deg", min=0.0, max=20.0, help="Deflection reached [deg]."),
-    ramp_s: float = typer.Option(0.5, "--ramp-s", min=0.01, help="Deflection ramp time [s] (out and back)."),
+    ramp_s: float = typer.Option(0.5, "--ramp-s", min=0.01, max=60.0, help="Deflection ramp time [s] (out and back)."),
     channel: str = typer.Option("a8_upper", "--channel", help=CHANNEL_HELP),
     actuator_file: Optional[str] = typer.Option(None, "--actuator", help="Actuator file."),
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for disturbance.csv and disturbance.png."),

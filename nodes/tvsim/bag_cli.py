@@ -78,8 +78,8 @@ def play_cmd(
     loop: bool = typer.Option(False, "--loop", help="Start again at the end (until Ctrl-C)."),
     clock: bool = typer.Option(False, "--clock", help="Also publish /clock from the bag's time (for use_sim_time nodes)."),
     topics: list[str] = typer.Option([], "--topics", help="Only these topics (repeatable)."),
-    start: float = typer.Option(0.0, "--start", min=0.0, help="Start this many seconds into the bag."),
-    end: Optional[float] = typer.Option(None, "--end", min=0.0, help="Stop this many seconds into the bag."),
+    start: float = typer.Option(0.0, "--start", min=0.0, max=1e6, help="Start this many seconds into the bag."),
+    end: Optional[float] = typer.Option(None, "--end", min=0.0, max=1e6, help="Stop this many seconds into the bag."),
     domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID to publish on."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:

@@ -14,6 +14,8 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+from typer._click.exceptions import UsageError  # the click typer runs on (its own copy)
+from typer.exceptions import Abort
 
 from tvsim.errors import TvsimError
 
@@ -121,7 +123,7 @@ def _dds_selftest() -> tuple[bool, str]:
 @app.command("bus-echo", epilog="Example: ./tvsim bus-echo --prefix /rig1  (then ./tvsim bus-probe --prefix /rig1)")
 def bus_echo(
     prefix: str = typer.Option("/tvsim_selftest", help="Topic prefix: subscribes PREFIX/in/*, publishes PREFIX/out/*."),
-    duration: Optional[float] = typer.Option(None, min=0.0, help="Stop after this many seconds (default: until Ctrl-C)."),
+    duration: Optional[float] = typer.Option(None, min=0.0, max=86400.0, help="Stop after this many seconds (default: until Ctrl-C)."),
 ) -> None:
     """Echo every tvsim_msgs type back unchanged (one side of the DDS self-test)."""
     from tvsim.bus.selftest import run_echo
@@ -133,7 +135,7 @@ def bus_echo(
 def bus_probe(
     prefix: str = typer.Option("/tvsim_selftest", help="Topic prefix of the running bus-echo."),
     seed: int = typer.Option(1, help="Seed of the sample values."),
-    timeout: float = typer.Option(30.0, min=1.0, help="Give up after this many seconds."),
+    timeout: float = typer.Option(30.0, min=1.0, max=3600.0, help="Give up after this many seconds."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
     """Send a sample of every tvsim_msgs type to bus-echo and check each echo (values and CDR bytes)."""
@@ -212,10 +214,49 @@ def _show_units(callbacks) -> None:
 _show_units({c.callback for c in (*app.registered_commands, *actuator_cli.app.registered_commands)})
 
 
+def _given(opts: list[str]) -> str | None:
+    """The value the user typed for an option (``--x V`` or ``--x=V``), as typed."""
+    argv = sys.argv[1:]
+    for k, a in enumerate(argv):
+        for o in opts:
+            if a == o and k + 1 < len(argv):
+                return argv[k + 1]
+            if a.startswith(o + "="):
+                return a[len(o) + 1:]
+    return None
+
+
+def usage_line(exc: UsageError, prog: str) -> str:
+    """One line for a usage error: the command as typed, the option, its range and the value given
+    (empty for the help that a bare group prints)."""
+    import re
+
+    from typer._click.exceptions import MissingParameter
+
+    where = exc.ctx.command_path if exc.ctx is not None else prog
+    param = getattr(exc, "param", None)
+    lo, hi = getattr(param, "min", None), getattr(param, "max", None)
+    if param is not None and not isinstance(exc, MissingParameter) and (lo is not None or hi is not None):
+        unit = re.search(r"\[([^\]]+)\]", param.help or "")
+        rng = f"within [{lo:g}, {hi:g}]" if lo is not None and hi is not None else (f">= {lo:g}" if lo is not None else f"<= {hi:g}")
+        return f"{where}: {param.opts[0]}: must be {rng}{' ' + unit.group(1) if unit else ''} (got {_given(list(param.opts))})"
+    text = exc.format_message()
+    return f"{where}: {text} (see {where} --help)" if text else ""
+
+
 def main() -> None:
-    """Entry point: runs the app and turns a :class:`TvsimError` into one line and its exit code."""
+    """Entry point: runs the app and turns a usage error or a :class:`TvsimError` into one line and its exit code."""
+    prog = os.environ.get("TVSIM_PROG") or "./tvsim"  # usage errors name the command as the user typed it
     try:
-        app()
+        code = app(prog_name=prog, standalone_mode=False)
+        sys.exit(code if isinstance(code, int) else 0)
+    except UsageError as exc:
+        line = usage_line(exc, prog)
+        if line:
+            print(line, file=sys.stderr)
+        sys.exit(exc.exit_code)
+    except Abort:
+        sys.exit(130)
     except TvsimError as exc:
         print(f"tvsim: {exc}", file=sys.stderr)
         sys.exit(exc.exit_code)

@@ -35,6 +35,15 @@ def display_path(path: Path) -> str:
         return str(path)
 
 
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def parse_yaml(text: str) -> Any:
+    """``yaml.safe_load`` with libyaml's parser when PyYAML has it: the same values (the constructor is
+    the same), ten times faster; each node process reads six config files at start-up."""
+    return yaml.load(text, Loader=_FAST_LOADER)  # noqa: S506 - a safe loader
+
+
 def load_yaml(path: Path) -> Any:
     """Parse a YAML file; a missing or malformed file raises :class:`ConfigError`."""
     shown = display_path(path)
@@ -43,6 +52,10 @@ def load_yaml(path: Path) -> Any:
     except OSError as exc:
         raise ConfigError(f"{shown}: cannot read file ({exc.strerror})") from None
     try:
+        return parse_yaml(text)
+    except yaml.YAMLError:
+        pass
+    try:  # the pure-Python parser again, for its error message (libyaml's marks and wording differ)
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)

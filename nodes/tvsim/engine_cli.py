@@ -137,11 +137,11 @@ def engine_design(
 def steady(
     alt: float = typer.Option(..., "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
     mach: float = typer.Option(..., "--mach", min=0.0, max=2.5, help="Flight Mach number."),
-    wf: Optional[float] = typer.Option(None, "--wf", min=0.0, help="Main fuel flow [kg/s]."),
-    nh: Optional[float] = typer.Option(None, "--nh", min=0.0, help="HP spool speed [rpm]."),
-    t41: Optional[float] = typer.Option(None, "--t41", min=500.0, help="HPT rotor inlet temperature [K]."),
+    wf: Optional[float] = typer.Option(None, "--wf", min=0.0, max=5.0, help="Main fuel flow [kg/s] (up to 5: over twice the FADEC's wf_max)."),
+    nh: Optional[float] = typer.Option(None, "--nh", min=0.0, max=20000.0, help="HP spool speed [rpm] (up to 20000: 1.4 x the design NH)."),
+    t41: Optional[float] = typer.Option(None, "--t41", min=500.0, max=2400.0, help="HPT rotor inlet temperature [K] (up to 2400: kerosene's stoichiometric flame)."),
     pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg] (engine file schedule)."),
-    a8: Optional[float] = typer.Option(None, "--a8", min=0.01, help="Throat area [m^2] (default: design / schedule)."),
+    a8: Optional[float] = typer.Option(None, "--a8", min=0.01, max=1.0, help="Throat area [m^2] (default: design / schedule)."),
     vector_deg: float = typer.Option(0.0, "--vector-deg", min=-25.0, max=25.0, help="Geometric vector angle [deg]."),
     engine: Optional[str] = typer.Option(None, "--engine", help=ENGINE_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print JSON (SI units)."),
@@ -190,17 +190,18 @@ def parse_ramp(text: str) -> list[tuple[float, float]]:
             pts.append((float(t), float(v)))
         except ValueError:
             raise typer.BadParameter(f"{item!r} is not TIME:FUEL_KG_S", param_hint="--fuel-ramp") from None
-    if any(b[0] <= a[0] for a, b in zip(pts, pts[1:])) or any(v < 0 for _, v in pts):
-        raise typer.BadParameter("times must increase and fuel flows be >= 0", param_hint="--fuel-ramp")
+    if any(b[0] <= a[0] for a, b in zip(pts, pts[1:])) or not all(0.0 <= t <= 3600.0 and 0.0 <= v <= 5.0 for t, v in pts):
+        raise typer.BadParameter(f"times must increase within [0, 3600] s and fuel flows lie within [0, 5] kg/s (got {text})",
+                                 param_hint="--fuel-ramp")
     return pts
 
 
 def engine_transient(
     fuel_ramp: str = typer.Option("0:0.9,1:0.9,3:1.5,8:1.5", "--fuel-ramp", help="Fuel schedule TIME:KG_S,... (linear between)."),
-    duration: Optional[float] = typer.Option(None, "--duration", min=0.01, help="Length [s] (default: last breakpoint)."),
+    duration: Optional[float] = typer.Option(None, "--duration", min=0.01, max=3600.0, help="Length [s] (default: last breakpoint)."),
     alt: float = typer.Option(0.0, "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
     mach: float = typer.Option(0.0, "--mach", min=0.0, max=2.5, help="Flight Mach number."),
-    a8: Optional[float] = typer.Option(None, "--a8", min=0.01, help="Throat area [m^2] (default: design)."),
+    a8: Optional[float] = typer.Option(None, "--a8", min=0.01, max=1.0, help="Throat area [m^2] (default: design)."),
     engine: Optional[str] = typer.Option(None, "--engine", help=ENGINE_HELP),
     integrator: Optional[str] = typer.Option(None, "--integrator", help="euler (eq 33) or heun."),
     out: Path = typer.Option(Path("out/engine-transient"), "--out", help="Folder for transient.csv and transient.png."),

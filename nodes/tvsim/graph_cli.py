@@ -122,7 +122,7 @@ def run_cmd(
     clock: str = typer.Option("lockstep", "--clock", help="lockstep (deterministic, /tvsim/tick) or realtime (wall clock)."),
     record: Optional[Path] = typer.Option(None, "--record", help="Bag directory to write (default: a new dated one under bags/)."),
     no_record: bool = typer.Option(False, "--no-record", help="Run without the recorder."),
-    duration: Optional[float] = typer.Option(None, "--duration", min=0.01, help="Simulated seconds (default: the scenario's)."),
+    duration: Optional[float] = typer.Option(None, "--duration", min=0.01, max=86400.0, help="Simulated seconds (default: the scenario's)."),
     domain: Optional[str] = typer.Option(None, "--domain", help="ROS_DOMAIN_ID for this run (0..232), or auto: a free one (a domain in use by another run is refused)."),
     controller: Optional[str] = typer.Option(None, "--controller", help="baseline or compensated (default: the scenario's)."),
     restart: list[str] = typer.Option([], "--restart", help="Restart this node if it dies (realtime; repeatable; overrides config/bus.yaml on_exit)."),
@@ -134,7 +134,7 @@ def run_cmd(
     ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and external one) to be up."),
     fault: list[str] = typer.Option([], "--fault", help="Inject KIND:TARGET@T[,param=value] (repeatable; docs/FAULTS.md), e.g. drop:/engine/state@2,probability=0.5,duration=1 or kill:engine@3 or stuck_spool:a8_upper@2."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, docs/GRAPH.md)."),
-    lockstep_lead: Optional[int] = typer.Option(None, "--lockstep-lead", min=0, help="Lockstep: ticks announced ahead of the last completed one (default: config/bus.yaml lockstep.lead_ticks; 0: the strict one-tick protocol)."),
+    lockstep_lead: Optional[int] = typer.Option(None, "--lockstep-lead", min=0, max=10000, help="Lockstep: ticks announced ahead of the last completed one (default: config/bus.yaml lockstep.lead_ticks; 0: the strict one-tick protocol)."),
     quiet: bool = typer.Option(False, "--quiet", help="Do not echo the nodes' output nor the progress line."),
 ) -> None:
     """Run a scenario through the node graph: six node processes, the recorder, the supervisor.
@@ -158,7 +158,7 @@ def run_cmd(
 
 def demo_cmd(
     out: Optional[Path] = typer.Option(None, "--record", help="Bag directory (default: a new dated one under bags/)."),
-    duration: Optional[float] = typer.Option(None, "--duration", min=0.5, help="Simulated seconds (default: the scenario's 9 s)."),
+    duration: Optional[float] = typer.Option(None, "--duration", min=0.5, max=86400.0, help="Simulated seconds (default: the scenario's 9 s)."),
     clock: str = typer.Option("realtime", "--clock", help="realtime (default) or lockstep."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     verbose: bool = typer.Option(False, "--verbose", help="Echo the nodes' output."),

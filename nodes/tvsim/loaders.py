@@ -46,8 +46,8 @@ def load_nozzle(name_or_path: str | Path | None = None):
     Raises
     ------
     ConfigError
-        A bad key or value, or a pose of the envelope the linkage cannot reach or that
-        needs a stroke beyond its limits.
+        A bad key or value, a pose of the envelope the linkage cannot reach or that
+        needs a stroke beyond its limits, or a stroke within the limits that is no pose.
     """
     from tvsim.models.nozzle.aero import NozzleAero
     from tvsim.models.nozzle.estimator import Nozzle
@@ -59,6 +59,7 @@ def load_nozzle(name_or_path: str | Path | None = None):
     try:
         kin = Kinematics(geom)
         kin.validate_envelope()
+        kin.validate_strokes()
     except (KinematicsError, ValueError, ZeroDivisionError) as exc:
         raise ConfigError(f"{display_path(path)}: linkage: {exc}") from None
     return Nozzle(kin, NozzleAero(geom))

@@ -197,8 +197,8 @@ def _write_spectrum(points: list[dict], profiles: dict, out: Path) -> None:
 
 
 def kinematics(
-    a8: float = typer.Option(..., "--a8", min=0.01, help="Throat area [m^2]."),
-    a9: Optional[float] = typer.Option(None, "--a9", min=0.01, help="Exit area [m^2] (or --a9-ratio)."),
+    a8: float = typer.Option(..., "--a8", min=0.01, max=1.0, help="Throat area [m^2] (the nozzle's envelope is checked too)."),
+    a9: Optional[float] = typer.Option(None, "--a9", min=0.01, max=2.0, help="Exit area [m^2] (or --a9-ratio)."),
     a9_ratio: Optional[float] = typer.Option(None, "--a9-ratio", min=1.0, max=3.0, help="A9/A8."),
     vector_deg: float = typer.Option(0.0, "--vector-deg", min=-30.0, max=30.0, help="Geometric vector angle [deg]."),
     nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),

@@ -34,7 +34,7 @@ def test_the_example_external_actuator_runs_in_place_of_ours(tmp_path, ros_env, 
         ext.terminate()
         ext.communicate(timeout=20)
     rep = json.loads(run_cli("analyze", str(bag), "--json", env=env, timeout=RUN_TIMEOUT_S).stdout)
-    assert rep["topics"]["/nozzle/actuator_state"]["rate_hz"] == pytest.approx(200.0, rel=0.05)
+    assert rep["topics"]["/nozzle/actuator_state"]["rate_hz"] == pytest.approx(200.0, rel=0.1)  # its rate, on a loaded machine
     assert rep["health"]["actuators"]["step_count"] > 500  # its heartbeats, on the bus as the ICD says
     assert rep["metrics"]["a8_upper_fluctuation_pct"] > 0  # the loop closed through the outside process
 

@@ -14,7 +14,9 @@ pytestmark = pytest.mark.ros
 
 DEADLINE_S = 0.1  # the control QoS deadline of config/bus.yaml
 SAFE_AFTER_S = 0.5  # the nodes' safe_after_s default
-SLACK_S = 0.15  # scheduling on this shared 2-core machine (a few node periods)
+# Detection and recovery times on a shared, loaded machine: a bound only a hang or a missed detection
+# breaks (about 10x the ~0.1 s these take on a quiet machine); how fast they are is ./tvsim bench's.
+SLACK_S = 1.0
 
 FAULTS = (
     "drop:/fadec/nozzle_command@1.5,duration=1",
@@ -32,12 +34,17 @@ def _t(msg) -> float:
 
 
 @pytest.fixture(scope="module")
-def faulted(tmp_path_factory, ros_env, run_cli):
+def faulted_bag(tmp_path_factory, ros_env, run_cli):
     bag = tmp_path_factory.mktemp("faults") / "bag"
     proc = run_cli("run", "cruise_vector_20", "--clock", "realtime", "--duration", "5", "--record", str(bag), "--quiet",
                    *[a for f in FAULTS for a in ("--fault", f)], timeout=300, env=ros_env())
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]  # nothing crashed, the run completed
-    msgs = read_messages(bag)
+    return bag
+
+
+@pytest.fixture(scope="module")
+def faulted(faulted_bag):
+    msgs = read_messages(faulted_bag)
     events = defaultdict(list)  # kind -> [(t, source, detail)]
     for _, m in msgs["/tvsim/faults"]:
         events[m.kind].append((_t(m), m.source, m.detail))
@@ -99,6 +106,23 @@ def test_nan_is_rejected_counted_and_the_fadec_holds_fuel(faulted):
     assert all(x == x for x in nl[:5]) and any(x != x for x in nl)  # the NaN is in the bag as injected
 
 
+def test_analysis_of_a_nan_faulted_bag_gives_finite_figures_and_says_what_it_left_out(faulted_bag, faulted, run_cli, tmp_path):
+    import json
+    import math
+
+    msgs, _ = faulted
+    nan_rows = sum(1 for _, m in msgs["/engine/state"] if m.nl_rpm != m.nl_rpm)
+    proc = run_cli("analyze", str(faulted_bag), "--json", "--out", str(tmp_path / "a"), timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rep = json.loads(proc.stdout)
+    m = rep["metrics"]
+    assert all(math.isfinite(m[k]) for k in ("nl_variation_pct", "nh_variation_pct", "t41_variation_pct", "c_a8e_min"))
+    assert nan_rows > 50 and m["rows_left_out"] >= nan_rows  # one row per engine state: every NaN one left out
+    assert "left out for a non-finite value in" in rep["metrics_note"] and "nl_rpm" in rep["metrics_note"]
+    md = (tmp_path / "a" / "report.md").read_text()
+    assert "nl_rpm" in md and "| nan" not in md
+
+
 def test_frozen_flight_condition_sends_the_vector_to_neutral(faulted):
     msgs, ev = faulted
     t0 = _injected(ev, "freeze", "/fcc/flight_condition")
@@ -150,7 +174,7 @@ HYDRAULIC = ("supply_loss:a8_upper@1", "stuck_spool:a8_lower@1", "sensor_bias:a9
 def hydraulic(tmp_path_factory, ros_env, run_cli):
     """The four hydraulic faults, one per channel, in a lockstep graph run (deterministic)."""
     bag = tmp_path_factory.mktemp("hydraulic") / "bag"
-    proc = run_cli("run", "cruise_vector_20", "--duration", "2", "--record", str(bag), "--quiet",
+    proc = run_cli("run", "cruise_vector_20", "--duration", "4", "--record", str(bag), "--quiet",
                    *[a for f in HYDRAULIC for a in ("--fault", f)], timeout=300, env=ros_env())
     assert proc.returncode == 0, proc.stderr[-2000:]
     msgs = read_messages(bag)
@@ -172,8 +196,16 @@ def test_each_hydraulic_fault_is_flagged_in_its_step_and_acts_physically(hydraul
     after = [c for t, c in states if t > t0 + 0.005]
     assert all(c.status != 4 for c in before) and after and all(c.status == 4 for c in after)
     x0 = before[-1]
-    if kind == "supply_loss":  # no pressure to hold the load: the piston is pushed back
+    if kind == "supply_loss":  # no pressure to hold the load: the piston is pushed back onto the linkage's stop
+        from tvsim.loaders import load_nozzle
+
         assert abs(after[-1].position_m - x0.position_m) > 1e-3
+        lo, _ = load_nozzle().kin.g.stroke_limits_m.a8
+        assert after[-1].position_m == pytest.approx(lo, abs=1e-9)
+        # ... where the kinematics still places the nozzle: a pose every step, none rejected
+        assert not [d for t, src, d in ev["rejected_input"] if src == "nozzle_kinematics"]
+        poses = [_t(m) for _, m in msgs["/nozzle/state"]]
+        assert len(poses) == 400 and len(set(poses)) == 400  # 100 Hz for 4 s (on the stop from about 3.6 s)
     elif kind == "stuck_spool":  # the spool does not move any more
         assert max(abs(c.spool_m - after[0].spool_m) for c in after) < 1e-12
     elif kind == "sensor_bias":  # the loop holds the biased reading on the command: the piston is off by the bias

@@ -5,6 +5,7 @@ named check when it publishes at half rate or with the wrong QoS."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -68,7 +69,9 @@ def test_the_example_at_half_rate_fails_the_rate_check(ros_env, run_cli):
     rc, rep = _with_example(run_cli, ros_env(), "--rate", "100")
     assert rc == 1 and not rep["passed"]
     assert "rate /nozzle/actuator_state" in rep["failed"]
-    assert "-50" in _by_name(rep)["rate /nozzle/actuator_state"]["measured"]
+    measured = _by_name(rep)["rate /nozzle/actuator_state"]["measured"]  # e.g. "100.19 Hz (-49.90 %)"
+    pct = float(re.search(r"\(([-+0-9.]+) %\)", measured).group(1))
+    assert -60.0 < pct < -40.0, measured  # half the rate (a loaded machine's publisher is off by a little)
     assert "QoS /nozzle/actuator_state" not in rep["failed"]
 
 

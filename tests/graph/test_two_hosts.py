@@ -67,7 +67,7 @@ def _payloads(bag: Path) -> dict[str, list[bytes]]:
     return out
 
 
-def test_a_lockstep_run_over_two_hosts_equals_the_one_host_run(two_hosts, tmp_path, ros_env, run_cli):
+def test_a_lockstep_run_over_two_hosts_equals_the_one_host_run(two_hosts, tmp_path, ros_env, lockstep_bag):
     (ns_a, ip_a, _), (ns_b, ip_b, if_b) = two_hosts["a"], two_hosts["b"]
     env = {**ros_env(), "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
     remote = [subprocess.Popen(_in(ns_b, "node", n, "--clock", "lockstep", "--recording", "--peer", ip_a),
@@ -76,7 +76,7 @@ def test_a_lockstep_run_over_two_hosts_equals_the_one_host_run(two_hosts, tmp_pa
     split = tmp_path / "two_hosts"
     try:
         ext = [a for n in HOST_B_NODES for a in ("--external", n)]
-        proc = subprocess.run(_in(ns_a, "run", "cruise_vector_20", "--clock", "lockstep", "--duration", "2", *ext,
+        proc = subprocess.run(_in(ns_a, "run", "cruise_vector_20", "--clock", "lockstep", "--duration", "1.5", *ext,  # as the shared lockstep run
                                   "--peer", ip_b, "--record", str(split), "--quiet"),
                               capture_output=True, text=True, cwd=ROOT, env=env, timeout=TIMEOUT_S)
         assert proc.returncode == 0, proc.stderr[-3000:]
@@ -90,10 +90,7 @@ def test_a_lockstep_run_over_two_hosts_equals_the_one_host_run(two_hosts, tmp_pa
     link = json.loads(subprocess.run(["ip", "-n", ns_b, "-s", "-j", "link", "show", if_b], capture_output=True,
                                      text=True, timeout=20).stdout)[0]["stats64"]
     assert link["rx"]["bytes"] > 1_000_000 and link["tx"]["bytes"] > 1_000_000, link  # the bus went over the wire
-    one = tmp_path / "one_host"
-    run_cli("run", "cruise_vector_20", "--clock", "lockstep", "--duration", "2", "--record", str(one), "--quiet",
-            env=ros_env(), timeout=TIMEOUT_S, check_rc=0)
-    a, b = _payloads(split), _payloads(one)
+    a, b = _payloads(split), _payloads(lockstep_bag)  # the shared one-host lockstep run of the same length
     for topic in a:
         assert len(a[topic]) > 10, topic
         assert a[topic] == b[topic], f"{topic}: {len(a[topic])} vs {len(b[topic])} messages, first difference at " \

@@ -111,13 +111,19 @@ def test_actuator_bank_steps_stay_finite_and_refuse_non_finite_inputs(runner, cm
     cmd = list(cmd)
     if bad is not None:
         cmd[1] = bad
+    lo, hi = bank.load_range_n[:, 0], bank.load_range_n[:, 1]
+    beyond = bool(np.any((np.array(load) < lo) | (np.array(load) > hi)))
     try:
         st_ = bank.step(ini.bank_state, 0.005, cmd, load)
-    except DomainError as exc:
-        assert bad is not None and "must be finite" in str(exc)
+    except DomainError as exc:  # a non-finite input, or a load beyond what the actuator takes: refused by name
+        assert (bad is not None and "must be finite" in str(exc)) or (beyond and "outside the range the actuator takes" in str(exc))
         return
-    assert bad is None
+    assert bad is None and not beyond
     assert np.all(np.isfinite(st_.y)) and np.all(np.isfinite(st_.sensor_m))
+    # the chamber pressures stay physical: above the cavitation floor, and below 1.5 x the relief valves'
+    # full-flow pressure (a load step onto a still piston: the loaded chamber balances the other one's too)
+    cfg = bank.cfg
+    assert np.all(st_.y[:, 2:4] >= cfg.fluid.vapour_pressure_pa) and np.all(st_.max_pressure_pa <= 1.5 * cfg.relief.full_flow_pa)
 
 
 @settings(max_examples=40, deadline=None, derandomize=True, database=None)

@@ -95,7 +95,8 @@ def analyze(bag: Path, settle_s: float = 0.0) -> tuple[dict, dict]:
         metrics["a8_displacement_fluctuation_pct"] = summary["a8_upper_load_fluctuation_pct"]
         manifest = {k: run.manifest.get(k) for k in ("clock_mode", "controller", "git_revision", "host", "started_utc",
                                                      "duration_s")}
-        metrics_note = "from the bag's signals (one row per engine state)"
+        metrics_note = "from the bag's signals (one row per engine state)" + (f"; {run.left_out_note}" if run.rows_left_out else "")
+        metrics["rows_left_out"] = run.rows_left_out
     except ValueError as exc:
         signals, metrics, manifest, metrics_note = {}, {}, {}, f"no paper figures: {exc}"
     health, faults = _health_and_faults(bag)

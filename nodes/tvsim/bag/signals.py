@@ -8,11 +8,11 @@ gives the in-process run's signals exactly and any bag gives the same figures (s
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
+from tvsim.configio import parse_yaml
 
 from tvsim.bag.reader import read_manifest, read_messages
 from tvsim.bus.convert import from_msg, stamp_of
@@ -30,6 +30,16 @@ class BagRun:
     manifest: dict
     t0_ns: int
     rows_skipped: int
+    rows_left_out: int = 0  # rows with a non-finite value, left out of the signals
+    invalid_values: dict[str, int] = field(default_factory=dict)  # signal -> its non-finite rows
+
+    @property
+    def left_out_note(self) -> str:
+        """What the figures leave out and why, in words ('' when nothing)."""
+        if not self.rows_left_out:
+            return ""
+        return (f"{self.rows_left_out} row{'s' if self.rows_left_out != 1 else ''} left out for a non-finite value in "
+                + ", ".join(f"{k} ({v})" for k, v in sorted(self.invalid_values.items())))
 
 
 def bag_signals(bag: Path) -> BagRun:
@@ -63,7 +73,28 @@ def bag_signals(bag: Path) -> BagRun:
         record(log, (st - t0) * 1e-9, _Bus(**objs))
     if t0 is None:
         raise ValueError(f"{bag}: no engine state after every other topic had started")
-    return BagRun({k: np.array(v) for k, v in log.items()}, read_manifest(bag), t0, skipped)
+    signals, left_out, invalid = _finite_rows({k: np.array(v) for k, v in log.items()})
+    return BagRun(signals, read_manifest(bag), t0, skipped, left_out, invalid)
+
+
+def _finite_rows(signals: dict[str, np.ndarray]) -> tuple[dict[str, np.ndarray], int, dict[str, int]]:
+    """The rows where every float signal is finite, and per signal how many rows it voided (a NaN fault
+    on a topic, say, gives rows the figures must not take)."""
+    n = len(signals["t_s"])
+    bad = np.zeros(n, dtype=bool)
+    counts = {}
+    for k, a in signals.items():
+        if a.dtype.kind == "f" and a.shape[:1] == (n,):
+            nf = ~np.isfinite(a) if a.ndim == 1 else ~np.all(np.isfinite(a.reshape(n, -1)), axis=1)
+            if nf.any():
+                counts[k] = int(nf.sum())
+                bad |= nf
+    if not bad.any():
+        return signals, 0, {}
+    if bad.all():
+        raise ValueError(f"every one of the {n} rows has a non-finite value (in {', '.join(sorted(counts))})")
+    keep = ~bad
+    return {k: (a[keep] if a.shape[:1] == (n,) else a) for k, a in signals.items()}, int(bad.sum()), counts
 
 
 def bag_summary(bag: Path) -> tuple[dict, BagRun]:
@@ -77,7 +108,7 @@ def bag_summary(bag: Path) -> tuple[dict, BagRun]:
     man = run.manifest
     if "scenario_file" not in man:
         raise ValueError(f"{bag}: no run manifest in the MCAP (not recorded by ./tvsim run)")
-    sc = Scenario.model_validate(yaml.safe_load(man["scenario_file"]))
+    sc = Scenario.model_validate(parse_yaml(man["scenario_file"]))
     t = run.signals["t_s"]
     dur = float(man["duration_s"]) if "duration_s" in man else float(t[-1] + (t[1] - t[0] if t.size > 1 else 0.0))
     sc = sc.model_copy(update={"duration_s": dur})

@@ -52,6 +52,7 @@ HEALTH_GUARD_S = 0.002  # realtime: a heartbeat due this close to a step waits u
 SPIN_GUARD_S = 0.001  # realtime: the last this-long before a deadline is slept, not waited on the executor
 WRITER_DEPTH = 500  # samples a lockstep data writer keeps for slow reliable readers
 REJECT_KINDS = ("nan_input", "range_input", "rejected_input", "late_input")
+HELD = object()  # lockstep history entry of a rejected sample: its tick steps on the held input
 ANSWER_BLOCK_TICKS = 4  # lockstep with a lead: a node answers at most once per block of this many ticks (or at the horizon)
 FLUSH_TIMEOUT_S = 4.0  # at exit, wait this long for every reader's acknowledgement: longer than Fast DDS's default
 # heartbeat period (3 s), after which a reader that lost a sample in transport asks for it again
@@ -161,20 +162,28 @@ class BusNode(Node):
             self.fault(kind, f"{self.inputs[key]}: {detail}")
 
     def _make_input(self, key: str):
+        def reject(msg: Any, kind: str, detail: str) -> None:
+            self._reject(key, kind, detail)
+            if self.clock_mode == "lockstep":  # the tick goes on with the held value, not wait for a valid sample
+                try:
+                    self.history[key][stamp_of(msg)] = HELD
+                except (AttributeError, TypeError, ValueError):
+                    pass
+
         def on_input(msg: Any) -> None:
             try:
                 obj = from_msg(msg)
             except (ValueError, TypeError) as exc:
-                self._reject(key, "rejected_input", str(exc))
+                reject(msg, "rejected_input", str(exc))
                 return
             check = self._checks[key]
             nonfinite = check.nonfinite(msg)
             if nonfinite is not None:
-                self._reject(key, "nan_input", f"non-finite value rejected ({nonfinite})")
+                reject(msg, "nan_input", f"non-finite value rejected ({nonfinite})")
                 return
             bad = check.out_of_range(msg)
             if bad is not None:
-                self._reject(key, "range_input", f"{bad} rejected (config/bus.yaml valid)")
+                reject(msg, "range_input", f"{bad} rejected (config/bus.yaml valid)")
                 return
             st = stamp_of(msg)
             if self.clock_mode == "realtime" and self._first_wall is not None and time.monotonic() - self._first_wall > STARTUP_GRACE_S:
@@ -289,7 +298,8 @@ class BusNode(Node):
             obj = self.history[key].get(st)
             if obj is None:
                 return False
-            self.latest[key] = obj
+            if obj is not HELD:  # a rejected sample: the last valid value is held
+                self.latest[key] = obj
         return True
 
     # -- faults: injection on what this node sends, accommodation of what it receives ---------

@@ -110,7 +110,7 @@ class Runner:
         self.sc = scenario
         self.mode = controller or scenario.controller
         self.engine = Engine(engine_model, dt_s=rates.periods["engine"])
-        self.bank = ActuatorBank(act_cfg)
+        self.bank = ActuatorBank(installed(act_cfg, nozzle))
         self.fadec = Fadec(ctl_cfg, self.mode, c_a8e_of=c_a8e_function(nozzle))
 
     def initial(self) -> Initial:
@@ -211,6 +211,13 @@ SIGNALS = ("t_s", "pla_deg", "vector_demand_deg", "vector_cmd_deg", "vector_geom
 """The signal names of a run, in :func:`record`'s row order (SI units in the names)."""
 
 
+def installed(act_cfg: ActuatorConfig, noz: Nozzle) -> ActuatorConfig:
+    """The actuators as mounted on this nozzle: their stops within the linkage's stroke limits, so that
+    every stroke a piston can reach (a failed actuator driven to its stop too) is a pose."""
+    lim = noz.kin.g.stroke_limits_m
+    return act_cfg.installed(tuple(lim.a8), tuple(lim.a9))
+
+
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,
               act_cfg: ActuatorConfig | None = None, rates: Rates | None = None, logged_is_run: bool = False) -> dict:
     """The run's figures (variations relative to the value at t = 0).
@@ -229,7 +236,7 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
     settle = s["t_s"] > 0.2
     load_dev = float("nan")
     if act_cfg is not None and rates is not None:
-        dev_l = load_induced_deviation(s, act_cfg, sc, rates.periods["actuators"], rates.command_rate_period(mode),
+        dev_l = load_induced_deviation(s, installed(act_cfg, noz), sc, rates.periods["actuators"], rates.command_rate_period(mode),
                                        logged_is_run=logged_is_run)["a8_upper"]
         load_dev = float(np.max(np.abs(dev_l[settle])) / span8 * 100.0) if np.any(settle) else 0.0
     return {

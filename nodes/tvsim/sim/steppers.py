@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from tvsim.errors import DomainError
 from tvsim.models.atmosphere import isa
 from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
 from tvsim.models.engine.inlet import freestream
@@ -276,7 +277,7 @@ def trim(model: CycleModel, engine: Engine, nozzle: Nozzle, bank: ActuatorBank, 
                 op = replace(op, a8_m2=res.point.a8_eff_m2 / model.spec.nozzle.cd8, wf_ab_kg_s=wf_ab)
                 res = solve_steady(model, PowerSetting("nh", nh_d), op, u0=np.array(res.unknowns), hold_nl_rpm=nl_d)
     if not res.success:
-        raise RuntimeError(f"scenario {sc.name}: no trimmed start ({res.message})")
+        raise DomainError(f"scenario {sc.name}: no trimmed start ({res.message})")
     p = res.point
     a8 = p.a8_eff_m2 / model.spec.nozzle.cd8
     a9 = a9_for_npr(a8, p.nozzle.npr, 1.33, nozzle.kin.g.envelope.a9_over_a8)

@@ -240,3 +240,52 @@ def test_friction_smooth_sign_is_tanh() -> None:
     assert err < 2.3e-16
     assert all(smooth_sign(-float(x)) == -smooth_sign(float(x)) for x in xs)
     assert smooth_sign(20.5) == 1.0 and smooth_sign(-1e9) == -1.0 and smooth_sign(0.0) == 0.0
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_load_beyond_stall_drives_the_piston_back_with_bounded_pressures(cfg, sign):
+    """Between the stall force and the most the actuator takes, the load wins: the piston is driven back
+    onto its stop (fluid pushed back through the valve and out of the relief valve), and the chamber
+    pressures stay bounded: above the cavitation floor, below 1.5 x the relief valves' full-flow pressure
+    (the load on the piston balances both chambers: the other one holds up to supply pressure)."""
+    bank = ActuatorBank(cfg, channels=(0,))
+    ext, ret = cfg.stall_force_n(0)
+    lo, hi = cfg.load_range_n(0)
+    f = 0.5 * (ret + hi) if sign > 0 else 0.5 * (-ext + lo)  # tension beyond the retracting stall, or compression
+    st = bank.initial_state([0.0], [0.0])
+    for _ in range(400):  # 2 s, commanded to stay at 0
+        st = bank.step(st, 0.005, [0.0], [f])
+        assert cfg.fluid.vapour_pressure_pa <= st.y[0, 2] <= cfg.relief.full_flow_pa * 1.5
+        assert cfg.fluid.vapour_pressure_pa <= st.y[0, 3] <= cfg.relief.full_flow_pa * 1.5
+    stop = cfg.types.a8.stops_m[1 if sign > 0 else 0]
+    assert st.y[0, 0] == pytest.approx(stop, abs=1e-9)  # on the stop the load drives it to
+    assert st.max_pressure_pa[0] <= 1.5 * cfg.relief.full_flow_pa
+
+
+def test_a_load_or_start_outside_what_the_actuator_takes_is_refused_by_name(cfg):
+    bank = ActuatorBank(cfg)
+    lo, hi = cfg.load_range_n(0)
+    st = bank.initial_state(np.zeros(4), np.zeros(4))
+    with pytest.raises(DomainError, match=r"load 1e\+12 N on a8_upper is outside the range the actuator takes"):
+        bank.step(st, 0.005, np.zeros(4), [1e12, 0.0, 0.0, 0.0])
+    with pytest.raises(DomainError, match="outside the range the actuator takes"):
+        bank.step(st, 0.005, np.zeros(4), [0.0, 1.01 * lo, 0.0, 0.0])
+    with pytest.raises(DomainError, match="start position 0.5 m of a8_upper is outside its stops"):
+        bank.initial_state([0.5, 0.0, 0.0, 0.0])
+    bank.step(st, 0.005, np.zeros(4), [0.99 * hi, 0.99 * lo, 0.0, 0.0])  # inside: a step
+
+
+def test_mounted_on_the_nozzle_the_pistons_stop_at_the_linkages_limits(cfg):
+    from tvsim.loaders import load_nozzle
+    from tvsim.sim.runner import installed
+
+    noz = load_nozzle()
+    mounted = installed(cfg, noz)
+    lim = noz.kin.g.stroke_limits_m
+    assert mounted.types.a8.stops_m == tuple(lim.a8) and mounted.types.a9.stops_m == tuple(lim.a9)
+    assert mounted.types.a8.end_stops_m == cfg.types.a8.end_stops_m  # the cylinder (and its chamber volumes) unchanged
+    bank = ActuatorBank(mounted, channels=(0,))
+    st = bank.initial_state([0.0], [0.0])
+    for _ in range(300):  # no supply: a compressive load pushes the rod in, onto the linkage's stop
+        st = bank.step(st, 0.005, [0.0], [-60e3], Faults(supply_loss=(True, False, False, False)))
+    assert st.y[0, 0] == pytest.approx(lim.a8[0], abs=1e-9)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+
 import json
 import math
 from pathlib import Path
@@ -255,8 +257,18 @@ def test_loads_grow_with_engine_power(spectrum):
 def test_committed_spectrum_is_current(run_cli, tmp_path):
     proc = run_cli("loads", "--spectrum", "--out", str(tmp_path), check_rc=0)
     assert (tmp_path / "flap_loads.png").stat().st_size > 1000
-    assert (tmp_path / "spectrum.csv").read_text() == (ROOT / "docs/nozzle-spectrum/spectrum.csv").read_text(), \
-        "docs/nozzle-spectrum is stale: run ./tvsim loads --spectrum --out docs/nozzle-spectrum"
+    got = list(csv.reader((tmp_path / "spectrum.csv").open()))
+    ref = list(csv.reader((ROOT / "docs/nozzle-spectrum/spectrum.csv").open()))
+    stale = "docs/nozzle-spectrum is stale: run ./tvsim loads --spectrum --out docs/nozzle-spectrum"
+    assert got[0] == ref[0] and len(got) == len(ref), stale
+    for g_row, r_row in zip(got[1:], ref[1:]):  # numbers to 1e-9: the compiled kernels' last bits follow the host CPU
+        for name, a, b in zip(ref[0], g_row, r_row):
+            try:
+                x, y = float(a), float(b)
+            except ValueError:
+                assert a == b, (stale, r_row[0], name)
+                continue
+            assert x == pytest.approx(y, rel=1e-9, abs=1e-12), (stale, r_row[0], name, a, b)
 
 
 def test_loads_at_a_held_a9_ratio(run_cli, engine, nozzle):
@@ -284,3 +296,33 @@ def test_compression_pocket_is_continuous_where_the_flaps_pass_collinear(engine,
     assert hinge[0] > 0 > hinge[1]
     assert b.loads.conv_force_n[0] == pytest.approx(a.loads.conv_force_n[0], rel=0.01)
     assert b.loads.div_force_n[0] == pytest.approx(a.loads.div_force_n[0], rel=0.03)
+
+
+def test_every_stroke_within_the_limits_is_a_pose_the_bus_takes(nozzle):
+    """An actuator anywhere between its stops (a failed one on its stop too) gives a pose: the forward
+    kinematics closes, and the pose's fields lie within config/bus.yaml's valid ranges of /nozzle/state."""
+    from tvsim.bus.topics import load_bus
+
+    kin = nozzle.kin
+    kin.validate_strokes(n=5)  # also at load; here on the test's own grid below
+    valid = load_bus().topic("/nozzle/state").valid
+    lim = kin.g.stroke_limits_m
+    for s8u in np.linspace(*lim.a8, 5):
+        for s9u in np.linspace(*lim.a9, 5):
+            for s8l, s9l in ((lim.a8[0], lim.a9[1]), (lim.a8[1], lim.a9[0]), (0.0, 0.0)):
+                p = kin.forward((s8u, s8l, s9u, s9l))
+                fields = {"a8_m2": p.a8_m2, "a9_m2": p.a9_m2, "h8_m": p.h8_m, "h9_m": p.h9_m,
+                          "conv_angle_upper_rad": p.upper.eps, "conv_angle_lower_rad": p.lower.eps,
+                          "div_angle_upper_rad": p.upper.ups, "div_angle_lower_rad": p.lower.ups,
+                          "throat_tilt_rad": p.throat_tilt_rad, "vector_geom_deg": math.degrees(p.vector_geom_rad)}
+                for name, v in fields.items():
+                    lo, hi = valid[name]
+                    assert lo <= v <= hi, (name, v, (lo, hi), (s8u, s8l, s9u, s9l))
+
+
+def test_stroke_limits_the_linkage_cannot_place_are_refused_at_load(tmp_path):
+    d = yaml.safe_load((ROOT / "config/nozzle/default.yaml").read_text())
+    d["stroke_limits_m"]["a8"] = [-0.050, 0.060]  # past the rocker's toggle at -45.4 mm
+    (tmp_path / "noz.yaml").write_text(yaml.safe_dump(d))
+    with pytest.raises(ConfigError, match=r"noz\.yaml: linkage: stroke_limits_m: strokes A8 -0\.0500 m.* cannot place them"):
+        load_nozzle(tmp_path / "noz.yaml")

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from tvsim.errors import DomainError
 from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
 from tvsim.models.engine.shaft import spool_acceleration_rpm_s
 from tvsim.models.engine.solver import newton
@@ -78,7 +79,7 @@ class Engine:
         """The steady state at the given fuel flow and nozzle, as a transient start."""
         res = solve_steady(self.model, PowerSetting("wf", inputs.wf_kg_s), inputs.op)
         if not res.success:
-            raise RuntimeError(f"no steady state to start from: {res.message}")
+            raise DomainError(f"no steady state to start from: {res.message}")
         u = res.unknowns
         nz = self.model.n_z
         return EngineState(t_s, res.point.nl_rpm, res.point.nh_rpm, tuple(u[2:2 + nz]), res.point, True,

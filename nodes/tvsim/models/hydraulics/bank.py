@@ -25,10 +25,10 @@ from numba import njit
 
 from tvsim.errors import DomainError
 from tvsim.models.hydraulics.controller import pid
-from tvsim.models.hydraulics.cylinder import chamber_rates, end_stop, piston_accel
+from tvsim.models.hydraulics.cylinder import chamber_rates, end_stop, piston_accel, relief_flow, stop_reaction
 from tvsim.models.hydraulics.params import (
-    AA, AB, BETA, CHANNELS, COUL, IBAND, IR, KD, KI, KOR, KP, LEAK, MASS, PR, PS, PTR, PVAP, UNDER, V0, VISC, WD, WS, WV,
-    XMAX, XMIN, ZV, ActuatorConfig, pack,
+    AA, AB, BETA, CHANNELS, COUL, IBAND, IR, KD, KI, KOR, KP, KREL, LEAK, MASS, PR, PRC, PS, PTR, PVAP, SHI, SLO, UNDER, V0, VISC,
+    WD, WS, WV, XMAX, XMIN, ZV, ActuatorConfig, pack,
 )
 from tvsim.models.hydraulics.sensor import reading, sensor_rate
 from tvsim.models.hydraulics.valve import spool_accel, spool_flows
@@ -87,10 +87,14 @@ class BankState:
 def _rates(y, i, f_load, prm, ps, stuck, out):
     x, v, pa, pb, s, sdot, sf = y[0], y[1], y[2], y[3], y[4], y[5], y[6]
     qa, qb = spool_flows(s, pa, pb, ps, prm[PR], prm[KOR], prm[UNDER], prm[PTR])
+    qa -= relief_flow(pa, prm[PRC], prm[KREL])
+    qb -= relief_flow(pb, prm[PRC], prm[KREL])
     dpa, dpb = chamber_rates(x, v, pa, pb, qa, qb, prm[AA], prm[AB], prm[XMIN], prm[XMAX],
                              prm[V0], prm[LEAK], prm[BETA])
     out[0] = v
-    out[1] = piston_accel(v, pa, pb, f_load, prm[AA], prm[AB], prm[MASS], prm[VISC], prm[COUL])
+    # on a stop, a net force into it is taken by the stop (in every RK4 stage, not only after the step)
+    out[1] = stop_reaction(x, v, piston_accel(v, pa, pb, f_load, prm[AA], prm[AB], prm[MASS], prm[VISC], prm[COUL]),
+                           prm[SLO], prm[SHI])
     out[2] = dpa
     out[3] = dpb
     if stuck:
@@ -155,7 +159,7 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
             _rates(tmp, i, load[ch], prm, ps, stuck[ch], k4)
             for j in range(NX):
                 yc[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-            yc[0], yc[1], at_stop = end_stop(yc[0], yc[1], prm[XMIN], prm[XMAX])
+            yc[0], yc[1], at_stop = end_stop(yc[0], yc[1], prm[SLO], prm[SHI])
             stop_any = stop_any or at_stop
             if at_stop:
                 stops[ch] += 1
@@ -225,10 +229,13 @@ def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
         kc = k_or * (1.0 + t.valve.underlap) / math.sqrt(cfg.fluid.laminar_transition_pa)
         wp = beta * kc / t.dead_volume_m3
         wv = 2 * math.pi * t.valve.natural_frequency_hz
+        rel = cfg.relief
+        wr = beta * rel.rated_flow_m3_s / (rel.full_flow_pa - rel.cracking_pa) / t.dead_volume_m3  # open relief valve
         out[f"{name}_hydraulic_rad_s"] = wh
         out[f"{name}_orifice_pole_rad_s"] = wp
         out[f"{name}_valve_rad_s"] = wv
-        worst = max(worst, wh, wp, wv)
+        out[f"{name}_relief_pole_rad_s"] = wr
+        worst = max(worst, wh, wp, wv, wr)
     out["max_abs_eigenvalue_rad_s"] = worst
     out["lambda_h"] = worst * h
     out["rk4_limit"] = 2.78
@@ -251,6 +258,7 @@ class ActuatorBank:
         self.channels = tuple(channels)
         self.names = tuple(CHANNELS[c] for c in self.channels)
         self.params = pack(cfg)[list(self.channels)]
+        self.load_range_n = np.array([cfg.load_range_n(c) for c in self.channels])  # (channels, 2): compression, tension
         self.h = cfg.integration.substep_s
         self._rng = np.random.default_rng(cfg.sensor.seed)
         self._noise_std = cfg.sensor.noise_std_m
@@ -265,6 +273,13 @@ class ActuatorBank:
         x = np.zeros(n) if positions_m is None else np.asarray(positions_m, dtype=float)
         f = np.zeros(n) if loads_n is None else np.asarray(loads_n, dtype=float)
         prm = self.params
+        for c in range(n):
+            if not prm[c, SLO] <= x[c] <= prm[c, SHI]:
+                raise DomainError(f"actuator bank: start position {x[c]:.6g} m of {self.names[c]} is outside its stops "
+                                  f"[{prm[c, SLO]:g}, {prm[c, SHI]:g}] m")
+            if not self.load_range_n[c, 0] <= f[c] <= self.load_range_n[c, 1]:
+                raise DomainError(f"actuator bank: start load {f[c]:.6g} N on {self.names[c]} is outside the range the actuator "
+                                  f"takes [{self.load_range_n[c, 0]:.6g}, {self.load_range_n[c, 1]:.6g}] N")
         y = np.zeros((n, NX))
         y[:, 0] = x
         # pressures: mid pressure split to balance the load, Pa Aa - Pb Ab = -F
@@ -321,6 +336,12 @@ class ActuatorBank:
                               "must be finite (dt > 0)")
         if cmd.shape != (n_steps, n) or load.shape != (n_steps, n):
             raise DomainError(f"actuator bank run: commands {cmd.shape} and loads {load.shape} must both be ({n_steps}, {n})")
+        beyond = (load < self.load_range_n[:, 0]) | (load > self.load_range_n[:, 1])
+        if beyond.any():
+            j, c = np.argwhere(beyond)[0]
+            lo, hi = self.load_range_n[c]
+            raise DomainError(f"actuator bank step: load {load[j, c]:.6g} N on {self.names[c]} is outside the range the "
+                              f"actuator takes [{lo:.6g}, {hi:.6g}] N (relief full-flow pressure on each chamber)")
         n_sub = max(1, int(round(dt_s / self.h)))
         y = state.y.copy()
         integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()

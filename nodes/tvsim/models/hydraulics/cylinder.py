@@ -5,7 +5,10 @@ Va = V0 + Aa (x - x_min), Vb = V0 + Ab (x_max - x), Q_li = C_li (Pa - Pb) (inter
 m dv/dt = Pa Aa - Pb Ab + F_load - b v - F_c tanh(v / v_s). The load is positive in tension
 (it pulls the rod out). Pressures never fall below the vapour pressure (cavitation floor).
 End stops: the piston is put back on the stop with its velocity into the stop removed
-(a perfectly plastic impact: kinetic energy is lost, never gained).
+(a perfectly plastic impact: kinetic energy is lost, never gained); while it rests on a stop, a
+net force into the stop is the stop's reaction, not an acceleration.
+Port relief valves: each chamber vents to return above the cracking pressure,
+Q_r = K_r max(0, p - p_crack), so a load beyond the stall force cannot press a chamber far above it.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ import math
 
 from numba import njit
 
-__all__ = ["chamber_rates", "piston_accel", "end_stop", "smooth_sign", "V_STICTION"]
+__all__ = ["chamber_rates", "piston_accel", "end_stop", "stop_reaction", "relief_flow", "smooth_sign", "V_STICTION"]
 
 V_STICTION = 1e-3  # m/s, smoothing velocity of the Coulomb friction
 
@@ -44,6 +47,22 @@ def smooth_sign(x: float) -> float:
 def piston_accel(v, pa, pb, f_load, aa, ab, mass, visc, coul) -> float:
     """dv/dt [m/s^2]."""
     return (pa * aa - pb * ab + f_load - visc * v - coul * smooth_sign(v / V_STICTION)) / mass
+
+
+@njit(cache=True, error_model="numpy")
+def stop_reaction(x, v, accel, xmin, xmax) -> float:
+    """The acceleration with a stop's reaction: zero when resting on a stop and pushed into it."""
+    if x <= xmin and v <= 0.0 and accel < 0.0:
+        return 0.0
+    if x >= xmax and v >= 0.0 and accel > 0.0:
+        return 0.0
+    return accel
+
+
+@njit(cache=True, error_model="numpy")
+def relief_flow(p, p_crack, k_relief) -> float:
+    """Flow out of a chamber through its relief valve [m^3/s] (linear above the cracking pressure)."""
+    return k_relief * (p - p_crack) if p > p_crack else 0.0
 
 
 @njit(cache=True, error_model="numpy")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Optional
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -24,6 +25,21 @@ class Fluid(StrictModel):
 class Supply(StrictModel):
     pressure_pa: float = Field(gt=1e6, le=50e6)
     return_pa: float = Field(ge=0.0, le=2e6)
+
+
+class Relief(StrictModel):
+    """Port relief valves, one per chamber, venting to return: closed below the cracking pressure,
+    flow rising linearly to the rated flow at the full-flow pressure."""
+
+    cracking_pa: float = Field(gt=1e6, le=60e6)
+    full_flow_pa: float = Field(gt=1e6, le=70e6)
+    rated_flow_m3_s: float = Field(gt=0.0, le=0.05)
+
+    @model_validator(mode="after")
+    def _check(self) -> "Relief":
+        if self.full_flow_pa <= self.cracking_pa:
+            raise ValueError(f"full_flow_pa: must be above cracking_pa = {self.cracking_pa} (got {self.full_flow_pa})")
+        return self
 
 
 class Integration(StrictModel):
@@ -57,6 +73,9 @@ class ActuatorType(StrictModel):
     cap_bore_m: float = Field(gt=0.005, le=0.5)
     rod_diameter_m: float = Field(ge=0.0, le=0.5)
     end_stops_m: tuple[float, float]
+    # where the piston stops when mounted (the tighter of its own stops and the linkage's stroke limits);
+    # None on the bench: its own stops. The chamber volumes always span the cylinder's own stroke.
+    mount_stops_m: Optional[tuple[float, float]] = None
     dead_volume_m3: float = Field(gt=0.0, le=0.01)
     moving_mass_kg: float = Field(gt=0.0, le=1000.0)
     viscous_n_s_m: float = Field(ge=0.0, le=1e7)
@@ -72,7 +91,14 @@ class ActuatorType(StrictModel):
         lo, hi = self.end_stops_m
         if not lo < 0.0 < hi:
             raise ValueError(f"end_stops_m: must be [low < 0 < high] (got {[lo, hi]})")
+        if self.mount_stops_m is not None and not lo <= self.mount_stops_m[0] < 0.0 < self.mount_stops_m[1] <= hi:
+            raise ValueError(f"mount_stops_m: must lie within end_stops_m = {[lo, hi]} around 0 (got {list(self.mount_stops_m)})")
         return self
+
+    @property
+    def stops_m(self) -> tuple[float, float]:
+        """Where the piston stops: the mount's stops, or on the bench its own."""
+        return self.mount_stops_m if self.mount_stops_m is not None else self.end_stops_m
 
 
 class Types(StrictModel):
@@ -86,9 +112,17 @@ class ActuatorConfig(StrictModel):
     name: str
     fluid: Fluid
     supply: Supply
+    relief: Relief
     integration: Integration
     sensor: Sensor
     types: Types
+
+    @model_validator(mode="after")
+    def _check_relief(self) -> "ActuatorConfig":
+        if self.relief.cracking_pa <= self.supply.pressure_pa:
+            raise ValueError(f"relief.cracking_pa: must be above supply.pressure_pa = {self.supply.pressure_pa} "
+                             f"(got {self.relief.cracking_pa})")
+        return self
 
     def of(self, channel: int) -> ActuatorType:
         """Type of channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower)."""
@@ -106,6 +140,26 @@ class ActuatorConfig(StrictModel):
         ps, pr = self.supply.pressure_pa, self.supply.return_pa
         return ps * aa - pr * ab, ps * ab - pr * aa
 
+    def load_range_n(self, channel: int) -> tuple[float, float]:
+        """(most compressive, most tensile) load [N] the actuator can take: the chamber the load
+        compresses at the relief valves' full-flow pressure, the other at the vapour pressure. Within
+        it the chamber pressures stay below the full-flow pressure; a load beyond the stall force
+        drives the piston back (through the servo valve into supply, or through the relief valve)."""
+        aa, ab = self.areas_m2(channel)
+        pf, pv = self.relief.full_flow_pa, self.fluid.vapour_pressure_pa
+        return -(pf * aa - pv * ab), pf * ab - pv * aa
+
+    def installed(self, a8_stops_m: tuple[float, float], a9_stops_m: tuple[float, float]) -> "ActuatorConfig":
+        """The actuators as mounted on the nozzle: each piston stops at the tighter of its own stops and
+        the linkage's mechanical stroke limits (which the nozzle kinematics can always place); the
+        cylinder itself, and so its chamber volumes, are unchanged."""
+        def tighter(t: ActuatorType, lim: tuple[float, float]) -> ActuatorType:
+            lo, hi = t.end_stops_m
+            return t.model_copy(update={"mount_stops_m": (max(lo, lim[0]), min(hi, lim[1]))})
+
+        types = self.types.model_copy(update={"a8": tighter(self.types.a8, a8_stops_m), "a9": tighter(self.types.a9, a9_stops_m)})
+        return self.model_copy(update={"types": types})
+
 
 # Column indices of the packed parameter matrix (one row per channel); module-level ints so
 # the compiled kernel sees them as constants.
@@ -113,7 +167,8 @@ AA, AB, XMIN, XMAX, V0, MASS, VISC, COUL, LEAK = range(9)
 KOR, IR, WV, ZV, UNDER = range(9, 14)
 KP, KI, KD, WD, IBAND = range(14, 19)
 PS, PR, BETA, PVAP, PTR, WS = range(19, 25)
-NPARAM = 25
+PRC, KREL, SLO, SHI = range(25, 29)  # relief cracking, relief gain; where the piston stops (mount or own)
+NPARAM = 29
 
 
 def pack(cfg: ActuatorConfig) -> np.ndarray:
@@ -138,4 +193,7 @@ def pack(cfg: ActuatorConfig) -> np.ndarray:
         row[PS], row[PR] = cfg.supply.pressure_pa, cfg.supply.return_pa
         row[BETA], row[PVAP], row[PTR] = cfg.fluid.bulk_modulus_pa, cfg.fluid.vapour_pressure_pa, cfg.fluid.laminar_transition_pa
         row[WS] = 2 * math.pi * cfg.sensor.bandwidth_hz
+        rel = cfg.relief
+        row[PRC], row[KREL] = rel.cracking_pa, rel.rated_flow_m3_s / (rel.full_flow_pa - rel.cracking_pa)
+        row[SLO], row[SHI] = t.stops_m
     return out

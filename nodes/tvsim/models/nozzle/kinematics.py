@@ -215,6 +215,25 @@ class Kinematics:
         lim = (g.stroke_limits_m.a8, g.stroke_limits_m.a8, g.stroke_limits_m.a9, g.stroke_limits_m.a9)
         return [n for n, s, (lo, hi) in zip(names, strokes_m, lim) if not lo <= s <= hi]
 
+    def validate_strokes(self, n: int = 5) -> None:
+        """Every stroke within the stroke limits is a pose: the forward kinematics closes on a grid of the
+        limits' box (corners included), so an actuator on its stop gives a pose, not a rejected step.
+
+        Raises
+        ------
+        KinematicsError
+            Naming the strokes the linkage cannot place.
+        """
+        lim = self.g.stroke_limits_m
+        for s8 in np.linspace(lim.a8[0], lim.a8[1], n):
+            for s9 in np.linspace(lim.a9[0], lim.a9[1], n):
+                for other8, other9 in ((s8, s9), (lim.a8[0], lim.a9[1]), (lim.a8[1], lim.a9[0])):
+                    try:
+                        self.forward((float(s8), float(other8), float(s9), float(other9)))
+                    except KinematicsError as exc:
+                        raise KinematicsError(f"stroke_limits_m: strokes A8 {s8:+.4f} m, A9 {s9:+.4f} m are within the "
+                                              f"limits but the linkage cannot place them: {exc}") from None
+
     def validate_envelope(self, n: int = 5) -> None:
         """Close every linkage over the envelope corners and a grid inside; strokes within limits.
 

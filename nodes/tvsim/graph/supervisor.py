@@ -228,9 +228,10 @@ class _Graph:
                     self._restart_or_stop(name, f"no heartbeat from {name} for {limit:g} s")
 
     def rejoined(self) -> list[str]:
-        """Restarted nodes that are running again (they then get the start tick)."""
+        """Restarted nodes that are running again (they then get the start tick): stepping, RUNNING or
+        DEGRADED (a restarted node whose input's publisher is itself down meanwhile is back all the same)."""
         back = [n for n, t in self.rejoining.items()
-                if n not in self.due and self.states.get(n) == 1 and self.heard.get(n, 0.0) > t]
+                if n not in self.due and self.states.get(n) in (1, 2) and self.heard.get(n, 0.0) > t]
         for n in back:
             del self.rejoining[n]
             self.events.append(f"{n} rejoined")

@@ -1,8 +1,8 @@
 """Shared fixtures: a ROS domain of this test run's own, and a way to run the CLI.
 
 Every run claims a free ROS_DOMAIN_ID (an flock on /tmp/tvsim-ros-domains/<id>.lock held
-for the whole session) and keeps discovery on localhost, so runs never cross; so does each
-pytest-xdist worker (the suite runs on two: the graph tests on one, in turn; pytest.ini).
+for the whole session) and keeps discovery on localhost, so runs never cross (``./tvsim test``
+runs two pytest processes side by side, each with its own domain).
 """
 
 from __future__ import annotations
@@ -27,29 +27,12 @@ def _claim_domain() -> int:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    # each pytest-xdist worker is a test run of its own: it claims its own domain (it inherits the
-    # controller's environment, and so the controller's claim, unless the user set the domain)
-    mine = os.environ.get("TVSIM_TEST_DOMAIN_CLAIMED") == "1" and os.environ.get("PYTEST_XDIST_WORKER")
-    if "TVSIM_TEST_DOMAIN" not in os.environ or mine:
+    if "TVSIM_TEST_DOMAIN" not in os.environ:
         os.environ["TVSIM_TEST_DOMAIN"] = str(_claim_domain())
-        os.environ["TVSIM_TEST_DOMAIN_CLAIMED"] = "1"
     os.environ["ROS_DOMAIN_ID"] = os.environ["TVSIM_TEST_DOMAIN"]
     os.environ["TVSIM_DOMAIN_HELD"] = os.environ["TVSIM_TEST_DOMAIN"]  # the CLI processes run under this claim
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("TVSIM_ROOT", str(ROOT))
-
-
-# Tests that run the node graph (real processes on real time) go to one pytest-xdist worker, one after
-# the other: two graphs at once on two cores starve each other's deadlines (late by hundreds of ms),
-# which tests must not judge. The other worker takes the rest (models, bus, properties, CLI), a
-# file at a time (so a module's fixtures are computed once).
-GRAPH_TESTS = ("graph/", "bag/test_replay_analysis.py", "test_domains.py")
-
-
-def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    for item in items:
-        rel = item.path.relative_to(ROOT / "tests").as_posix()
-        item.add_marker(pytest.mark.xdist_group("graph" if rel.startswith(GRAPH_TESTS) else rel.split("::")[0]))
 
 
 def pytest_report_header(config: pytest.Config) -> str:

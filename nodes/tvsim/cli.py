@@ -43,13 +43,38 @@ app = typer.Typer(
     epilog="Examples: ./tvsim test  |  ./tvsim test -x -k icd  |  ./tvsim test tests/bus -q",
 )
 def test(ctx: typer.Context) -> None:
-    """Run the test suite with pytest; extra arguments go to pytest."""
+    """Run the test suite with pytest; extra arguments go to pytest.
+
+    With no arguments, two pytest processes run side by side: the graph tests (real processes on real
+    time, one after the other: two graphs at once on two cores starve each other's deadlines) and the
+    rest (models, bus, properties, CLI), whose report follows the graph tests' report.
+    """
+    import threading
+
     from tvsim.paths import repo_root
 
     root = repo_root()
-    args = list(ctx.args) or [str(root / "tests")]
-    code = subprocess.call([sys.executable, "-m", "pytest", "-c", str(root / "pytest.ini"), *args], cwd=root)
-    raise typer.Exit(code)
+    pytest = [sys.executable, "-m", "pytest", "-c", str(root / "pytest.ini")]
+    if ctx.args:
+        raise typer.Exit(subprocess.call([*pytest, *ctx.args], cwd=root))
+    graph = [str(root / "tests" / p) for p in GRAPH_TESTS]
+    rest = subprocess.Popen([*pytest, str(root / "tests"), *(f"--ignore={p}" for p in graph)], cwd=root,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines: list[str] = []
+    reader = threading.Thread(target=lambda: lines.extend(rest.stdout), daemon=True)
+    reader.start()
+    print(f"[tvsim test] the graph tests ({', '.join(GRAPH_TESTS)}) here; the rest beside them, reported after",
+          flush=True)
+    code_graph = subprocess.call([*pytest, *graph], cwd=root)
+    code_rest = rest.wait()
+    reader.join()
+    print("\n[tvsim test] the rest of the suite (run beside the graph tests):", flush=True)
+    sys.stdout.write("".join(lines))
+    print(f"[tvsim test] graph tests: exit {code_graph}; the rest: exit {code_rest}", flush=True)
+    raise typer.Exit(code_graph or code_rest)
+
+
+GRAPH_TESTS = ("graph", "bag/test_replay_analysis.py", "test_domains.py")  # under tests/: the ones that run the node graph
 
 
 @app.command(epilog="Examples: ./tvsim icd  |  ./tvsim icd --out docs/ICD.md  |  ./tvsim icd --bus my_bus.yaml")

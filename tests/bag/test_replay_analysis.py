@@ -22,20 +22,24 @@ RUN_TIMEOUT_S = 240.0  # a whole run with set-up on a loaded machine
 DURATION = "1.5"
 
 
-def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env, run_cli):
-    env = ros_env()
-    again = tmp_path / "again"
-    rec = subprocess.Popen([sys.executable, "-m", "tvsim", "record", "--out", str(again), "--clock", "realtime"],
+def _record_a_replay(bag: Path, env: dict, run_cli, *record_args: str) -> None:
+    """``./tvsim record RECORD_ARGS`` (realtime) on ``env``'s domain while ``./tvsim play BAG`` replays into it."""
+    rec = subprocess.Popen([sys.executable, "-m", "tvsim", "record", *record_args, "--clock", "realtime"],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT, env=env)
     try:
         for line in rec.stdout:
             if "recorder ready" in line:
                 break
-        play = run_cli("play", str(realtime_bag), "--quiet", env=env, timeout=RUN_TIMEOUT_S)
+        play = run_cli("play", str(bag), "--quiet", env=env, timeout=RUN_TIMEOUT_S)
         assert play.returncode == 0, play.stderr
     finally:
         rec.send_signal(signal.SIGINT)
         rec.communicate(timeout=30)
+
+
+def test_play_into_a_fresh_domain_records_the_same_messages_and_timing(realtime_bag, tmp_path, ros_env, run_cli):
+    again = tmp_path / "again"
+    _record_a_replay(realtime_bag, ros_env(), run_cli, "--out", str(again))
     a, b = defaultdict(list), defaultdict(list)
     for topic, _t, log_t, _p, data in iter_raw(realtime_bag):
         a[topic].append((log_t, data))
@@ -267,18 +271,8 @@ def test_a_recorder_without_a_bag_feeds_rerun_alone(realtime_bag, tmp_path, ros_
     """``record --rerun FILE`` with no ``--out``: the live Rerun feed only (here fed by a replay of the shared run)."""
     import rerun as rr
 
-    env = ros_env()
     out = tmp_path / "alone.rrd"
-    rec = subprocess.Popen([sys.executable, "-m", "tvsim", "record", "--rerun", str(out), "--clock", "realtime"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT, env=env)
-    try:
-        for line in rec.stdout:
-            if "recorder ready" in line:
-                break
-        assert run_cli("play", str(realtime_bag), "--quiet", env=env, timeout=RUN_TIMEOUT_S).returncode == 0
-    finally:
-        rec.send_signal(signal.SIGINT)
-        rec.communicate(timeout=30)
+    _record_a_replay(realtime_bag, ros_env(), run_cli, "--rerun", str(out))
     assert not list(tmp_path.glob("**/*.mcap"))  # no bag
     paths = {ch.entity_path for ch in rr.chunk.RrdReader(out).stream().collect().stream()}
     assert {"/plots/spools/nl_rpm", "/nozzle/flaps"} <= paths

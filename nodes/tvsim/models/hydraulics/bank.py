@@ -229,8 +229,7 @@ def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
         kc = k_or * (1.0 + t.valve.underlap) / math.sqrt(cfg.fluid.laminar_transition_pa)
         wp = beta * kc / t.dead_volume_m3
         wv = 2 * math.pi * t.valve.natural_frequency_hz
-        rel = cfg.relief
-        wr = beta * rel.rated_flow_m3_s / (rel.full_flow_pa - rel.cracking_pa) / t.dead_volume_m3  # open relief valve
+        wr = beta * cfg.relief.gain_m3_s_pa / t.dead_volume_m3  # open relief valve
         out[f"{name}_hydraulic_rad_s"] = wh
         out[f"{name}_orifice_pole_rad_s"] = wp
         out[f"{name}_valve_rad_s"] = wv
@@ -273,13 +272,11 @@ class ActuatorBank:
         x = np.zeros(n) if positions_m is None else np.asarray(positions_m, dtype=float)
         f = np.zeros(n) if loads_n is None else np.asarray(loads_n, dtype=float)
         prm = self.params
+        self._check_loads(f[None], "actuator bank: start load")
         for c in range(n):
             if not prm[c, SLO] <= x[c] <= prm[c, SHI]:
                 raise DomainError(f"actuator bank: start position {x[c]:.6g} m of {self.names[c]} is outside its stops "
                                   f"[{prm[c, SLO]:g}, {prm[c, SHI]:g}] m")
-            if not self.load_range_n[c, 0] <= f[c] <= self.load_range_n[c, 1]:
-                raise DomainError(f"actuator bank: start load {f[c]:.6g} N on {self.names[c]} is outside the range the actuator "
-                                  f"takes [{self.load_range_n[c, 0]:.6g}, {self.load_range_n[c, 1]:.6g}] N")
         y = np.zeros((n, NX))
         y[:, 0] = x
         # pressures: mid pressure split to balance the load, Pa Aa - Pb Ab = -F
@@ -292,6 +289,15 @@ class ActuatorBank:
         z = np.zeros(n)
         return BankState(0.0, y, z.copy(), x.copy(), x.copy(), z.copy(), x.copy(), np.zeros(n, dtype=np.int64), np.zeros(n),
                          np.zeros(n, dtype=np.int64), 0)
+
+    def _check_loads(self, loads: np.ndarray, what: str) -> None:
+        """Raise a DomainError naming the first load (rows of ``loads``, one per step) outside what its actuator takes."""
+        beyond = (loads < self.load_range_n[:, 0]) | (loads > self.load_range_n[:, 1])
+        if beyond.any():
+            j, c = np.argwhere(beyond)[0]
+            lo, hi = self.load_range_n[c]
+            raise DomainError(f"{what} {loads[j, c]:.6g} N on {self.names[c]} is outside the range the actuator takes "
+                              f"[{lo:.6g}, {hi:.6g}] N (relief full-flow pressure on each chamber)")
 
     def _fault_arrays(self, faults: Faults):
         if faults is NO_FAULTS and self._no_fault_arrays is not None:
@@ -336,12 +342,7 @@ class ActuatorBank:
                               "must be finite (dt > 0)")
         if cmd.shape != (n_steps, n) or load.shape != (n_steps, n):
             raise DomainError(f"actuator bank run: commands {cmd.shape} and loads {load.shape} must both be ({n_steps}, {n})")
-        beyond = (load < self.load_range_n[:, 0]) | (load > self.load_range_n[:, 1])
-        if beyond.any():
-            j, c = np.argwhere(beyond)[0]
-            lo, hi = self.load_range_n[c]
-            raise DomainError(f"actuator bank step: load {load[j, c]:.6g} N on {self.names[c]} is outside the range the "
-                              f"actuator takes [{lo:.6g}, {hi:.6g}] N (relief full-flow pressure on each chamber)")
+        self._check_loads(load, "actuator bank step: load")
         n_sub = max(1, int(round(dt_s / self.h)))
         y = state.y.copy()
         integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()

@@ -35,6 +35,11 @@ class Relief(StrictModel):
     full_flow_pa: float = Field(gt=1e6, le=70e6)
     rated_flow_m3_s: float = Field(gt=0.0, le=0.05)
 
+    @property
+    def gain_m3_s_pa(self) -> float:
+        """Flow per pascal above the cracking pressure [m^3/(s Pa)]."""
+        return self.rated_flow_m3_s / (self.full_flow_pa - self.cracking_pa)
+
     @model_validator(mode="after")
     def _check(self) -> "Relief":
         if self.full_flow_pa <= self.cracking_pa:
@@ -193,7 +198,6 @@ def pack(cfg: ActuatorConfig) -> np.ndarray:
         row[PS], row[PR] = cfg.supply.pressure_pa, cfg.supply.return_pa
         row[BETA], row[PVAP], row[PTR] = cfg.fluid.bulk_modulus_pa, cfg.fluid.vapour_pressure_pa, cfg.fluid.laminar_transition_pa
         row[WS] = 2 * math.pi * cfg.sensor.bandwidth_hz
-        rel = cfg.relief
-        row[PRC], row[KREL] = rel.cracking_pa, rel.rated_flow_m3_s / (rel.full_flow_pa - rel.cracking_pa)
+        row[PRC], row[KREL] = cfg.relief.cracking_pa, cfg.relief.gain_m3_s_pa
         row[SLO], row[SHI] = t.stops_m
     return out

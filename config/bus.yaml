@@ -14,6 +14,16 @@ version: 1
 lockstep:
   lead_ticks: 8  # 0-9: below the depth (10) of the control QoS, so no sample in flight is dropped
 
+# The DDS implementation's own settings, which no ROS QoS policy carries: tvsim writes them into the
+# Fast DDS profile its processes load (tvsim/bus/dds_profile.py), unless FASTRTPS_DEFAULT_PROFILES_FILE
+# already names a profile of the user's.
+dds:
+  # 10-3000 ms (Fast DDS's default is 3000). A reliable writer announces what it holds this often;
+  # a reader answers with what it lacks. So it bounds how soon a sample lost in transport is
+  # repaired, and how long a node waits at exit for every reader's acknowledgement (2-3 s a
+  # node at 3000 ms; 0.05 s at 100). A heartbeat is some 30 bytes per writer and reader pair.
+  heartbeat_period_ms: 100
+
 qos_profiles:
   control:            # periodic control signals: subscribers use the latest sample; the short
     reliability: reliable   # history lets a lockstep subscriber pick the exact tick's sample

@@ -58,10 +58,14 @@ def rclpy_floor_latency(seconds: float = 5.0, rate_hz: float = 100.0) -> dict:
     import rclpy
     from std_msgs.msg import Header
 
+    from tvsim.bus.dds_profile import use_profile
+    from tvsim.bus.ros import init_ros
+
+    use_profile()  # the bare subscriber below runs under the same Fast DDS profile as the graph
     sub = subprocess.Popen([sys.executable, "-c", _SUB, str(seconds + 4.0)], stdout=subprocess.PIPE, text=True)
     assert sub.stdout is not None
     sub.stdout.readline()
-    rclpy.init()
+    init_ros()
     node = rclpy.create_node("floor_pub")
     pub = node.create_publisher(Header, "/tvsim_floor", 10)
     try:
@@ -100,6 +104,10 @@ def lockstep_rtf(sim_s: float = 2.0) -> float:
 def _cpu_sampler(stop: threading.Event, out: dict) -> None:
     import psutil
 
+    from tvsim.graph.forkserver import COMM_LEN
+    from tvsim.graph.supervisor import GRAPH_NODES
+
+    forked = {n[:COMM_LEN]: n for n in GRAPH_NODES}
     me = psutil.Process(os.getpid())
     procs: dict[int, psutil.Process] = {}
     samples: dict[str, list[float]] = {}
@@ -111,7 +119,10 @@ def _cpu_sampler(stop: threading.Event, out: dict) -> None:
                 continue
             try:
                 cmd = c.cmdline()
-                name = cmd[cmd.index("node") + 1] if "node" in cmd else ("recorder" if "record" in cmd else "other")
+                if c.name() in forked:  # forked by the fork server: its process name is the node's
+                    name = forked[c.name()]
+                else:
+                    name = cmd[cmd.index("node") + 1] if "node" in cmd else ("recorder" if "record" in cmd else "other")
                 samples.setdefault(name, []).append(procs[c.pid].cpu_percent())  # the same object: delta since its last call
             except (psutil.Error, ValueError, IndexError):
                 pass

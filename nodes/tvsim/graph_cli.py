@@ -12,20 +12,7 @@ import typer
 
 __all__ = ["run_cmd", "node_cmd", "record_cmd", "demo_cmd", "graph_cmd", "rehearse_cmd"]
 
-NODE_MODULES = {
-    "flight_conditions": "tvsim.graph.flight_conditions_node",
-    "controller": "tvsim.graph.controller_node",
-    "nozzle_kinematics": "tvsim.graph.nozzle_kinematics_node",
-    "actuators": "tvsim.graph.actuators_node",
-    "load_estimator": "tvsim.graph.load_estimator_node",
-    "engine": "tvsim.graph.engine_node",
-}
-
-
-def _str_param(name: str, value) -> str:
-    """A ROS string parameter override (the value is parsed as YAML: quote it, so '' and paths stay strings)."""
-    text = str(value).replace("'", "''")
-    return f"{name}:='{text}'"
+from tvsim.graph.registry import NODE_MODULES, node_ros_args, ros_str_param
 
 
 def _default_bag(scenario: str) -> Path:
@@ -198,8 +185,6 @@ def node_cmd(
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
     _set_peers(peer)
-    args = ["tvsim", "--ros-args", "-p", _str_param("scenario", scenario), "-p", f"clock:={clock}",
-            "-p", f"recording:={'true' if recording else 'false'}", "-p", _str_param("absent", absent)]
     if faults:
         from tvsim.sim.faults import parse_fault
 
@@ -208,9 +193,7 @@ def node_cmd(
                 parse_fault(spec)
             except ValueError as exc:
                 raise typer.BadParameter(str(exc), param_hint="--faults") from None
-        args += ["-p", _str_param("faults", faults)]
-    if controller:
-        args += ["-p", _str_param("controller", controller)]
+    args = node_ros_args(scenario, clock, controller, recording, absent, faults)
     raise typer.Exit(importlib.import_module(NODE_MODULES[name]).main(args))
 
 
@@ -231,12 +214,12 @@ def record_cmd(
 
     if out is None and rerun is None and not rerun_serve:
         raise typer.BadParameter("give --out DIR, --rerun FILE or --rerun-serve", param_hint="--out")
-    args = ["tvsim", "--ros-args", "-p", _str_param("out", out or ""), "-p", f"clock:={clock}",
-            "-p", _str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if rerun_serve else 'false'}"]
+    args = ["tvsim", "--ros-args", "-p", ros_str_param("out", out or ""), "-p", f"clock:={clock}",
+            "-p", ros_str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if rerun_serve else 'false'}"]
     if manifest is not None:
-        args += ["-p", _str_param("manifest", manifest)]
+        args += ["-p", ros_str_param("manifest", manifest)]
     if wait_for:
-        args += ["-p", _str_param("wait_for", wait_for)]
+        args += ["-p", ros_str_param("wait_for", wait_for)]
     raise typer.Exit(main(args))
 
 

@@ -93,11 +93,21 @@ def _cmdline(p: psutil.Process) -> str:
         return ""
 
 
-def _wait_children(pid: int, n: int, timeout: float = 60.0) -> list[psutil.Process]:
+def _runs(p: psutil.Process, node: str) -> bool:
+    """Whether process ``p`` is the node ``node``: a node forked by the fork server has its name as
+    its process name (its command line is the server's); one started alone names it in its argv."""
+    try:
+        return p.name() == node[:15] or node in p.cmdline()  # Linux keeps 15 bytes of a process name
+    except (psutil.ZombieProcess, psutil.NoSuchProcess):
+        return False
+
+
+def _wait_children(pid: int, n: int, timeout: float = 60.0, having: str | None = None) -> list[psutil.Process]:
+    """At least ``n`` tvsim processes under ``pid`` (the supervisor), ``having`` among them."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
         kids = [c for c in psutil.Process(pid).children(recursive=True) if "tvsim" in _cmdline(c)]
-        if len(kids) >= n:
+        if len(kids) >= n and (having is None or any(_runs(k, having) for k in kids)):
             return kids
         time.sleep(0.2)
     raise AssertionError("children did not start")
@@ -116,9 +126,9 @@ def _wait_bag_growing(bag: Path, timeout: float = 90.0) -> None:
 def test_killed_node_is_reported_and_the_bag_reads_back(tmp_path, ros_env):
     bag = tmp_path / "kill"
     sup = _start(["cruise_vector_20", "--clock", "realtime", "--duration", "60", "--record", str(bag)], ros_env())
-    kids = _wait_children(sup.pid, 7)
+    kids = _wait_children(sup.pid, 7, having="engine")
     _wait_bag_growing(bag)
-    engine = next(k for k in kids if "engine" in k.cmdline())
+    engine = next(k for k in kids if _runs(k, "engine"))
     t_kill = time.monotonic()
     engine.kill()
     out, err = sup.communicate(timeout=30)
@@ -135,7 +145,7 @@ def test_sigint_stops_everything_and_closes_the_bag(tmp_path, ros_env):
 
     bag = tmp_path / "int"
     sup = _start(["cruise_vector_20", "--clock", "lockstep", "--duration", "60", "--record", str(bag)], ros_env())
-    kids = _wait_children(sup.pid, 7)
+    kids = _wait_children(sup.pid, 8)  # the fork server, its six nodes and the recorder
     _wait_bag_growing(bag)
     t0 = time.monotonic()
     sup.send_signal(signal.SIGINT)

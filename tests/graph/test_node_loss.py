@@ -17,7 +17,7 @@ TIMEOUT_S = 300.0
 OUTPUT = {"flight_conditions": "/fcc/flight_condition", "controller": "/fadec/command", "nozzle_kinematics": "/nozzle/state",
           "actuators": "/nozzle/actuator_state", "load_estimator": "/nozzle/loads", "engine": "/engine/state"}
 KILL_EVERY_S = 3.5
-REJOIN_S = 14.0  # after the last kill: back-off 1 s plus a start-up that takes 3-10 s on a loaded machine
+REJOIN_S = 9.0  # after the last kill: back-off 1 s plus a forked start-up (about 1 s quiet, 2-4 s loaded) and margin
 
 
 def _faults(run_cli, env, bag) -> list[tuple[str, str, str]]:

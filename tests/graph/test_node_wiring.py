@@ -7,7 +7,7 @@ import importlib
 import pytest
 
 from tvsim.bus.topics import load_bus
-from tvsim.graph_cli import NODE_MODULES
+from tvsim.graph.registry import NODE_MODULES
 
 pytestmark = pytest.mark.ros
 

@@ -28,7 +28,7 @@ def _node_class(name: str):
     import importlib
 
     from tvsim.graph.base import BusNode
-    from tvsim.graph_cli import NODE_MODULES
+    from tvsim.graph.registry import NODE_MODULES
 
     mod = importlib.import_module(NODE_MODULES[name])
     return next(v for v in vars(mod).values() if isinstance(v, type) and issubclass(v, BusNode) and v is not BusNode)

@@ -106,7 +106,7 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
     from rich.progress import Progress
 
     from tvsim.bag.analysis import BadBag
-    from tvsim.bus.ros import message_class, qos_profile
+    from tvsim.bus.ros import init_ros, message_class, qos_profile
 
     channels, msgs = load_messages(bag, topics, start_s, end_s)
     if topics:
@@ -117,7 +117,7 @@ def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, 
         raise BadBag(f"{bag}: no message to play in the chosen window")
     stop: list[int] = []
     old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
-    rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    init_ros(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     from tvsim.bus.ros import own_executor
 
     node = rclpy.create_node("tvsim_player")

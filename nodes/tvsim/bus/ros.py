@@ -22,7 +22,18 @@ from rclpy.qos import (
 from tvsim.bus.topics import QosSpec
 from tvsim.errors import BusError
 
-__all__ = ["message_class", "qos_profile", "qos_problems", "own_executor", "Spinner", "SWEEP_PERIOD_S"]
+__all__ = ["init_ros", "message_class", "qos_profile", "qos_problems", "own_executor", "Spinner", "SWEEP_PERIOD_S"]
+
+def init_ros(args: list[str] | None = None, **kwargs: Any) -> None:
+    """``rclpy.init`` with tvsim's Fast DDS profile in force (config/bus.yaml ``dds:``; a profile the
+    user named in FASTRTPS_DEFAULT_PROFILES_FILE stays): every tvsim process starts ROS through it."""
+    import rclpy
+
+    from tvsim.bus.dds_profile import use_profile
+
+    use_profile()
+    rclpy.init(args=args, **kwargs)
+
 
 _RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
 _DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}

@@ -20,7 +20,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from tvsim.bus.introspect import sample_message, to_plain
 from tvsim.bus.msgdefs import load_message_defs
-from tvsim.bus.ros import message_class
+from tvsim.bus.ros import init_ros, message_class
 
 __all__ = ["EchoNode", "ProbeNode", "ProbeResult", "run_echo", "run_probe"]
 
@@ -110,7 +110,7 @@ class ProbeNode(Node):
 
 def run_echo(prefix: str = "/tvsim_selftest", duration_s: float | None = None) -> int:
     """Run the echo node until SIGINT/SIGTERM (or ``duration_s``). Returns the exit code."""
-    rclpy.init()
+    init_ros()
     node = None
     try:
         node = EchoNode(prefix)
@@ -132,7 +132,7 @@ def run_probe(prefix: str = "/tvsim_selftest", seed: int = 1, timeout_s: float =
     """Run the probe against a running echo node; never raises on a timeout."""
     result = ProbeResult()
     t0 = time.monotonic()
-    rclpy.init()
+    init_ros()
     node = None
     try:
         node = ProbeNode(prefix, seed)

@@ -86,11 +86,18 @@ class LockstepSpec(StrictModel):
     lead_ticks: int = Field(default=0, ge=0, le=16)  # ticks announced ahead of the last one every node finished
 
 
+class DdsSpec(StrictModel):
+    """Settings of the DDS implementation (Fast DDS) that no ROS QoS policy carries (tvsim/bus/dds_profile.py)."""
+
+    heartbeat_period_ms: float = Field(default=3000.0, ge=10.0, le=3000.0)  # a reliable writer's HEARTBEAT period
+
+
 class BusConfig(StrictModel):
     """The whole topic table."""
 
     version: Literal[1]
     lockstep: LockstepSpec = LockstepSpec()
+    dds: DdsSpec = DdsSpec()
     qos_profiles: dict[str, QosSpec]
     nodes: dict[str, NodeSpec]
     topics: tuple[TopicSpec, ...]

@@ -36,13 +36,13 @@ import rclpy
 from rclpy.node import Node
 
 from tvsim.bus.convert import from_msg, set_header, stamp_of, to_msg
-from tvsim.bus.ros import message_class, qos_profile
+from tvsim.bus.ros import init_ros, message_class, qos_profile
 from tvsim.bus.msgdefs import load_message_defs
 from tvsim.bus.validity import MessageCheck, float_paths
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
 from tvsim.loaders import load_scenario
-from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_fault
+from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, TopicFaults, parse_faults
 from tvsim.sim.runner import Rates
 
 __all__ = ["BusNode", "run_node"]
@@ -79,7 +79,7 @@ class BusNode(Node):
         self.controller_mode = self.get_parameter("controller").value or None
         self.recording = bool(self.get_parameter("recording").value)
         self.absent = {n for n in str(self.get_parameter("absent").value).split(",") if n}
-        self.extra_faults = tuple(parse_fault(x) for x in str(self.get_parameter("faults").value).split(";") if x.strip())
+        self.extra_faults = parse_faults(self.get_parameter("faults").value)
         if self.clock_mode not in ("lockstep", "realtime"):
             raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
         self.bus = load_bus()
@@ -479,7 +479,7 @@ def run_node(cls, args=None) -> int:
     from rclpy.executors import ExternalShutdownException
 
     try:
-        rclpy.init(args=args)
+        init_ros(args=args)
     except Exception as exc:  # noqa: BLE001 - bad --ros-args: one line, not a traceback
         print(f"node error: {type(exc).__name__}: {exc}", flush=True)
         return 2
@@ -514,6 +514,7 @@ def run_node(cls, args=None) -> int:
         code = 1
     finally:
         if node is not None:
+            node._ex.executor.shutdown()  # lets go of the context, which then can be destroyed at once
             node.destroy_node()
         rclpy.try_shutdown()
     return code

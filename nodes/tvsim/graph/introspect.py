@@ -20,12 +20,12 @@ def live_graph(window_s: float = 2.0, discovery_s: float = 3.0) -> dict:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from tvsim.bus.ros import message_class, qos_profile
+    from tvsim.bus.ros import init_ros, message_class, qos_profile
     from tvsim.bus.topics import load_bus
 
     bus = load_bus()
     known = {t.name: t for t in bus.topics}
-    rclpy.init(args=["--ros-args", "--disable-external-lib-logs"])
+    init_ros(args=["--ros-args", "--disable-external-lib-logs"])
     node = rclpy.create_node(SELF)
     try:
         t0 = time.monotonic()

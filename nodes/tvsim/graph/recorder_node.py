@@ -19,7 +19,7 @@ from rclpy.node import Node
 from tvsim.bag.schema import schema_text
 from tvsim.bag.timing import header_stamp_ns
 from tvsim.bag.writer import BagWriter, TopicInfo, qos_yaml
-from tvsim.bus.ros import message_class, qos_profile
+from tvsim.bus.ros import init_ros, message_class, qos_profile
 from tvsim.bus.topics import load_bus
 
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
@@ -103,7 +103,7 @@ def main(args=None) -> int:
 
     stop: list[int] = []
     try:
-        rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+        init_ros(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     except Exception as exc:  # noqa: BLE001 - bad --ros-args: one line, not a traceback
         print(f"recorder error: {type(exc).__name__}: {exc}", flush=True)
         return 2

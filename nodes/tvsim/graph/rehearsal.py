@@ -258,6 +258,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
     """Rehearse node ``name`` (see the module docstring); ``progress(t, total)`` is called as it goes."""
     import rclpy
 
+    from tvsim.bus.ros import init_ros
     from tvsim.bus.topics import load_bus
     from tvsim.graph.rehearsal_spec import load_rehearsal
     from tvsim.graph.supervisor import GRAPH_NODES
@@ -276,7 +277,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
     tl = _Timeline.of(cfg, duration_s)
     initial = _initial_messages(bus, cfg.scenario)
     proc = None if external else _spawn(name, cfg.scenario, [n for n in GRAPH_NODES if n != name])
-    rclpy.init(args=["--ros-args", "--disable-external-lib-logs"])
+    init_ros(args=["--ros-args", "--disable-external-lib-logs"])
     node = rclpy.create_node(PROBE)
     try:
         h = _Harness(node, bus, cfg, name, stim, initial)

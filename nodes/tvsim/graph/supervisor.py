@@ -126,13 +126,15 @@ class _Graph:
     """The launched processes, their health as heard on the bus, and the restart policy."""
 
     def __init__(self, node, bus, cmds: dict[str, list[str]], quiet: bool, clock: str, restart: set[str],
-                 live: tuple[str, ...] = GRAPH_NODES, external: set[str] | None = None) -> None:
+                 live: tuple[str, ...] = GRAPH_NODES, external: set[str] | None = None, forks=None,
+                 node_argv: dict[str, list[str]] | None = None) -> None:
         from tvsim_msgs.msg import NodeHealth
 
         from tvsim.bus.ros import qos_profile
 
         self.bus, self.cmds, self.quiet, self.clock, self.live = bus, cmds, quiet, clock, live
         self.external = external or set()
+        self.forks, self.node_argv = forks, node_argv or {}  # nodes forked from the run's ForkServer
         self.policy = {n: ("restart" if n in restart else bus.nodes[n].on_exit) for n in GRAPH_NODES}
         self.restarts: dict[str, int] = {n: 0 for n in GRAPH_NODES}
         self.procs: dict[str, subprocess.Popen] = {}
@@ -164,8 +166,14 @@ class _Graph:
         self.states[m.node_name] = m.state
 
     def launch(self, name: str) -> None:
-        p = subprocess.Popen(self.cmds[name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             env=os.environ.copy(), process_group=0, preexec_fn=_die_with_parent)
+        if self.forks is not None and name in self.node_argv:
+            try:
+                p = self.forks.spawn(name, self.node_argv[name])
+            except OSError as exc:
+                raise _Stop(str(exc)) from None
+        else:
+            p = subprocess.Popen(self.cmds[name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 env=os.environ.copy(), process_group=0, preexec_fn=_die_with_parent)
         # process_group, not a new session: off the terminal's signals, yet in the supervisor's autogroup
         # (a session per node put each in a scheduler group of its own: docs/REALTIME.md)
         self.procs[name] = p
@@ -347,7 +355,7 @@ def _run(plan: _Plan, progress) -> RunResult:
 
     from tvsim.bus.convert import set_header
 
-    from tvsim.bus.ros import qos_profile
+    from tvsim.bus.ros import init_ros, qos_profile
     from tvsim.graph.replay import Replay
     from tvsim.sim.runner import Rates
 
@@ -363,14 +371,25 @@ def _run(plan: _Plan, progress) -> RunResult:
     def on_signal(signum, frame):  # noqa: ARG001
         stop_reason.append(f"stopped by {signal.Signals(signum).name}")
 
+    from tvsim.bus.dds_profile import use_profile
+    from tvsim.graph.forkserver import ForkServer, fork_nodes
+    from tvsim.graph.registry import node_ros_args
+
+    node_argv = {n: node_ros_args(scenario, clock, controller, record is not None, ",".join(absent), ";".join(faults))
+                 for n in launched}
+    use_profile(bus)  # before the first process that joins DDS starts (the fork server's nodes inherit it)
+    forks = ForkServer(scenario, controller, ";".join(faults), os.environ.copy()) if fork_nodes() and launched else None
+
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    rclpy.init(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    init_ros(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     from tvsim.bus.ros import own_executor
 
     try:
         node = rclpy.create_node("supervisor")
     except Exception as exc:  # noqa: BLE001 - no DDS participant: one line, not a traceback
         rclpy.try_shutdown()
+        if forks is not None:
+            forks.close()
         for s, h in old.items():
             signal.signal(s, h)
         why = str(exc).split(", at ")[0]
@@ -399,7 +418,7 @@ def _run(plan: _Plan, progress) -> RunResult:
     elif live_args:
         cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
     cmds.update({n: base + ["node", n] + ros for n in launched})
-    g = _Graph(node, bus, cmds, quiet, clock, set(restart), live, set(external))
+    g = _Graph(node, bus, cmds, quiet, clock, set(restart), live, set(external), forks, node_argv)
     tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
     clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
     answered: dict[str, int] = {}  # node -> the last tick it answered (it has stepped every due tick up to it)
@@ -504,6 +523,8 @@ def _run(plan: _Plan, progress) -> RunResult:
         # the whole flush window where every sample must arrive; a run that injects faults or lost a
         # node (its readers may be gone without a goodbye, which a writer would wait for) gets 1 s
         _stop_all(g.procs, own_exit_s=1.0 if faults or plan.sc.faults or g.events or code != 0 else None)
+        if forks is not None:
+            forks.close()
         for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read
             pump.join(timeout=1.0)
         node.destroy_node()

@@ -28,7 +28,7 @@ from pydantic import Field, ValidationError, model_validator
 
 from tvsim.configio import StrictModel
 
-__all__ = ["FaultSpec", "parse_fault", "TOPIC_KINDS", "NODE_KINDS", "ACTUATOR_KINDS", "actuator_faults_at",
+__all__ = ["FaultSpec", "parse_fault", "parse_faults", "TOPIC_KINDS", "NODE_KINDS", "ACTUATOR_KINDS", "actuator_faults_at",
            "TopicFaults", "describe"]
 
 TOPIC_KINDS = ("drop", "delay", "freeze", "bias", "noise", "nan")
@@ -79,6 +79,11 @@ class FaultSpec(StrictModel):
 
 _PARAM_KEYS = {"probability": "probability", "delay_ms": "delay_ms", "delay": "delay_ms", "field": "field",
                "value": "value", "std": "std", "duration": "duration_s", "duration_s": "duration_s"}
+
+
+def parse_faults(text: str) -> tuple[FaultSpec, ...]:
+    """A ';'-separated list of fault specs (the nodes' ``faults`` parameter); ValueError naming the bad one."""
+    return tuple(parse_fault(x) for x in str(text).split(";") if x.strip())
 
 
 def parse_fault(text: str) -> FaultSpec:

@@ -1,0 +1,32 @@
+"""The graph's node programs: which module runs each node, and the ROS arguments that start one."""
+
+from __future__ import annotations
+
+__all__ = ["NODE_MODULES", "node_ros_args", "ros_str_param"]
+
+NODE_MODULES = {
+    "flight_conditions": "tvsim.graph.flight_conditions_node",
+    "controller": "tvsim.graph.controller_node",
+    "nozzle_kinematics": "tvsim.graph.nozzle_kinematics_node",
+    "actuators": "tvsim.graph.actuators_node",
+    "load_estimator": "tvsim.graph.load_estimator_node",
+    "engine": "tvsim.graph.engine_node",
+}
+
+
+def ros_str_param(name: str, value) -> str:
+    """A ROS string parameter override (the value is parsed as YAML: quote it, so '' and paths stay strings)."""
+    text = str(value).replace("'", "''")
+    return f"{name}:='{text}'"
+
+
+def node_ros_args(scenario: str, clock: str, controller: str | None = None, recording: bool = False,
+                  absent: str = "", faults: str = "") -> list[str]:
+    """The argv a node's ``main(args)`` gets (``rclpy.init(args=...)``): its parameters as ``-p`` overrides."""
+    args = ["tvsim", "--ros-args", "-p", ros_str_param("scenario", scenario), "-p", f"clock:={clock}",
+            "-p", f"recording:={'true' if recording else 'false'}", "-p", ros_str_param("absent", absent)]
+    if faults:
+        args += ["-p", ros_str_param("faults", faults)]
+    if controller:
+        args += ["-p", ros_str_param("controller", controller)]
+    return args

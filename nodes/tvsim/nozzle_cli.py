@@ -40,16 +40,28 @@ def check_a9_ratio(nozzle, a9_over_a8: float | None) -> None:
                                  param_hint="--a9-ratio")
 
 
+COUPLED_ITERATIONS = 30
+COUPLED_TOL = 1e-9  # relative change of A8 between iterations
+
+
 def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector_deg: float,
-               a9_over_a8: float | None = None):
+               a9_over_a8: float | None = None, coupled: bool = False):
     """Loads at a flight condition, PLA and vector angle, as the paper's CFD set them up.
 
     The engine at the undeflected PLA schedule gives the nozzle inlet total state (the
     CFD's pressure inlet) and A8; A9 follows the A9/A8 schedule for the NPR (the ideal
-    expansion ratio), or is A8 times ``a9_over_a8`` when that is given. The deflected
-    nozzle then sees the same Pt7, Tt7 and ambient pressure and passes the flow of its
-    effective throat (W7 scaled by C_A8e), i.e. the loads of the deflection itself, before
-    any control action. Returns (LoadEstimate, engine SteadyResult, nozzle inlet).
+    expansion ratio), or is A8 times ``a9_over_a8`` when that is given.
+
+    Frozen (default): the deflected nozzle sees the same Pt7, Tt7 and ambient pressure and
+    passes the flow of its effective throat (W7 scaled by C_A8e), i.e. the loads of the
+    deflection itself, before any control action.
+
+    ``coupled``: the engine with its FADEC loops settled at the deflection. NH is held by the
+    fuel and NL by A8, so the gas path returns to its undeflected operating point, and that
+    takes the same effective throat: the NL loop opens the geometric A8 until
+    A8 C_A8e(A8, A9(A8), deflection) = A8 at 0 deg (a fixed point, to 1e-9). The nozzle then
+    passes the undeflected flow at the undeflected Pt7 and Tt7 (C_thR changes the thrust, not the
+    gas path). Returns (LoadEstimate, engine SteadyResult, nozzle inlet).
     """
     from tvsim.models.engine.steady import solve_pla
     from tvsim.models.gas import GAS
@@ -63,7 +75,19 @@ def load_point(engine_model, nozzle, alt: float, mach: float, pla: float, vector
     a9 = a9_for_npr(a8, fs7.pt / res.point.p_amb_pa, g7, nozzle.kin.g.envelope.a9_over_a8) if a9_over_a8 is None \
         else a8 * a9_over_a8
     pose = nozzle.kin.inverse(a8, a9, vector_deg)
-    inlet = NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w * nozzle.aero.c_a8e(pose), res.point.p_amb_pa)
+    if not coupled:
+        inlet = NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w * nozzle.aero.c_a8e(pose), res.point.p_amb_pa)
+        return nozzle.at_pose(pose, inlet), res, inlet
+    a8_eff0 = a8 * nozzle.aero.c_a8e(nozzle.kin.inverse(a8, a9, 0.0))
+    ratio = a9 / a8
+    for _ in range(COUPLED_ITERATIONS):
+        a8_new = a8_eff0 / nozzle.aero.c_a8e(pose)
+        done = abs(a8_new - pose.a8_m2) <= COUPLED_TOL * a8_new
+        pose = nozzle.kin.inverse(a8_new, a8_new * ratio, vector_deg)
+        if done:
+            break
+    # the flow of the undeflected nozzle, as the frozen case at 0 deg passes it
+    inlet = NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w * a8_eff0 / a8, res.point.p_amb_pa)
     return nozzle.at_pose(pose, inlet), res, inlet
 
 
@@ -92,6 +116,8 @@ def loads(
     vector_deg: float = VECTOR_OPTION,
     spectrum: bool = SPECTRUM_OPTION,
     a9_ratio: Optional[float] = A9_RATIO_OPTION,
+    coupled: bool = typer.Option(False, "--coupled", help="The engine's FADEC loops settled at the deflection (NL held: "
+                                 "A8 opened until its effective area is the undeflected one) instead of the frozen inlet."),
     out: Optional[Path] = typer.Option(None, "--out", help="With --spectrum: folder for spectrum.csv and the PNG plots."),
     engine: Optional[str] = typer.Option(None, "--engine", help="Engine file (default config/engine/default.yaml)."),
     nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
@@ -100,7 +126,8 @@ def loads(
     """Flap loads and actuator forces (eq 1-23), C_A8e and C_thR, from the engine state.
 
     Examples: ./tvsim loads --alt 10000 --mach 0.8 --pla 70 --vector-deg 20  |  ./tvsim loads --spectrum --out docs/nozzle-spectrum
-    |  ./tvsim loads --alt 0 --mach 0 --pla 110 --vector-deg 20 --a9-ratio 1.4
+    |  ./tvsim loads --alt 0 --mach 0 --pla 110 --vector-deg 20 --a9-ratio 1.4  |  ./tvsim loads --spectrum --coupled
+    --out docs/nozzle-spectrum-coupled
     """
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
@@ -111,7 +138,7 @@ def loads(
     noz = load_nozzle(nozzle_file)
     check_a9_ratio(noz, a9_ratio)
     if not spectrum:
-        est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg, a9_ratio)
+        est, res, _ = load_point(em, noz, alt, mach, pla, vector_deg, a9_ratio, coupled)
         d = _point_dict(est, "point", alt, mach, pla, vector_deg)
         d["engine_converged"] = res.success
         if as_json:
@@ -125,13 +152,13 @@ def loads(
     points, profiles = [], {}
     cases = [(c, a) for c in SPECTRUM for a in ANGLES]
     for (name, h, m, p), ang in track(cases, description="load spectrum", transient=True, disable=as_json):
-        est, res, _ = load_point(em, noz, h, m, p, ang, a9_ratio)
+        est, res, _ = load_point(em, noz, h, m, p, ang, a9_ratio, coupled)
         points.append(_point_dict(est, name, h, m, p, ang))
         profiles[(name, ang)] = est.loads
     if out is not None:
         _write_spectrum(points, profiles, out)
     if as_json:
-        typer.echo(dumps({"points": points}))
+        typer.echo(dumps({"inlet": "coupled" if coupled else "frozen", "points": points}))
     else:
         typer.echo(f"{'condition':<18} {'deg':>4} {'C_A8e':>7} {'C_thR':>7} {'veff':>6} {'A8 up kN':>9} {'A8 lo kN':>9} {'A9 up kN':>9} {'A9 lo kN':>9}")
         for q in points:

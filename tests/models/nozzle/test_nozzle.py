@@ -254,12 +254,13 @@ def test_loads_grow_with_engine_power(spectrum):
     assert abs(spectrum["ground110"][0].actuator_forces_n["a9_upper"]) > abs(spectrum["ground70"][0].actuator_forces_n["a9_upper"])
 
 
-def test_committed_spectrum_is_current(run_cli, tmp_path):
-    proc = run_cli("loads", "--spectrum", "--out", str(tmp_path), check_rc=0)
+@pytest.mark.parametrize("extra,folder", [((), "docs/nozzle-spectrum"), (("--coupled",), "docs/nozzle-spectrum-coupled")])
+def test_committed_spectrum_is_current(run_cli, tmp_path, extra, folder):
+    proc = run_cli("loads", "--spectrum", *extra, "--out", str(tmp_path), check_rc=0)
     assert (tmp_path / "flap_loads.png").stat().st_size > 1000
     got = list(csv.reader((tmp_path / "spectrum.csv").open()))
-    ref = list(csv.reader((ROOT / "docs/nozzle-spectrum/spectrum.csv").open()))
-    stale = "docs/nozzle-spectrum is stale: run ./tvsim loads --spectrum --out docs/nozzle-spectrum"
+    ref = list(csv.reader((ROOT / folder / "spectrum.csv").open()))
+    stale = f"{folder} is stale: run ./tvsim loads --spectrum {' '.join(extra)} --out {folder}"
     assert got[0] == ref[0] and len(got) == len(ref), stale
     for g_row, r_row in zip(got[1:], ref[1:]):  # numbers to 1e-9: the compiled kernels' last bits follow the host CPU
         for name, a, b in zip(ref[0], g_row, r_row):
@@ -326,3 +327,22 @@ def test_stroke_limits_the_linkage_cannot_place_are_refused_at_load(tmp_path):
     (tmp_path / "noz.yaml").write_text(yaml.safe_dump(d))
     with pytest.raises(ConfigError, match=r"noz\.yaml: linkage: stroke_limits_m: strokes A8 -0\.0500 m.* cannot place them"):
         load_nozzle(tmp_path / "noz.yaml")
+
+
+def test_coupled_spectrum_holds_the_engine_at_its_undeflected_point(engine, nozzle):
+    """--coupled: the NL loop settled, so the effective throat (A8 C_A8e) is the undeflected one at every
+    deflection, A8 opens by 1/C_A8e (some 6 % at 20 deg), A9/A8 stays on the schedule and the nozzle
+    passes the undeflected flow at the same Pt7 and Tt7; at 0 deg it is the frozen point."""
+    frozen0, _, in0 = load_point(engine, nozzle, 0.0, 0.0, 110.0, 0.0)
+    coupled0, _, inc0 = load_point(engine, nozzle, 0.0, 0.0, 110.0, 0.0, coupled=True)
+    assert coupled0.pose.a8_m2 == pytest.approx(frozen0.pose.a8_m2, rel=1e-12)
+    assert inc0.w_kg_s == pytest.approx(in0.w_kg_s, rel=1e-12)
+    eff0 = frozen0.pose.a8_m2 * frozen0.loads.c_a8e
+    for ang in (5.0, 10.0, 20.0):
+        fr, _, fin = load_point(engine, nozzle, 0.0, 0.0, 110.0, ang)
+        co, _, cin = load_point(engine, nozzle, 0.0, 0.0, 110.0, ang, coupled=True)
+        assert co.pose.a8_m2 * co.loads.c_a8e == pytest.approx(eff0, rel=1e-8)
+        assert co.pose.a9_m2 / co.pose.a8_m2 == pytest.approx(fr.pose.a9_m2 / fr.pose.a8_m2, rel=1e-9)
+        assert (cin.pt_pa, cin.tt_k, cin.w_kg_s) == pytest.approx((in0.pt_pa, in0.tt_k, in0.w_kg_s), rel=1e-12)
+        assert fin.w_kg_s < cin.w_kg_s  # frozen: the deflected throat passes less
+    assert 1.04 < co.pose.a8_m2 / frozen0.pose.a8_m2 < 1.08

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
 import typer
 
 from tvsim.jsonio import dumps
-from tvsim.models.engine.cycle import CycleModel, CyclePoint
-from tvsim.models.gas import GAS, mach_from_flow_function, pt_over_ps
 from tvsim.outputs import pyplot, write_rows_csv
+
+if TYPE_CHECKING:  # the models load numba and their kernels: imported where a command runs, not with the CLI
+    from tvsim.models.engine.cycle import CycleModel, CyclePoint
 
 __all__ = ["engine_design", "steady", "engine_transient", "point_json", "parse_ramp"]
 
@@ -20,11 +21,14 @@ ENGINE_HELP = "Engine file: a path, or a name under config/engine/ (default: def
 
 def _model(engine: Optional[str]) -> CycleModel:
     from tvsim.loaders import load_engine
+    from tvsim.models.engine.cycle import CycleModel
 
     return CycleModel(*load_engine(engine))
 
 
 def _station_rows(p: CyclePoint, model: CycleModel) -> dict[str, dict]:
+    from tvsim.models.gas import GAS, mach_from_flow_function, pt_over_ps
+
     sz = model.sizing
     areas = {"6": sz.a6_m2, "16": sz.a16_m2}
     rows: dict[str, dict] = {}
@@ -134,6 +138,10 @@ def engine_design(
         _print_point(d, f"design point of {m.spec.name}")
 
 
+STEADY_VECTOR_PASSES = 8  # engine <-> nozzle passes of steady --vector-deg
+STEADY_VECTOR_TOL = 1e-7  # on C_A8e, C_thR and the effective angle [rad] between passes
+
+
 def steady(
     alt: float = typer.Option(..., "--alt", min=-500.0, max=20000.0, help="Altitude [m]."),
     mach: float = typer.Option(..., "--mach", min=0.0, max=2.5, help="Flight Mach number."),
@@ -142,15 +150,21 @@ def steady(
     t41: Optional[float] = typer.Option(None, "--t41", min=500.0, max=2400.0, help="HPT rotor inlet temperature [K] (up to 2400: kerosene's stoichiometric flame)."),
     pla: Optional[float] = typer.Option(None, "--pla", min=0.0, max=130.0, help="Power-lever angle [deg] (engine file schedule)."),
     a8: Optional[float] = typer.Option(None, "--a8", min=0.01, max=1.0, help="Throat area [m^2] (default: design / schedule)."),
-    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-25.0, max=25.0, help="Geometric vector angle [deg]."),
+    vector_deg: float = typer.Option(0.0, "--vector-deg", min=-20.0, max=20.0, help="Geometric vector angle [deg]."),
+    paper_curves: bool = typer.Option(False, "--paper-curves", help="Take C_A8e, C_thR and the effective vector angle "
+                                      "from fits of the paper's section V-A curves instead of the nozzle model."),
     engine: Optional[str] = typer.Option(None, "--engine", help=ENGINE_HELP),
+    nozzle_file: Optional[str] = typer.Option(None, "--nozzle", help="Nozzle file (default config/nozzle/default.yaml)."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON (SI units)."),
 ) -> None:
     """Solve one off-design steady state (Newton-Raphson on the six unknowns).
 
-    Give exactly one power setting: --wf, --nh, --t41 or --pla.
+    Give exactly one power setting: --wf, --nh, --t41 or --pla. With --vector-deg the nozzle model gives
+    C_A8e, C_thR and the effective vector angle at the solved nozzle inlet, and the engine is solved
+    again with them until they settle (A8 held: no NL loop here).
 
     Examples: ./tvsim steady --alt 0 --mach 0 --pla 70  |  ./tvsim steady --alt 10000 --mach 0.8 --wf 0.5 --vector-deg 20 --json
+    |  ./tvsim steady --alt 0 --mach 0 --pla 110 --vector-deg 20 --paper-curves
     """
     from tvsim.models.engine.cycle import OperatingInputs
     from tvsim.models.engine.steady import PowerSetting, solve_pla, solve_steady
@@ -160,19 +174,39 @@ def steady(
     if len(given) != 1:
         raise typer.BadParameter("give exactly one of --wf, --nh, --t41, --pla", param_hint="power setting")
     m = _model(engine)
-    c_a8e, c_thr, eff = paper_coefficients(vector_deg)
     kind, value = given[0]
-    if kind == "pla":
-        if m.spec.pla is None:
-            raise typer.BadParameter(f"engine {m.spec.name} has no 'pla' schedule", param_hint="--pla")
-        res = solve_pla(m, value, alt, mach, a8_m2=a8, c_a8e=c_a8e, c_thr=c_thr, vector_eff_rad=eff)
-    else:
+    if kind == "pla" and m.spec.pla is None:
+        raise typer.BadParameter(f"engine {m.spec.name} has no 'pla' schedule", param_hint="--pla")
+
+    def solve(c_a8e: float, c_thr: float, eff: float):
+        if kind == "pla":
+            return solve_pla(m, value, alt, mach, a8_m2=a8, c_a8e=c_a8e, c_thr=c_thr, vector_eff_rad=eff)
         op = OperatingInputs(altitude_m=alt, mach=mach, a8_m2=a8 or m.sizing.a8_m2, c_a8e=c_a8e, c_thr=c_thr,
                              vector_eff_rad=eff)
-        res = solve_steady(m, PowerSetting(kind, value), op)
+        return solve_steady(m, PowerSetting(kind, value), op)
+
+    if paper_curves or vector_deg == 0.0:
+        source = "paper's curves (fits of section V-A)" if paper_curves else "none (undeflected)"
+        coeffs = paper_coefficients(vector_deg) if paper_curves else (1.0, 1.0, 0.0)
+        res, passes = solve(*coeffs), 1
+    else:
+        from tvsim.loaders import load_nozzle
+        from tvsim.models.nozzle.estimator import engine_coefficients
+
+        noz, source = load_nozzle(nozzle_file), "nozzle model"
+        coeffs, res = (1.0, 1.0, 0.0), solve(1.0, 1.0, 0.0)
+        for passes in range(1, STEADY_VECTOR_PASSES + 1):  # the nozzle at the solved inlet, the engine at its coefficients
+            a8_geom = res.point.a8_eff_m2 / (m.spec.nozzle.cd8 * coeffs[0])
+            new = engine_coefficients(noz, res.point, a8_geom, vector_deg)
+            settled = max(abs(a - b) for a, b in zip(new, coeffs)) < STEADY_VECTOR_TOL
+            coeffs, res = new, solve(*new)
+            if settled:
+                break
+    c_a8e, c_thr, eff = coeffs
     d = point_json(res.point, m, res.iterations, res.residual_norm,
                    {"success": res.success, "message": res.message, "c_a8e": c_a8e, "c_thr": c_thr,
-                    "vector_eff_deg": math.degrees(eff), "continuation_steps": res.continuation_steps})
+                    "vector_eff_deg": math.degrees(eff), "coefficients_from": source, "coupling_passes": passes,
+                    "continuation_steps": res.continuation_steps})
     if as_json:
         typer.echo(dumps(d))
     else:

@@ -127,3 +127,23 @@ def test_bad_engine_file(tmp_path):
     p.write_text(text.replace("pr: 0.5", "pr: 4.2").replace("map: AXI5", "map: AXI6"))
     with pytest.raises(ConfigError, match=r"fan\.map: must be one of \["):
         load_engine(p)
+
+
+def test_steady_vector_takes_the_nozzle_models_coefficients(run_cli, model):
+    """steady --vector-deg: C_A8e, C_thR and the effective angle are the nozzle model's at the solved point (a
+    fixed point of engine and nozzle); --paper-curves takes the fits of the paper's curves and says so."""
+    import json
+
+    from tvsim.loaders import load_nozzle
+    from tvsim.models.nozzle.estimator import engine_coefficients
+
+    d = json.loads(run_cli("steady", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--json",
+                           check_rc=0).stdout)
+    assert d["coefficients_from"] == "nozzle model" and d["success"]
+    res = solve_pla(model, 110.0, 0.0, 0.0, c_a8e=d["c_a8e"], c_thr=d["c_thr"], vector_eff_rad=np.radians(d["vector_eff_deg"]))
+    again = engine_coefficients(load_nozzle(), res.point, res.point.a8_eff_m2 / (model.spec.nozzle.cd8 * d["c_a8e"]), 20.0)
+    assert again == pytest.approx((d["c_a8e"], d["c_thr"], np.radians(d["vector_eff_deg"])), abs=1e-6)
+    assert 0.9 < d["c_a8e"] < 0.97 and 0.98 < d["c_thr"] < 1.0
+    p = json.loads(run_cli("steady", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--paper-curves",
+                           "--json", check_rc=0).stdout)
+    assert p["coefficients_from"].startswith("paper's curves") and p["c_a8e"] == pytest.approx(0.935)

@@ -1,10 +1,10 @@
-"""Provisional nozzle coefficients under vector deflection, from the paper's section V-A.
+"""The paper's nozzle coefficients under vector deflection: fits of its section V-A curves.
 
-Until the nozzle flow model (issue 4) feeds C_A8e, C_thR and the effective vector angle,
-the engine CLI uses these smooth fits of the values the paper reports: flow capacity
-little changed below 10 deg and about 6.5 % lower at 20 deg; relative thrust coefficient
-about 0.5 % lower at 20 deg; effective vector angle slightly below the geometric one.
-They are stated fits of published numbers, not a model.
+Flow capacity little changed below 10 deg and about 6.5 % lower at 20 deg; relative thrust
+coefficient about 0.5 % lower at 20 deg; effective vector angle slightly below the geometric
+one. They are stated fits of published numbers, not a model: ``./tvsim steady --vector-deg``
+takes the nozzle model's coefficients (models/nozzle/estimator.engine_coefficients) and these
+only with ``--paper-curves``, which its output labels as the paper's curves.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ from tvsim.models.nozzle.aero import FlapLoads, NozzleAero, NozzleInlet
 from tvsim.models.nozzle.kinematics import Kinematics, NozzlePose
 from tvsim.models.nozzle.mechanics import SideForces, actuator_forces
 
-__all__ = ["LoadEstimate", "Nozzle", "a9_for_npr"]
+__all__ = ["LoadEstimate", "Nozzle", "a9_for_npr", "engine_coefficients"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,21 @@ class Nozzle:
         loads = self.aero.loads(pose, inlet, reference_pose=ref)
         up, lo = actuator_forces(self.kin, pose, loads)
         return LoadEstimate(pose, loads, up, lo)
+
+
+def engine_coefficients(nozzle: Nozzle, point, a8_m2: float, vector_deg: float) -> tuple[float, float, float]:
+    """(C_A8e, C_thR, effective vector angle [rad]) of the nozzle model at an engine operating point
+    (a :class:`~tvsim.models.engine.cycle.CyclePoint`): its nozzle inlet (station 7) at the geometric
+    throat ``a8_m2``, A9 on the A9/A8 schedule for its NPR, deflected by ``vector_deg``. The point's
+    station 7 flow has already passed the deflected throat, so it is taken as it is."""
+    from tvsim.models.gas import GAS
+    from tvsim.models.nozzle.aero import NozzleInlet
+
+    fs7 = point.stations["7"]
+    g7 = GAS.gamma(fs7.tt, fs7.far)
+    a9 = a9_for_npr(a8_m2, fs7.pt / point.p_amb_pa, g7, nozzle.kin.g.envelope.a9_over_a8)
+    est = nozzle.at_demand(a8_m2, a9, vector_deg, NozzleInlet(fs7.pt, fs7.tt, g7, GAS.r(fs7.far), fs7.w, point.p_amb_pa))
+    return est.loads.c_a8e, est.loads.c_thr, est.loads.vector_eff_rad
 
 
 def a9_for_npr(a8_m2: float, npr: float, gamma: float, ratio_range: tuple[float, float]) -> float:

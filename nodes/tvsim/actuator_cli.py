@@ -137,53 +137,22 @@ def load_disturbance(
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for disturbance.csv and disturbance.png."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """Constant position command while the load follows a vector deflection out and back.
+    """Constant position command while the load follows a vector deflection out and back (the paper's V-C test).
 
-    The fluctuation is max |x - x_cmd| in percent of the nozzle's working stroke of that actuator.
+    The fluctuation is max |x - x_cmd| in percent of the nozzle's working stroke of that actuator, and of
+    the commanded displacement (the piston's extension from its retracted stroke limit).
 
     Examples: ./tvsim actuator load-disturbance --condition ground_pla70 --vector-deg 20  |  ./tvsim actuator load-disturbance --condition subsonic_cruise --json
     """
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
-    from tvsim.models.hydraulics.response import run_profile
-    from tvsim.nozzle_cli import SPECTRUM, load_point
+    from tvsim.sim.actuator_test import load_disturbance as run_test
+    from tvsim.sim.spectrum import SPECTRUM
 
-    conds = {c[0]: c for c in SPECTRUM}
-    if condition not in conds:
-        raise typer.BadParameter(f"must be one of {', '.join(conds)}", param_hint="--condition")
+    if condition not in {c[0] for c in SPECTRUM}:
+        raise typer.BadParameter(f"must be one of {', '.join(c[0] for c in SPECTRUM)}", param_hint="--condition")
     ch = _channel(channel)
-    _, alt, mach, pla = conds[condition]
-    em = CycleModel(*load_engine())
-    noz = load_nozzle()
-    angles = np.linspace(0.0, vector_deg, 9)
-    ests = [load_point(em, noz, alt, mach, pla, a)[0] for a in angles]
-    forces = np.array([[e.upper.f_a8_n, e.lower.f_a8_n, e.upper.f_a9_n, e.lower.f_a9_n] for e in ests])
-    strokes0 = np.array(ests[0].pose.strokes_m)
-    t_end = 4 * ramp_s + 2.0
-
-    def angle(t: float) -> float:
-        t1, t2, t3 = 0.5, 0.5 + ramp_s, 1.5 + ramp_s
-        if t < t1:
-            return 0.0
-        if t < t2:
-            return vector_deg * (t - t1) / ramp_s
-        if t < t3:
-            return vector_deg
-        return max(0.0, vector_deg * (1 - (t - t3) / ramp_s))
-
-    def load(t: float):
-        a = angle(t)
-        return np.array([np.interp(a, angles, forces[:, k]) for k in range(4)])
-
-    bank = _bank(actuator_file)
-    rec = run_profile(bank, t_end, 0.005, lambda t: strokes0, load)
-    lim = noz.kin.g.stroke_limits_m
-    span = (lim.a8[1] - lim.a8[0]) if ch < 2 else (lim.a9[1] - lim.a9[0])
-    dev = np.abs(rec["x_m"][:, ch] - strokes0[ch])
-    d = {"condition": condition, "vector_deg": vector_deg, "channel": channel,
-         "load_change_n": float(forces[-1, ch] - forces[0, ch]), "load_0deg_n": float(forces[0, ch]),
-         "max_deviation_m": float(dev.max()), "fluctuation_pct_of_stroke": float(dev.max() / span * 100.0),
-         "working_stroke_m": span}
+    d, rec = run_test(_bank(actuator_file), CycleModel(*load_engine()), load_nozzle(), condition, vector_deg, ramp_s, ch)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         _write_csv(rec, ch, out / "disturbance.csv")

@@ -113,7 +113,7 @@ def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool
     out["transient_failed_steps"] = st.failed_steps
     progress("nozzle loads and kinematics")
     from tvsim.loaders import load_nozzle
-    from tvsim.nozzle_cli import load_point
+    from tvsim.sim.spectrum import load_point
 
     noz = load_nozzle()
     est, _, inlet = load_point(m, noz, 10000.0, 1.2, 110.0, 15.0)

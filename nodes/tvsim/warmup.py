@@ -31,7 +31,7 @@ def _runner(mode: str) -> None:
 def _load_point() -> None:
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
-    from tvsim.nozzle_cli import load_point
+    from tvsim.sim.spectrum import load_point
 
     load_point(CycleModel(*load_engine()), load_nozzle(), 0.0, 0.0, 70.0, 20.0)
 
@@ -40,7 +40,7 @@ def _euler() -> None:
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
     from tvsim.models.nozzle.euler import EulerChannel, EulerSettings
-    from tvsim.nozzle_cli import load_point
+    from tvsim.sim.spectrum import load_point
 
     noz = load_nozzle()
     est, _, inlet = load_point(CycleModel(*load_engine()), noz, 0.0, 0.0, 70.0, 10.0)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from tvsim.models.nozzle.euler import EulerChannel, EulerSettings
-from tvsim.nozzle_cli import SPECTRUM, load_point
+from tvsim.sim.spectrum import SPECTRUM, load_point
 
 ROOT = Path(__file__).resolve().parents[3]
 COARSE = EulerSettings(16, 32, 16, iterations=2500, first_order_iterations=400)

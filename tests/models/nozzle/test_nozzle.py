@@ -15,7 +15,7 @@ import yaml
 from tvsim.errors import ConfigError
 from tvsim.loaders import load_nozzle
 from tvsim.models.nozzle.mechanics import side_forces
-from tvsim.nozzle_cli import load_point
+from tvsim.sim.spectrum import load_point
 
 ROOT = Path(__file__).resolve().parents[3]
 

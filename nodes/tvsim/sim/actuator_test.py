@@ -1,0 +1,57 @@
+"""The paper's actuator test (section V-C): a constant displacement command while the load follows
+a vector deflection out and back, as the load spectrum gives it at one flight state."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["load_disturbance", "ANGLE_POINTS"]
+
+ANGLE_POINTS = 9  # load-spectrum points from 0 deg to the deflection; the load between them is linear
+SETTLE_S = 0.5  # before the ramp out [s]
+HOLD_S = 1.0  # at the deflection [s]
+DT_S = 0.005  # integration step of the actuator bank [s]
+
+
+def load_disturbance(bank, engine_model, nozzle, condition: str, vector_deg: float = 20.0, ramp_s: float = 0.5,
+                     channel: int = 0) -> tuple[dict, dict]:
+    """(figures, record): the actuator ``channel`` (0 A8 upper, 1 A8 lower, 2 A9 upper, 3 A9 lower) of
+    ``bank`` held at the undeflected stroke of the spectrum state ``condition`` while every actuator's
+    load ramps 0 -> ``vector_deg`` -> 0 in ``ramp_s`` each way (frozen engine inlet). The fluctuation is
+    max |x - x_cmd| over the working stroke (the nozzle's stroke limits) and over the commanded
+    displacement (x_cmd from the retracted limit)."""
+    from tvsim.models.hydraulics.response import run_profile
+    from tvsim.sim.spectrum import SPECTRUM, load_point
+
+    _, alt, mach, pla = {c[0]: c for c in SPECTRUM}[condition]
+    angles = np.linspace(0.0, vector_deg, ANGLE_POINTS)
+    ests = [load_point(engine_model, nozzle, alt, mach, pla, a)[0] for a in angles]
+    forces = np.array([[e.upper.f_a8_n, e.lower.f_a8_n, e.upper.f_a9_n, e.lower.f_a9_n] for e in ests])
+    strokes0 = np.array(ests[0].pose.strokes_m)
+    t1, t2, t3 = SETTLE_S, SETTLE_S + ramp_s, SETTLE_S + ramp_s + HOLD_S
+
+    def angle(t: float) -> float:
+        if t < t1:
+            return 0.0
+        if t < t2:
+            return vector_deg * (t - t1) / ramp_s
+        if t < t3:
+            return vector_deg
+        return max(0.0, vector_deg * (1 - (t - t3) / ramp_s))
+
+    def load(t: float):
+        a = angle(t)
+        return np.array([np.interp(a, angles, forces[:, k]) for k in range(4)])
+
+    rec = run_profile(bank, 4 * ramp_s + 2.0, DT_S, lambda t: strokes0, load)  # after the ramp back: 2 ramps + 0.5 s
+    lim = nozzle.kin.g.stroke_limits_m
+    lo, hi = lim.a8 if channel < 2 else lim.a9
+    dev = np.abs(rec["x_m"][:, channel] - strokes0[channel])
+    extension = strokes0[channel] - lo
+    names = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
+    d = {"condition": condition, "vector_deg": vector_deg, "channel": names[channel],
+         "load_change_n": float(forces[-1, channel] - forces[0, channel]), "load_0deg_n": float(forces[0, channel]),
+         "max_deviation_m": float(dev.max()), "fluctuation_pct_of_stroke": float(dev.max() / (hi - lo) * 100.0),
+         "fluctuation_pct_of_command": float(dev.max() / extension * 100.0) if extension > 0 else float("nan"),
+         "working_stroke_m": hi - lo, "command_m": float(strokes0[channel]), "command_extension_m": float(extension)}
+    return d, rec

@@ -1,0 +1,46 @@
+"""./tvsim paper --json: section V figure by figure (the output contract's paper_config block)."""
+
+from __future__ import annotations
+
+import json
+import math
+from statistics import fmean
+
+import pytest
+
+from tvsim.sim.spectrum import ANGLES, SPECTRUM
+
+STATES = {c[0] for c in SPECTRUM}
+
+
+@pytest.fixture(scope="module")
+def paper(run_cli) -> dict:
+    return json.loads(run_cli("paper", "--json", timeout=900, check_rc=0).stdout)
+
+
+def test_the_spectrum_figures_are_the_mean_over_the_five_states(paper):
+    pc = paper["paper_config"]
+    for block in (pc, pc["coupled_spectrum"]):
+        for key in ("flow_capacity_change_pct_20deg", "thrust_coeff_change_pct_20deg", "a8_upper_load_ratio_20deg",
+                    "effective_vector_angle_deg_20deg"):
+            by = block[f"{key}_by_condition"]
+            assert set(by) == STATES, key
+            assert block[key] == pytest.approx(fmean(by.values()), rel=1e-12), key
+        lower = block["a8_lower_load_ratio_by_deg"]
+        assert list(lower) == [f"{a:g}" for a in ANGLES] and lower["0"] == pytest.approx(1.0, rel=1e-12)
+        assert set(block["a8_lower_load_ratio_by_deg_by_condition"]) == STATES
+    assert pc["inlet"].startswith("frozen") and pc["coupled_spectrum"]["inlet"].startswith("coupled")
+    assert -10.0 < pc["flow_capacity_change_pct_20deg"] < 0.0 and 1.0 < pc["a8_upper_load_ratio_20deg"] < 3.0
+
+
+def test_the_actuator_test_and_the_run_figures_say_what_they_are(paper):
+    pc = paper["paper_config"]
+    by = pc["a8_displacement_fluctuation_pct_by_condition"]
+    assert set(by) == STATES and pc["a8_displacement_fluctuation_pct"] == by[pc["a8_displacement_fluctuation_state"]]
+    assert all(math.isfinite(v) and v > 0 for v in by.values())
+    # over the command it is the same deviation over a shorter length than the working stroke
+    assert all(by[c] > pc["a8_displacement_fluctuation_pct_of_stroke_by_condition"][c] for c in STATES)
+    assert pc["sm_unit"].startswith("margin points")
+    assert pc["nl_variation_pct"] == pytest.approx(paper["nl_variation_pct"]["baseline"], rel=1e-9)  # the same Fig 17 run
+    assert pc["sm_hpc_variation_pct"] == pytest.approx(paper["sm_hpc_variation_pct"]["baseline"], rel=1e-9)
+    assert pc["sm_fan_variation_points"] > 0 and pc["sm_hpc_variation_rel_pct"] > 0

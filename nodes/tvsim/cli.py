@@ -208,7 +208,7 @@ from tvsim import actuator_cli, bag_cli, engine_cli, euler_cli, graph_cli, nozzl
 COMMANDS = {  # name -> function; the order is the order of --help
     "engine-design": engine_cli.engine_design, "steady": engine_cli.steady, "engine-transient": engine_cli.engine_transient,
     "loads": nozzle_cli.loads, "kinematics": nozzle_cli.kinematics, "euler": euler_cli.euler,
-    "sim": sim_cli.sim, "paper": sim_cli.paper, "sweep": sim_cli.sweep,
+    "sim": sim_cli.sim, "paper": sim_cli.paper, "identify-laws": sim_cli.identify_laws, "sweep": sim_cli.sweep,
     "run": graph_cli.run_cmd, "node": graph_cli.node_cmd, "record": graph_cli.record_cmd, "demo": graph_cli.demo_cmd,
     "graph": graph_cli.graph_cmd, "rehearse": graph_cli.rehearse_cmd,
     "analyze": bag_cli.analyze_cmd, "compare": bag_cli.compare_cmd, "play": bag_cli.play_cmd, "rrd": bag_cli.rrd_cmd,

@@ -100,7 +100,7 @@ class NozzleGeometry(StrictModel):
     stroke_limits_m: Limits2
     rate_limits_m_s: Rates
     envelope: Envelope
-    throat_tilt_per_deg: float = Field(ge=0.0, le=1.0)
+    throat_tilt_per_deg: float = Field(ge=-1.0, le=1.0)  # throat-line tilt per degree of vector: > 0 with the jet, < 0 against it
     aero: AeroSettings
 
     @model_validator(mode="after")

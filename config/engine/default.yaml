@@ -43,6 +43,9 @@ losses:
   afterburner_lit: 0.060
   afterburner_unlit: 0.030
 burner_eff: 0.995
+fuel:  # kerosene (Jet A-1 class): its lower heating value at 298.15 K
+  lhv_j_kg: 43.124e6
+  source: "kerosene, Walsh & Fletcher, Gas Turbine Performance, 2nd ed. (Blackwell, 2004), ch. 3"
 afterburner_eff: 0.92
 nozzle: {cfg: 0.985, cd8: 1.0, design_expansion: full}
 w_ext_w: 0.0

@@ -39,6 +39,13 @@ losses:
   afterburner_lit: 0.054
   afterburner_unlit: 0.054
 burner_eff: 1.0
+# The case's fuel as pyCycle defines it: Jet-A(g) by its elements only (C12H23, janaf thermo) with the
+# burner's reactant enthalpy at its default 0, so it releases its elements' heat of combustion, not
+# kerosene's 43.1 MJ/kg: the LHV of a CH_1.9167 fuel of zero enthalpy, tvsim.models.gas.thermo.LHV_ELEMENTS_J_KG.
+# (With Jet-A's enthalpy of formation, -249.66 kJ/mol, it would be 43.35 MJ/kg.)
+fuel:
+  lhv_j_kg: 44.8439e6
+  source: "pyCycle Jet-A(g) with reactant enthalpy 0 (OpenMDAO/pyCycle, Apache-2.0): the elements' heat of combustion"
 afterburner_eff: 1.0
 nozzle: {cfg: 0.9933, cd8: 1.0, design_expansion: full}
 w_ext_w: 0.0

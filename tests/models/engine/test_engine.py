@@ -147,3 +147,36 @@ def test_steady_vector_takes_the_nozzle_models_coefficients(run_cli, model):
     p = json.loads(run_cli("steady", "--alt", "0", "--mach", "0", "--pla", "110", "--vector-deg", "20", "--paper-curves",
                            "--json", check_rc=0).stdout)
     assert p["coefficients_from"].startswith("paper's curves") and p["c_a8e"] == pytest.approx(0.935)
+
+
+@pytest.mark.parametrize("lhv", [43.124e6, 44.8439e6])
+def test_the_burner_releases_the_fuels_heating_value(lhv):
+    """Energy balance of the burner for kerosene and for pyCycle's Jet-A(g): air at 298.15 K burnt at full
+    efficiency, the products cooled back to 298.15 K give up the fuel's LHV per kg of fuel; and the fuel for an
+    exit temperature is the inverse of burning it."""
+    from tvsim.models.engine.burner import burn_fuel, fuel_for_exit_temperature
+    from tvsim.models.engine.flowstation import FlowStation
+    from tvsim.models.gas.thermo import T_REF, k_h
+
+    air = FlowStation(10.0, T_REF, 1.0e6, 0.0, k_h(T_REF, 0.0))
+    wf = 0.2
+    out = burn_fuel(air, wf, 1.0, 0.0, lhv)
+    released = out.w * (out.h - k_h(T_REF, out.far))  # enthalpy above the products at the reference temperature
+    assert released == pytest.approx(wf * lhv, rel=1e-9)
+    assert fuel_for_exit_temperature(air, out.tt, 1.0, lhv) == pytest.approx(wf, rel=1e-9)
+
+
+def test_the_reference_case_burns_pycycles_fuel(reference):
+    """config/engine/reference_mixedflow.yaml takes pyCycle's fuel convention (its elements' heat of combustion,
+    44.84 MJ/kg): its main-burner fuel-air ratio is then pyCycle's published one. Published: OpenMDAO/pyCycle
+    example_cycles/tests/benchmark_mixedflow_turbofan.py (Apache-2.0), FAR_core 0.0311108 (fuel over the
+    burner's inlet flow)."""
+    from tvsim.models.gas.thermo import LHV_ELEMENTS_J_KG
+
+    assert reference.spec.fuel.lhv_j_kg == pytest.approx(LHV_ELEMENTS_J_KG, rel=1e-5)
+    d = reference.design_point
+    assert d.stations["4"].far == pytest.approx(0.0311108, rel=0.015)  # the burner's exit, before the cooling air
+    assert d.wf_ab_kg_s / d.stations["64"].w == pytest.approx(0.0387162, rel=0.015)  # FAR_ab: over the afterburner's inflow
+    assert d.airflow_kg_s / 0.45359237 == pytest.approx(53.83467876, rel=0.005)  # W [lbm/s]
+    assert d.thrust_gross_n / 4.4482216152605 == pytest.approx(6802.813118, rel=0.005)  # Fg [lbf]
+    assert d.stations["3"].tt * 1.8 == pytest.approx(1287.084732, rel=0.005)  # Tt3 [degR]

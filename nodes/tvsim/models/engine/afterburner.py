@@ -15,20 +15,20 @@ __all__ = ["afterburner"]
 
 @njit(cache=True)
 def afterburner(fs: FlowStation, eff: float, dpqp_unlit: float, dpqp_lit: float, t7_k: float,
-                wf_ab: float) -> tuple[FlowStation, float]:
+                wf_ab: float, lhv: float) -> tuple[FlowStation, float]:
     """(exit station 7, afterburner fuel flow [kg/s]).
 
     Lit when ``t7_k`` is above the inlet temperature or ``wf_ab`` > 0 (NaN: not given; the fuel
-    flow wins when both are); the fuel cannot exceed what the remaining oxygen burns (overall
+    flow wins when both are; ``lhv`` the fuel's heating value [J/kg]); the fuel cannot exceed what the remaining oxygen burns (overall
     far capped at stoichiometric).
     """
     wf = 0.0
     if not math.isnan(wf_ab) and wf_ab > 0.0:
         wf = wf_ab
     elif not math.isnan(t7_k) and t7_k > fs.tt + 1.0:
-        wf = fuel_for_exit_temperature(fs, t7_k, eff)
+        wf = fuel_for_exit_temperature(fs, t7_k, eff, lhv)
     wa = air_flow(fs)
     wf = min(wf, max(FAR_STOICH * wa - (fs.w - wa), 0.0))
     if wf <= 0.0:
         return at_pt(fs, fs.pt * (1.0 - dpqp_unlit)), 0.0
-    return burn_fuel(fs, wf, eff, dpqp_lit), wf
+    return burn_fuel(fs, wf, eff, dpqp_lit, lhv), wf

@@ -161,6 +161,7 @@ class ElementConstants(NamedTuple):
     lpt_mech_eff: float
     cd8: float
     cfg: float
+    lhv: float  # the fuel's lower heating value [J/kg]
 
     @classmethod
     def of(cls, s: EngineSpec) -> "ElementConstants":
@@ -168,7 +169,7 @@ class ElementConstants(NamedTuple):
         return cls(*(float(v) for v in (
             L.core_duct, L.booster_duct, L.burner, L.hpt_duct, L.lpt_duct, L.bypass_duct, L.mixer_duct,
             L.afterburner_lit, L.afterburner_unlit, s.burner_eff, s.afterburner_eff, b.lpt_frac_w25, b.hpt_frac_w3,
-            b.frac_p, b.frac_w, s.hpt.mech_eff, s.lpt.mech_eff, s.nozzle.cd8, s.nozzle.cfg)))
+            b.frac_p, b.frac_w, s.hpt.mech_eff, s.lpt.mech_eff, s.nozzle.cd8, s.nozzle.cfg, s.fuel.lhv_j_kg)))
 
 
 class DesignConstants(NamedTuple):
@@ -196,7 +197,7 @@ def _hpc_and_burner_air(k: ElementConstants, fs25: FlowStation, pr: float, eff: 
 
 @njit(cache=True)
 def _burner(k: ElementConstants, burner_in: FlowStation, cool_hpt: FlowStation, wf: float):
-    fs4 = burn_fuel(burner_in, wf, k.burner_eff, k.burner_loss)
+    fs4 = burn_fuel(burner_in, wf, k.burner_eff, k.burner_loss, k.lhv)
     return fs4, mix(fs4, cool_hpt)
 
 
@@ -210,7 +211,7 @@ def _exhaust(k: ElementConstants, fs6: FlowStation, fs16: FlowStation, a6: float
              t7: float, wf_ab: float):
     """(64, 7, afterburner fuel); ``t7`` and ``wf_ab`` NaN when not given."""
     fs64 = duct(mix_out(fs6, fs16, a6, a16, st6, st16), k.mixer_duct)
-    fs7, wfab = afterburner(fs64, k.ab_eff, k.ab_unlit_loss, k.ab_lit_loss, t7, wf_ab)
+    fs7, wfab = afterburner(fs64, k.ab_eff, k.ab_unlit_loss, k.ab_lit_loss, t7, wf_ab, k.lhv)
     return fs64, fs7, wfab
 
 
@@ -370,7 +371,7 @@ class CycleModel:
             fs_c = duct(fs22, L.booster_duct)
         fs25 = fs_c
         fs3, bleed_lpt, cool_hpt, burner_in, p_hpc = _hpc_and_burner_air(self.k, fs25, s.hpc.pr, s.hpc.eff)
-        wf = fuel_for_exit_temperature(burner_in, d.t4_k, s.burner_eff)
+        wf = fuel_for_exit_temperature(burner_in, d.t4_k, s.burner_eff, self.k.lhv)
         fs4, fs41 = _burner(self.k, burner_in, cool_hpt, wf)
         p_hpt = (p_hpc + s.w_ext_w) / s.hpt.mech_eff
         hpt_pr = GAS.work_to_pr(fs41.tt, p_hpt / fs41.w, s.hpt.eff, fs41.far)

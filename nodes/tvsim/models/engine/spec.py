@@ -127,6 +127,14 @@ class NozzleSpec(StrictModel):
     a9_over_a8: float | None = Field(default=None, ge=1.0, le=3.0)
 
 
+class FuelSpec(StrictModel):
+    """The fuel, a CH_1.9167 (C12H23) hydrocarbon burnt to CO2 and H2O: its lower heating value at 298.15 K,
+    from which its own enthalpy follows (tvsim.models.gas.thermo.fuel_enthalpy_j_kg), and where that comes from."""
+
+    lhv_j_kg: float = Field(default=43.124e6, ge=38.0e6, le=46.0e6)  # kerosene 42.8-43.5 MJ/kg; the elements' 44.8
+    source: str = "kerosene, Walsh & Fletcher, Gas Turbine Performance, 2nd ed., ch. 3"
+
+
 class EngineSpec(StrictModel):
     """A whole engine file."""
 
@@ -144,6 +152,7 @@ class EngineSpec(StrictModel):
     losses: Losses
     burner_eff: float = Field(gt=0.9, le=1.0)
     afterburner_eff: float = Field(default=0.9, gt=0.6, le=1.0)
+    fuel: FuelSpec = FuelSpec()
     nozzle: NozzleSpec
     w_ext_w: float = Field(default=0.0, ge=0.0, le=1.0e6)
     j_l_kg_m2: float = Field(gt=0.0, le=100.0)

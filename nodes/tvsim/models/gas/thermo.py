@@ -7,9 +7,10 @@ Calculating Thermodynamic and Transport Properties of Individual Species*, NASA 
 
 Assumptions:
 - Dry air: mole fractions N2 0.780840, O2 0.209476, Ar 0.009365, CO2 0.000319.
-- Fuel: kerosene as CH_1.9167 (C12H23), lower heating value 43.124 MJ/kg at 298.15 K
-  (Walsh & Fletcher, *Gas Turbine Performance*, 2nd ed., ch. 3), burnt completely to CO2
-  and H2O (lean only, no dissociation: fine below about 2200 K).
+- Fuel: CH_1.9167 (C12H23), burnt completely to CO2 and H2O (lean only, no dissociation:
+  fine below about 2200 K); its lower heating value is the engine file's (``fuel:``), by
+  default kerosene's 43.124 MJ/kg at 298.15 K (Walsh & Fletcher, *Gas Turbine Performance*,
+  2nd ed., ch. 3). The fuel's own enthalpy follows from it (:func:`fuel_enthalpy_j_kg`).
 - A stream is air plus the products of ``far`` kg of fuel per kg of air; its mass-specific
   properties are linear in far/(1+far), so each is two polynomials (air, and the change per
   kg of fuel burnt). Enthalpies are absolute (formation included), so burner and mixer
@@ -25,7 +26,8 @@ from dataclasses import dataclass
 
 from numba import njit
 
-__all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF", "LHV_J_KG", "H_FUEL_J_KG", "FAR_STOICH", "k_h", "k_cp", "k_phi", "k_r",
+__all__ = ["Gas", "GAS", "R_UNIVERSAL", "T_REF", "LHV_J_KG", "H_FUEL_J_KG", "H_PRODUCTS_J_KG", "LHV_ELEMENTS_J_KG",
+           "fuel_enthalpy_j_kg", "FAR_STOICH", "k_h", "k_cp", "k_phi", "k_r",
            "k_gamma", "k_t_from_h", "k_t_from_phi", "k_isentropic_t", "k_compress", "k_expand", "k_work_to_pr"]
 
 R_UNIVERSAL = 8.314462618  # J/(mol K)
@@ -184,9 +186,19 @@ def k_work_to_pr(t1: float, dh: float, eff: float, far: float) -> float:
 
 
 LHV_J_KG = _LHV
-"""Lower heating value of the kerosene at 298.15 K [J/kg]."""
-H_FUEL_J_KG = _LHV + _h(_DLT[0], T_REF)
+"""Lower heating value of the kerosene at 298.15 K [J/kg] (the default engine file's fuel)."""
+H_PRODUCTS_J_KG = _h(_DLT[0], T_REF)
+"""Enthalpy change of the stream per kg of fuel burnt, at 298.15 K [J/kg]: products less the oxygen taken."""
+H_FUEL_J_KG = _LHV + H_PRODUCTS_J_KG
 """Absolute enthalpy of the fuel at 298.15 K consistent with the LHV [J/kg]."""
+LHV_ELEMENTS_J_KG = -H_PRODUCTS_J_KG
+"""The heating value of a CH_1.9167 fuel whose own enthalpy is 0 (its elements'; pyCycle's Jet-A(g) with the
+burner's reactant enthalpy left at its default) [J/kg]."""
+
+
+def fuel_enthalpy_j_kg(lhv_j_kg: float) -> float:
+    """Absolute enthalpy at 298.15 K of a CH_1.9167 fuel of lower heating value ``lhv_j_kg`` [J/kg]."""
+    return lhv_j_kg + H_PRODUCTS_J_KG
 FAR_STOICH = -_air_moles()["O2"] / _fuel_delta_moles()["O2"]
 """Stoichiometric fuel-air ratio of the kerosene [-]."""
 

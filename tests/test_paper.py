@@ -44,3 +44,19 @@ def test_the_actuator_test_and_the_run_figures_say_what_they_are(paper):
     assert pc["nl_variation_pct"] == pytest.approx(paper["nl_variation_pct"]["baseline"], rel=1e-9)  # the same Fig 17 run
     assert pc["sm_hpc_variation_pct"] == pytest.approx(paper["sm_hpc_variation_pct"]["baseline"], rel=1e-9)
     assert pc["sm_fan_variation_points"] > 0 and pc["sm_hpc_variation_rel_pct"] > 0
+
+
+def test_the_actuator_test_study_prints_its_table(paper):
+    """examples/actuator_test_envelope.py (docs/ACTUATORS.md): one row per parameter set; its default row at the
+    test's 0.5 s ramp is the paper_config figure."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, str(root / "examples/actuator_test_envelope.py")], capture_output=True, text=True,
+                         timeout=300, cwd=root, check=True).stdout
+    rows = [r for r in out.splitlines() if r.startswith("| ") and "%" in r]
+    assert len(rows) == 10 and rows[0].startswith("| default |")
+    first = float(rows[0].split("|")[2].strip().rstrip(" %"))
+    assert first == pytest.approx(paper["paper_config"]["a8_displacement_fluctuation_pct"], abs=0.0005)

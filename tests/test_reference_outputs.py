@@ -35,7 +35,8 @@ def test_docs_sim_summary_is_current(folder: str) -> None:
 def test_docs_nozzle_spectrum_is_current() -> None:
     from tvsim.loaders import load_engine, load_nozzle
     from tvsim.models.engine.cycle import CycleModel
-    from tvsim.nozzle_cli import _point_dict, load_point
+    from tvsim.nozzle_cli import _point_dict
+    from tvsim.sim.spectrum import load_point
 
     em, noz = CycleModel(*load_engine()), load_nozzle()
     rows = list(csv.DictReader((DOCS / "nozzle-spectrum" / "spectrum.csv").open()))

@@ -10,9 +10,9 @@ import typer
 
 from tvsim.jsonio import dumps
 from tvsim.outputs import pyplot, write_rows_csv
-from tvsim.sim.spectrum import ANGLES, SPECTRUM, load_point  # noqa: F401  (the spectrum's names, as the CLI knows them)
+from tvsim.sim.spectrum import ANGLES, SPECTRUM, load_point
 
-__all__ = ["loads", "kinematics", "SPECTRUM", "load_point"]
+__all__ = ["loads", "kinematics"]
 
 # the options of a point or the spectrum, shared by ./tvsim loads and ./tvsim euler
 ALT_OPTION = typer.Option(None, "--alt", min=-500.0, max=20000.0, help="Altitude [m].")

@@ -39,7 +39,7 @@ import sys
 import threading
 import time
 
-__all__ = ["ForkServer", "ForkedProcess", "fork_nodes", "main"]
+__all__ = ["ForkServer", "ForkedProcess", "die_with_parent", "fork_nodes", "main"]
 
 PACKET = 1 << 16
 COMM_LEN = 15  # Linux: a task's comm is 15 bytes
@@ -59,8 +59,8 @@ def _prctl(option: int, arg) -> None:
         pass
 
 
-def _die_with_parent() -> None:
-    """In a child: SIGTERM when its parent dies (Linux prctl PR_SET_PDEATHSIG)."""
+def die_with_parent() -> None:
+    """In a child (a preexec_fn, or a forked node): SIGTERM when its parent dies (Linux prctl PR_SET_PDEATHSIG)."""
     _prctl(1, signal.SIGTERM)
 
 
@@ -116,7 +116,7 @@ def _child(name: str, argv: list[str], out_fd: int, ctl: socket.socket, fds: tup
             signal.signal(s, signal.SIG_DFL)
         signal.signal(signal.SIGINT, signal.default_int_handler)
         os.setpgid(0, 0)  # off the terminal's signals, as the supervisor's own children
-        _die_with_parent()
+        die_with_parent()
         _prctl(15, name[:COMM_LEN].encode())  # PR_SET_NAME
         os.dup2(out_fd, 1)
         os.dup2(out_fd, 2)
@@ -148,7 +148,7 @@ def _reap(ctl: socket.socket, children: set[int]) -> None:
 
 def serve(ctl: socket.socket) -> int:
     """The server's loop: warm up, then fork a node per request and report each one's end."""
-    _die_with_parent()
+    die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the supervisor ends it (EOF on the socket)
     spec = json.loads(ctl.recv(PACKET) or b"{}")
     _send(ctl, {"ready": True, "note": _warm(spec)})
@@ -210,7 +210,7 @@ class ForkServer:
         mine, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
         self.proc = subprocess.Popen([sys.executable, "-m", "tvsim.graph.forkserver", str(theirs.fileno())],
                                      pass_fds=[theirs.fileno()], stdin=subprocess.DEVNULL, env=env,
-                                     process_group=0, preexec_fn=_die_with_parent)
+                                     process_group=0, preexec_fn=die_with_parent)
         theirs.close()
         self.sock = mine
         self.exits: dict[int, int] = {}

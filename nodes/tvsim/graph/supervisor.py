@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tvsim.graph.forkserver import die_with_parent
 from tvsim.sim.faults import KILL_EXIT_CODE
 
 __all__ = ["GRAPH_NODES", "RunResult", "run"]
@@ -42,16 +43,6 @@ class RunResult:
     bag: Path | None
     sim_s: float
     wall_s: float
-
-
-def _die_with_parent() -> None:
-    """In the child: get SIGTERM when the supervisor dies (Linux prctl PR_SET_PDEATHSIG)."""
-    try:
-        import ctypes
-
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
-    except OSError:
-        pass
 
 
 def _pump(proc: subprocess.Popen, prefix: str, quiet: bool, ready: threading.Event | None = None,
@@ -173,7 +164,7 @@ class _Graph:
                 raise _Stop(str(exc)) from None
         else:
             p = subprocess.Popen(self.cmds[name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                 env=os.environ.copy(), process_group=0, preexec_fn=_die_with_parent)
+                                 env=os.environ.copy(), process_group=0, preexec_fn=die_with_parent)
         # process_group, not a new session: off the terminal's signals, yet in the supervisor's autogroup
         # (a session per node put each in a scheduler group of its own: docs/REALTIME.md)
         self.procs[name] = p

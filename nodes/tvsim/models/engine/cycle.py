@@ -230,17 +230,30 @@ _SCALARS = ("w2", "p_fan", "p_boost", "p_hpc", "p_hpt", "p_lpt", "pr_hpt", "pr_l
 
 
 @njit(cache=True)
+def _station_table(stations: tuple) -> np.ndarray:
+    """The flow stations as rows of FlowStation fields (w, tt, pt, far, h)."""
+    table = np.empty((len(stations), 5))
+    for i, fs in enumerate(stations):
+        table[i, 0], table[i, 1], table[i, 2], table[i, 3], table[i, 4] = fs.w, fs.tt, fs.pt, fs.far, fs.h
+    return table
+
+
+@njit(cache=True)
+def _thrusts(fg: float, ram_drag_n: float, vec_rad: float):
+    """Gross, net, axial and normal thrust of gross thrust ``fg`` deflected by ``vec_rad`` (eq 37)."""
+    return fg, fg - ram_drag_n, fg * math.cos(vec_rad) - ram_drag_n, fg * math.sin(vec_rad)
+
+
+@njit(cache=True)
 def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booster: bool,
                  nl_rel: float, nh_rel: float, z: np.ndarray, wf: float, fs2_tt: tuple, p_amb: float, v0: float,
                  a8_m2: float, a9_m2: float, c_a8e: float, c_thr: float, vec_rad: float, t7_k: float, wf_ab: float,
                  w_ext: float, full: bool):
     """One off-design evaluation (eq 24-31, 35, 37), compiled: see :meth:`CycleModel.evaluate`.
 
-    Returns (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order as
-    FlowStation fields, scalars in _SCALARS order, nozzle tuple of k_nozzle_thrust, clamped
-    lookups per map (fan, booster, HPC, HPT, LPT), clamped surge-margin lookups (fan, HPC)).
-    The constants and the inlet state come as plain tuples (the cheapest to pass in) and are
-    named again here.
+    Returns (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order as FlowStation
+    fields, scalars in _SCALARS order, nozzle tuple of k_nozzle_thrust, clamped lookups per map (fan,
+    booster, HPC, HPT, LPT), clamped surge-margin lookups (fan, HPC)). Constants and inlet as tuples.
     """
     k, d, fs2_t = ElementConstants(*k_t), DesignConstants(*d_t), FlowStation(*fs2_tt)
     zf = z[0]
@@ -299,19 +312,14 @@ def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booste
     cap, _ = throat_capacity(fs7, a8_eff, p_amb)
     e6 = (fs7.w - cap) / fs7.w
     res = np.array((e1, e2, e3, e4, e5, e6, e_b))
-    stations = np.empty((14, 5))
-    for i, fs in enumerate((fs2, fs21, fs13, fs25, fs3, fs4, fs41, fs44, fs45, fs5, fs6, fs16, fs64, fs7)):
-        stations[i, 0], stations[i, 1], stations[i, 2], stations[i, 3], stations[i, 4] = fs.w, fs.tt, fs.pt, fs.far, fs.h
+    stations = _station_table((fs2, fs21, fs13, fs25, fs3, fs4, fs41, fs44, fs45, fs5, fs6, fs16, fs64, fs7))
     a9 = a8_m2 * d.a9_m2 / d.a8_m2 if math.isnan(a9_m2) else a9_m2
     noz = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, False)
     fg = fn = fax = fnorm = sm_f = sm_c = 0.0
     sm_off = np.zeros(2, dtype=np.bool_)
     if full:
         noz = k_nozzle_thrust(fs7, a8_eff, a9, p_amb, k.cfg, c_thr)
-        fg = noz[0]  # eq 37
-        fn = fg - w2 * v0
-        fax = fg * math.cos(vec_rad) - w2 * v0
-        fnorm = fg * math.sin(vec_rad)
+        fg, fn, fax, fnorm = _thrusts(noz[0], w2 * v0, vec_rad)
         sm_f, sm_off[0] = k_surge_margin(fan, n_f, wc_f, pr_f)
         sm_c, sm_off[1] = k_surge_margin(hpc, n_c, wc_c, pr_c)
     scalars = np.array((w2, p_fan, p_boost, p_hpc, p_hpt, p_lpt, pr_h, pr_l, pr_f, pr_c, sm_f, sm_c, fg, fn, fax,

@@ -100,6 +100,26 @@ def fd_jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, r0: np.n
     return jac
 
 
+def _line_search(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, dx: np.ndarray,
+                 norm: float) -> tuple[np.ndarray | None, np.ndarray | None, int]:
+    """Backtrack along ``dx`` from ``x`` (steps 1, 1/2, .. 1/32) to the first point whose max
+    |residual| falls below ``norm`` (Armijo). Returns (that point or None, its residual, evaluations)."""
+    lam = 1.0
+    for tries in range(1, 7):
+        x_new = x + lam * dx
+        r_new = fun(x_new)
+        if _max_abs(r_new) < norm * (1.0 - 1e-4 * lam) + 1e-300:  # NaN when not finite: never accepted
+            return x_new, r_new, tries
+        lam *= 0.5
+    return None, None, 6
+
+
+def _broyden_update(jac: np.ndarray, step: np.ndarray, dr: np.ndarray) -> np.ndarray:
+    """Broyden's rank-one update of ``jac`` by the step ``step`` and its residual change ``dr``."""
+    jstep = np.sum(jac * step, axis=1)  # element-wise, not BLAS: reproducible bits
+    return jac + np.multiply.outer(dr - jstep, step) / float(np.sum(step * step))
+
+
 def newton(
     fun: Callable[[np.ndarray], np.ndarray],
     x0: np.ndarray,
@@ -157,24 +177,15 @@ def newton(
         biggest = _max_abs(dx)
         if biggest > max_step:
             dx *= max_step / biggest
-        lam = 1.0
-        for _ in range(6):
-            x_new = x + lam * dx
-            r_new = fun(x_new)
-            evals += 1
-            n_new = _max_abs(r_new)  # NaN when not finite: never accepted
-            if n_new < norm * (1.0 - 1e-4 * lam) + 1e-300:
-                break
-            lam *= 0.5
-        else:
+        x_new, r_new, tries = _line_search(fun, x, dx, norm)
+        evals += tries
+        if x_new is None:
             if fresh:
                 break  # a fresh Jacobian and no descent: give up
             jac = None
             continue
-        step = x_new - x
         if broyden:
-            jstep = np.sum(jac * step, axis=1)  # element-wise, not BLAS: reproducible bits
-            jac = jac + np.multiply.outer((r_new - r) - jstep, step) / float(np.sum(step * step))
+            jac = _broyden_update(jac, x_new - x, r_new - r)
         new_norm = _max_abs(r_new)
         if new_norm > 0.5 * norm and not fresh:
             jac = None  # Broyden is not converging fast: recompute next time

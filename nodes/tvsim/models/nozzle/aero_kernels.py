@@ -21,6 +21,7 @@ __all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_moc_w
            "schmucker_ratio", "zukoski_plateau", "k_exit_thrust", "k_wall_thrust", "k_start_flow"]
 
 _V = "float64[::1]"  # contiguous float64 vector
+_M2 = "float64[:, ::1]"  # C-contiguous float64 matrix
 
 
 MU_TABLE_POINTS = 4096
@@ -250,6 +251,57 @@ def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy
     return th_c, th, m0, v0
 
 
+@njit(f"int64({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, float64, float64, float64, float64, float64, float64, float64, "
+      f"float64, int64, float64, {_V})", cache=True)
+def _moc_start_line(xs, ys, th, nu, mu, dlx: float, dly: float, dux: float, duy: float, th0: float, nu0: float,
+                    twl: float, twu: float, n: int, rays_per_rad: float, tab_mu) -> int:
+    """Fill row 0 of the point arrays with the start line of :func:`k_moc_walls`, lower wall first:
+    the lower wall's fan at D_l (if it turns away), ``n`` uniform points on D_l-D_u, the upper fan at
+    D_u. Returns the number of points."""
+    k = 0
+    turn_l = th0 - twl  # lower fan at D_l (C+ rays; theta + nu constant across), most turned ray first
+    if turn_l > 1e-12:
+        nr = max(2, int(turn_l * rays_per_rad) + 1)
+        for j in range(nr, 0, -1):
+            xs[0, k], ys[0, k], th[0, k], nu[0, k] = dlx, dly, th0 - turn_l * j / nr, nu0 + turn_l * j / nr
+            k += 1
+    for i in range(n):
+        e = i / (n - 1)
+        xs[0, k], ys[0, k], th[0, k], nu[0, k] = dlx + e * (dux - dlx), dly + e * (duy - dly), th0, nu0
+        k += 1
+    turn_u = twu - th0
+    if turn_u > 1e-12:
+        nr = max(2, int(turn_u * rays_per_rad) + 1)
+        for j in range(1, nr + 1):
+            xs[0, k], ys[0, k], th[0, k], nu[0, k] = dux, duy, th0 + turn_u * j / nr, nu0 + turn_u * j / nr
+            k += 1
+    for i in range(k):
+        mu[0, i] = _by_nu(nu[0, i], tab_mu)
+    return k
+
+
+@njit(f"UniTuple(int64, 2)({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, int64, int64, int64, int64, {_V})", cache=True)
+def _moc_interior(xs, ys, th, nu, mu, c: int, o: int, m: int, size: int, tab_mu):
+    """The interior points of the next row ``o`` from the ``size`` points of row ``c``, from index ``m``
+    on: each where the C+ characteristic of a point (a) meets the C- one of the point above it (b).
+    Returns (the next free index, points clamped to the sonic state)."""
+    clamps = 0
+    for i in range(size - 1):
+        kp = th[c, i] - nu[c, i]
+        km = th[c, i + 1] + nu[c, i + 1]
+        t = 0.5 * (km + kp)
+        v = 0.5 * (km - kp)
+        if v < 0.0:
+            v, clamps = 0.0, clamps + 1
+        mn = _by_nu(v, tab_mu)
+        sp = math.tan(0.5 * (th[c, i] + mu[c, i] + t + mn))
+        sm = math.tan(0.5 * (th[c, i + 1] - mu[c, i + 1] + t - mn))
+        x, y = _cross(xs[c, i], ys[c, i], sp, xs[c, i + 1], ys[c, i + 1], sm)
+        xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, t, v, mn
+        m += 1
+    return m, clamps
+
+
 @njit(f"Tuple((float64[::1], float64[::1], int64))(float64, float64, float64, float64, float64, float64, float64, "
       f"float64, float64, float64, float64, int64, float64, {_V}, {_V})", cache=True)
 def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply: float, pux: float, puy: float,
@@ -279,27 +331,7 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
     nu = np.empty((2, cap))
     mu = np.empty((2, cap))
     c = 0
-    k = 0
-    # lower fan at D_l (C+ rays; theta + nu constant across), most turned ray first
-    turn_l = th0 - twl
-    if turn_l > 1e-12:
-        nr = max(2, int(turn_l * rays_per_rad) + 1)
-        for j in range(nr, 0, -1):
-            xs[c, k], ys[c, k], th[c, k], nu[c, k] = dlx, dly, th0 - turn_l * j / nr, nu0 + turn_l * j / nr
-            k += 1
-    for i in range(n):
-        e = i / (n - 1)
-        xs[c, k], ys[c, k], th[c, k], nu[c, k] = dlx + e * (dux - dlx), dly + e * (duy - dly), th0, nu0
-        k += 1
-    turn_u = twu - th0
-    if turn_u > 1e-12:
-        nr = max(2, int(turn_u * rays_per_rad) + 1)
-        for j in range(1, nr + 1):
-            xs[c, k], ys[c, k], th[c, k], nu[c, k] = dux, duy, th0 + turn_u * j / nr, nu0 + turn_u * j / nr
-            k += 1
-    for i in range(k):
-        mu[c, i] = _by_nu(nu[c, i], tab_mu)
-    size = k
+    size = _moc_start_line(xs, ys, th, nu, mu, dlx, dly, dux, duy, th0, nu0, twl, twu, n, rays_per_rad, tab_mu)
     # wall records (fraction along the flap, nu), monotonic in the fraction
     rec_fu = np.empty(_MAX_ROWS + 2)
     rec_nu_u = np.empty(_MAX_ROWS + 2)
@@ -322,19 +354,8 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
             if f > rec_fl[nl_n - 1]:
                 rec_fl[nl_n], rec_nu_l[nl_n] = f, v
                 nl_n += 1
-        for i in range(size - 1):  # interior: C+ from the point below (a), C- from the point above (b)
-            kp = th[c, i] - nu[c, i]
-            km = th[c, i + 1] + nu[c, i + 1]
-            t = 0.5 * (km + kp)
-            v = 0.5 * (km - kp)
-            if v < 0.0:
-                v, clamps = 0.0, clamps + 1
-            mn = _by_nu(v, tab_mu)
-            sp = math.tan(0.5 * (th[c, i] + mu[c, i] + t + mn))
-            sm = math.tan(0.5 * (th[c, i + 1] - mu[c, i + 1] + t - mn))
-            x, y = _cross(xs[c, i], ys[c, i], sp, xs[c, i + 1], ys[c, i + 1], sm)
-            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, t, v, mn
-            m += 1
+        m, cl = _moc_interior(xs, ys, th, nu, mu, c, o, m, size, tab_mu)
+        clamps += cl
         if walls_next:  # upper wall point from the highest point's C+ characteristic
             j = size - 1
             x, y, v, mw, f, cl = _wall_point(xs[c, j], ys[c, j], th[c, j], nu[c, j], mu[c, j], 1.0, twu, dux, duy, lu, tab_mu)

@@ -91,8 +91,8 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     set_path(msg, path, value)
     held = node.latest[key]
     before = node.rejected
-    node._make_input(key)(msg)  # the subscription's callback, as rclpy calls it
-    stalled = (time.time_ns() - stamp) / 1e9 > node._deadline_s[key]  # this process stalled (a loaded machine)
+    node.receive(key, msg)  # what the subscription's callback does
+    stalled = (time.time_ns() - stamp) / 1e9 > node.guard.deadline_s[key]  # this process stalled (a loaded machine)
     bad = range_problem(msg, node.bus.topic(topic).valid) is not None or not math.isfinite(get_path(msg, path))
     if bad:
         assert node.rejected == before + 1 and node.latest[key] is held  # rejected, counted, last valid held
@@ -100,7 +100,7 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
         assert node.latest[key] is not held or (node.rejected == before + 1 and node.latest[key] is held)
     else:
         assert node.latest[key] is not held  # taken
-    node._step(0, 0.0, 0)  # the node's step (publishes on the real publishers; a domain error is counted, outputs held)
-    for obj in node._last_outs.values():
+    node.step(0, 0.0, 0)  # the node's step (publishes on the real publishers; a domain error is counted, outputs held)
+    for obj in node.last_outputs.values():
         assert all_finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
     node.latest[key] = node.initial[key]  # the next example starts from the trimmed input

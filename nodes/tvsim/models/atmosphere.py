@@ -26,6 +26,18 @@ def isa(altitude_m: float, dt_isa_k: float = 0.0) -> Ambient:
     """Static temperature and pressure at a geopotential altitude (0-20 km).
 
     The day offset shifts temperature only; pressure stays ISA (the usual convention).
+
+    Parameters
+    ----------
+    altitude_m : float
+        Geopotential altitude [m], -500 to 20000.
+    dt_isa_k : float, optional
+        Day offset from ISA temperature [K].
+
+    Returns
+    -------
+    Ambient
+        Ambient static temperature [K] and pressure [Pa].
     """
     if not (-500.0 <= altitude_m <= _H_MAX):
         raise ValueError(f"altitude_m must be in [-500, {_H_MAX:g}] m (got {altitude_m!r})")

@@ -12,7 +12,20 @@ __all__ = ["lazy_exports"]
 def lazy_exports(package: str, by_module: dict[str, tuple[str, ...]]) -> tuple[list[str], Callable[[str], object],
                                                                             Callable[[], list[str]]]:
     """(``__all__``, ``__getattr__``, ``__dir__``) of ``package``: each name of ``by_module[MODULE]`` is imported
-    from ``package.MODULE`` on its first use."""
+    from ``package.MODULE`` on its first use.
+
+    Parameters
+    ----------
+    package : str
+        The package's dotted name.
+    by_module : dict[str, tuple[str, ...]]
+        Module (relative to the package) -> the names it exports.
+
+    Returns
+    -------
+    tuple
+        The package's ``__all__``, ``__getattr__`` and ``__dir__``.
+    """
     table = {name: module for module, names in by_module.items() for name in names}
 
     def getattr_(name: str):

@@ -17,7 +17,22 @@ __all__ = ["interp1"]
 
 
 def interp1(x: float, xs: Sequence[float], ys: Sequence[float]) -> float:
-    """ys(x) on the increasing breakpoints ``xs`` (a tuple or list of floats), held beyond the ends."""
+    """ys(x) on the increasing breakpoints ``xs`` (a tuple or list of floats), held beyond the ends.
+
+    Parameters
+    ----------
+    x : float
+        Where to interpolate (NaN gives NaN).
+    xs : Sequence[float]
+        Increasing breakpoints.
+    ys : Sequence[float]
+        Values at the breakpoints.
+
+    Returns
+    -------
+    float
+        Linear interpolation of ys at x, held beyond the ends.
+    """
     if x != x:  # NaN in, NaN out
         return math.nan
     n = len(xs)

@@ -21,6 +21,28 @@ def afterburner(fs: FlowStation, eff: float, dpqp_unlit: float, dpqp_lit: float,
     Lit when ``t7_k`` is above the inlet temperature or ``wf_ab`` > 0 (NaN: not given; the fuel
     flow wins when both are; ``lhv`` the fuel's heating value [J/kg]); the fuel cannot exceed what the remaining oxygen burns (overall
     far capped at stoichiometric).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The mixed stream entering the afterburner (station 64).
+    eff : float
+        Combustion efficiency [-].
+    dpqp_unlit : float
+        Total-pressure loss, unlit [-].
+    dpqp_lit : float
+        Total-pressure loss, lit [-].
+    t7_k : float
+        Exit total temperature asked for [K] (NaN: not given).
+    wf_ab : float
+        Afterburner fuel flow asked for [kg/s] (NaN: not given).
+    lhv : float
+        Lower heating value of the fuel [J/kg].
+
+    Returns
+    -------
+    tuple
+        (exit station 7, afterburner fuel flow [kg/s]).
     """
     wf = 0.0
     if not math.isnan(wf_ab) and wf_ab > 0.0:

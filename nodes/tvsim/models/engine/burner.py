@@ -17,7 +17,26 @@ __all__ = ["burn_fuel", "fuel_for_exit_temperature"]
 
 @njit(cache=True)
 def burn_fuel(fs: FlowStation, wf: float, eff: float, dpqp: float, lhv: float) -> FlowStation:
-    """Exit station after burning ``wf`` [kg/s] of a fuel of heating value ``lhv`` [J/kg] in stream ``fs``."""
+    """Exit station after burning ``wf`` [kg/s] of a fuel of heating value ``lhv`` [J/kg] in stream ``fs``.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The air entering the burner.
+    wf : float
+        Fuel flow [kg/s].
+    eff : float
+        Combustion efficiency [-].
+    dpqp : float
+        Total-pressure loss as a fraction of the inlet total pressure [-].
+    lhv : float
+        Lower heating value of the fuel [J/kg].
+
+    Returns
+    -------
+    FlowStation
+        The burner exit stream.
+    """
     w = fs.w + wf
     wa = air_flow(fs)
     far = (w - wa) / wa
@@ -28,7 +47,24 @@ def burn_fuel(fs: FlowStation, wf: float, eff: float, dpqp: float, lhv: float) -
 
 @njit(cache=True)
 def fuel_for_exit_temperature(fs: FlowStation, tt_out: float, eff: float, lhv: float) -> float:
-    """Fuel flow [kg/s] of heating value ``lhv`` [J/kg] that brings stream ``fs`` to ``tt_out`` (linear in the fuel)."""
+    """Fuel flow [kg/s] of heating value ``lhv`` [J/kg] that brings stream ``fs`` to ``tt_out`` (linear in the fuel).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The air entering the burner.
+    tt_out : float
+        Exit total temperature [K].
+    eff : float
+        Combustion efficiency [-].
+    lhv : float
+        Lower heating value of the fuel [J/kg].
+
+    Returns
+    -------
+    float
+        Fuel flow [kg/s].
+    """
     wa = air_flow(fs)
     far0 = fs.far
     # W_out h(T, far_out) = Wa (Ha(T) + far_out Hd(T)), Ha per kg air and Hd per kg fuel

@@ -18,7 +18,22 @@ __all__ = ["compress", "compress_with_bleed"]
 
 @njit(cache=True)
 def compress(fs: FlowStation, pr: float, eff: float) -> tuple[FlowStation, float]:
-    """Exit station and absorbed power [W] for pressure ratio ``pr`` at ``eff``."""
+    """Exit station and absorbed power [W] for pressure ratio ``pr`` at ``eff``.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The inlet stream.
+    pr : float
+        Total-pressure ratio out/in [-].
+    eff : float
+        Isentropic efficiency [-].
+
+    Returns
+    -------
+    tuple
+        (exit stream, absorbed power [W]).
+    """
     tt, dh = k_compress(fs.tt, pr, eff, fs.far)
     return FlowStation(fs.w, tt, fs.pt * pr, fs.far, fs.h + dh), fs.w * dh
 
@@ -27,7 +42,28 @@ def compress(fs: FlowStation, pr: float, eff: float) -> tuple[FlowStation, float
 def compress_with_bleed(
     fs: FlowStation, pr: float, eff: float, bleed_frac: float, frac_p: float, frac_w: float
 ) -> tuple[FlowStation, FlowStation, float]:
-    """(exit station without the bleed, the bleed station, absorbed power [W])."""
+    """(exit station without the bleed, the bleed station, absorbed power [W]).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The inlet stream.
+    pr : float
+        Total-pressure ratio out/in [-].
+    eff : float
+        Isentropic efficiency [-].
+    bleed_frac : float
+        Bleed mass flow as a fraction of the inlet flow [-].
+    frac_p : float
+        Where the bleed is taken, as a fraction of the pressure rise [-].
+    frac_w : float
+        The bleed's share of the work, as a fraction of the full work [-].
+
+    Returns
+    -------
+    tuple
+        (exit stream without the bleed, the bleed stream, absorbed power [W]).
+    """
     tt, dh = k_compress(fs.tt, pr, eff, fs.far)
     wb = bleed_frac * fs.w
     hb = fs.h + frac_w * dh

@@ -165,6 +165,17 @@ class ElementConstants(NamedTuple):
 
     @classmethod
     def of(cls, s: EngineSpec) -> "ElementConstants":
+        """The constants of an engine file, in this tuple's order.
+
+        Parameters
+        ----------
+        s : EngineSpec
+            The engine file's model.
+
+        Returns
+        -------
+        ElementConstants
+        """
         L, b = s.losses, s.bleeds
         return cls(*(float(v) for v in (
             L.core_duct, L.booster_duct, L.burner, L.hpt_duct, L.lpt_duct, L.bypass_duct, L.mixer_duct,
@@ -505,13 +516,38 @@ class CycleModel:
         return 5 if self.sizing.booster is not None else 4
 
     def z_design(self) -> tuple[float, ...]:
-        """Map coefficients of the design point: (Zf, [Zb], ZcH, ZtL, ZtH)."""
+        """Map coefficients of the design point: (Zf, [Zb], ZcH, ZtL, ZtH).
+
+        Returns
+        -------
+        tuple[float, ...]
+        """
         z = self.sizing
         zs = [z.fan.z_design] + ([z.booster.z_design] if z.booster else []) + [z.hpc.z_design, z.lpt.z_design, z.hpt.z_design]
         return tuple(zs)
 
     def evaluate_raw(self, nl_rel: float, nh_rel: float, z, wf: float, op: OperatingInputs, full: bool = True) -> "RawEvaluation":
-        """The compiled evaluation at these unknowns as arrays (what :meth:`point_of` names)."""
+        """The compiled evaluation at these unknowns as arrays (what :meth:`point_of` names).
+
+        Parameters
+        ----------
+        nl_rel : float
+            Low-pressure spool speed over its design speed [-].
+        nh_rel : float
+            High-pressure spool speed over its design speed [-].
+        z : sequence of float
+            Map coefficients (Zf, [Zb], ZcH, ZtL, ZtH): where each map is read on its third axis [-].
+        wf : float
+            Main-burner fuel flow [kg/s].
+        op : OperatingInputs
+            Flight condition and nozzle.
+        full : bool, optional
+            Also thrust and surge margins.
+
+        Returns
+        -------
+        RawEvaluation
+        """
         amb, fs2_t, v0 = self._freestream(op)
         nan = math.nan
         res, stations, scalars, noz, off, sm_off = _k_offdesign(
@@ -540,11 +576,40 @@ class CycleModel:
         are the LP and HP power imbalances (eq 26-27), the others the flow and pressure
         matches (eq 28-31). With ``full`` False, thrust and margins are not computed. The
         arithmetic is one compiled call (:func:`_k_offdesign`).
+
+        Parameters
+        ----------
+        nl_rel : float
+            Low-pressure spool speed over its design speed [-].
+        nh_rel : float
+            High-pressure spool speed over its design speed [-].
+        z : tuple[float, ...]
+            Map coefficients (Zf, [Zb], ZcH, ZtL, ZtH): where each map is read on its third axis [-].
+        wf : float
+            Main-burner fuel flow [kg/s].
+        op : OperatingInputs
+            Flight condition and nozzle.
+        full : bool, optional
+            Also thrust and surge margins.
+
+        Returns
+        -------
+        CyclePoint
         """
         return self.point_of(self.evaluate_raw(nl_rel, nh_rel, z, wf, op, full))
 
     def point_of(self, raw: "RawEvaluation") -> CyclePoint:
-        """The :class:`CyclePoint` of an evaluation."""
+        """The :class:`CyclePoint` of an evaluation.
+
+        Parameters
+        ----------
+        raw : RawEvaluation
+            What :meth:`evaluate_raw` returned.
+
+        Returns
+        -------
+        CyclePoint
+        """
         v = dict(zip(_SCALARS, raw.scalars.tolist()))
         sz = self.sizing
         st = {name: FlowStation(*row) for name, row in zip(OFFDESIGN_STATIONS, raw.stations.tolist())}

@@ -31,11 +31,31 @@ class FlowStation(NamedTuple):
     h: float  # total specific enthalpy [J/kg]
 
     def with_w(self, w: float) -> "FlowStation":
-        """The same stream state at mass flow ``w`` (a split or a bleed) [kg/s]."""
+        """The same stream state at mass flow ``w`` (a split or a bleed) [kg/s].
+
+        Parameters
+        ----------
+        w : float
+            Mass flow [kg/s].
+
+        Returns
+        -------
+        FlowStation
+        """
         return split(self, float(w))
 
     def with_pt(self, pt: float) -> "FlowStation":
-        """The same stream at total pressure ``pt`` (after a loss) [Pa]."""
+        """The same stream at total pressure ``pt`` (after a loss) [Pa].
+
+        Parameters
+        ----------
+        pt : float
+            Total pressure [Pa].
+
+        Returns
+        -------
+        FlowStation
+        """
         return at_pt(self, float(pt))
 
     @property
@@ -46,31 +66,95 @@ class FlowStation(NamedTuple):
 
 @njit(cache=True)
 def split(fs: FlowStation, w: float) -> FlowStation:
-    """The same stream state at mass flow ``w``: ``fs.with_w(w)``, callable from compiled code."""
+    """The same stream state at mass flow ``w``: ``fs.with_w(w)``, callable from compiled code.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+    w : float
+        Mass flow [kg/s].
+
+    Returns
+    -------
+    FlowStation
+    """
     return FlowStation(w, fs.tt, fs.pt, fs.far, fs.h)
 
 
 @njit(cache=True)
 def at_pt(fs: FlowStation, pt: float) -> FlowStation:
-    """The same stream at total pressure ``pt``: ``fs.with_pt(pt)``, callable from compiled code."""
+    """The same stream at total pressure ``pt``: ``fs.with_pt(pt)``, callable from compiled code.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+    pt : float
+        Total pressure [Pa].
+
+    Returns
+    -------
+    FlowStation
+    """
     return FlowStation(fs.w, fs.tt, pt, fs.far, fs.h)
 
 
 @njit(cache=True)
 def air_flow(fs: FlowStation) -> float:
-    """Air part of the mass flow, ``fs.w_air``, callable from compiled code [kg/s]."""
+    """Air part of the mass flow, ``fs.w_air``, callable from compiled code [kg/s].
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+
+    Returns
+    -------
+    float
+        Air mass flow [kg/s].
+    """
     return fs.w / (1.0 + fs.far)
 
 
 @njit(cache=True)
 def station(w: float, tt: float, pt: float, far: float = 0.0) -> FlowStation:
-    """A station from W, Tt, Pt and far (enthalpy from the gas model)."""
+    """A station from W, Tt, Pt and far (enthalpy from the gas model).
+
+    Parameters
+    ----------
+    w : float
+        Mass flow [kg/s].
+    tt : float
+        Total temperature [K].
+    pt : float
+        Total pressure [Pa].
+    far : float, optional
+        Fuel-air ratio [-].
+
+    Returns
+    -------
+    FlowStation
+    """
     return FlowStation(w, tt, pt, far, k_h(tt, far))
 
 
 @njit(cache=True)
 def mix(a: FlowStation, b: FlowStation) -> FlowStation:
-    """Adiabatic mixing of two streams (energy and species balance); Pt is a's."""
+    """Adiabatic mixing of two streams (energy and species balance); Pt is a's.
+
+    Parameters
+    ----------
+    a : FlowStation
+        The first stream (its total pressure is kept).
+    b : FlowStation
+        The second stream.
+
+    Returns
+    -------
+    FlowStation
+        The mixed stream.
+    """
     w = a.w + b.w
     wa = air_flow(a) + air_flow(b)
     far = (w - wa) / wa
@@ -81,5 +165,16 @@ def mix(a: FlowStation, b: FlowStation) -> FlowStation:
 
 @njit(cache=True)
 def corrected_flow(fs: FlowStation) -> float:
-    """W sqrt(Tt/288.15 K) / (Pt/101325 Pa) [kg/s]."""
+    """W sqrt(Tt/288.15 K) / (Pt/101325 Pa) [kg/s].
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+
+    Returns
+    -------
+    float
+        Corrected mass flow [kg/s].
+    """
     return fs.w * math.sqrt(fs.tt / T_STD) / (fs.pt / P_STD)

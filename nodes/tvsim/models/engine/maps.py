@@ -47,7 +47,17 @@ class MapTable:
 
 def map_from_dict(d: dict) -> MapTable:
     """The design alpha slice of one map in the format of ``config/maps/*.json`` (config/maps/README.md;
-    tvsim/loaders.py reads the files)."""
+    tvsim/loaders.py reads the files).
+
+    Parameters
+    ----------
+    d : dict
+        One map file's content (parsed JSON).
+
+    Returns
+    -------
+    MapTable
+    """
     axes = d["axes"]
     k = 0  # design alpha slice: compressors alpha=0 (index 0), turbines alpha=1 (index 0)
     speed, third = tuple(axes[1]["values"]), tuple(axes[2]["values"])
@@ -114,7 +124,22 @@ def _at_design(t: MapTable) -> tuple[float, float, float]:
 
 @njit(cache=True)
 def k_compressor_lookup(m, n_corr_rel: float, z: float):
-    """(corrected flow, PR, eff, clamped) of a scaled compressor map ``m`` (``_ScaledMap.kernel_args``)."""
+    """(corrected flow, PR, eff, clamped) of a scaled compressor map ``m`` (``_ScaledMap.kernel_args``).
+
+    Parameters
+    ----------
+    m : tuple
+        The scaled map's kernel arguments.
+    n_corr_rel : float
+        Relative corrected speed [-].
+    z : float
+        The map's third-axis coefficient (R-line), 0 at the stall line [-].
+
+    Returns
+    -------
+    tuple
+        (corrected flow [kg/s], PR [-], efficiency [-], clamped).
+    """
     speed, third, tabs, s_flow, s_pr, s_eff, s_n = m
     flow, pr, eff, off = _k_lookup(speed, third, tabs, n_corr_rel * s_n, third[0] + z * (third[-1] - third[0]))
     return s_flow * flow, 1.0 + s_pr * (pr - 1.0), s_eff * eff, off
@@ -122,7 +147,22 @@ def k_compressor_lookup(m, n_corr_rel: float, z: float):
 
 @njit(cache=True)
 def k_turbine_lookup(m, n_corr_rel: float, z: float):
-    """(flow parameter, PR, eff, clamped) of a scaled turbine map ``m`` (``_ScaledMap.kernel_args``)."""
+    """(flow parameter, PR, eff, clamped) of a scaled turbine map ``m`` (``_ScaledMap.kernel_args``).
+
+    Parameters
+    ----------
+    m : tuple
+        The scaled map's kernel arguments.
+    n_corr_rel : float
+        Relative corrected speed [-].
+    z : float
+        The map's third-axis coefficient [-].
+
+    Returns
+    -------
+    tuple
+        (flow parameter, PR [-], efficiency [-], clamped).
+    """
     speed, third, tabs, s_flow, s_pr, s_eff, s_n = m
     pr_map = third[0] + z * (third[-1] - third[0])
     flow, eff, _, off = _k_lookup(speed, third, tabs, n_corr_rel * s_n, pr_map)
@@ -131,7 +171,24 @@ def k_turbine_lookup(m, n_corr_rel: float, z: float):
 
 @njit(cache=True)
 def k_surge_margin(m, n_corr_rel: float, wc: float, pr: float):
-    """(((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0), clamped)."""
+    """(((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0), clamped).
+
+    Parameters
+    ----------
+    m : tuple
+        The scaled map's kernel arguments.
+    n_corr_rel : float
+        Relative corrected speed [-].
+    wc : float
+        Corrected flow of the operating point [kg/s].
+    pr : float
+        Pressure ratio of the operating point [-].
+
+    Returns
+    -------
+    tuple
+        (surge margin [%], clamped).
+    """
     wc_s, pr_s, _, off = k_compressor_lookup(m, n_corr_rel, 0.0)
     return ((pr_s / wc_s) / (pr / wc) - 1.0) * 100.0, off
 
@@ -185,18 +242,61 @@ class CompressorMap(_ScaledMap):
 
     @classmethod
     def scaled(cls, table: MapTable, wc_des: float, pr_des: float, eff_des: float) -> "CompressorMap":
-        """Scale so (N_rel=1, Z_des) gives the design corrected flow, PR and efficiency."""
+        """Scale so (N_rel=1, Z_des) gives the design corrected flow, PR and efficiency.
+
+        Parameters
+        ----------
+        table : MapTable
+            The unscaled map.
+        wc_des : float
+            Design corrected flow [kg/s].
+        pr_des : float
+            Design pressure ratio [-].
+        eff_des : float
+            Design isentropic efficiency [-].
+
+        Returns
+        -------
+        CompressorMap
+        """
         wc, pr, eff = _at_design(table)
         return cls(table, wc_des / wc, (pr_des - 1.0) / (pr - 1.0), eff_des / eff, table.design_speed)
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
-        """Scaled values at relative corrected speed and Z."""
+        """Scaled values at relative corrected speed and Z.
+
+        Parameters
+        ----------
+        n_corr_rel : float
+            Relative corrected speed [-].
+        z : float
+            The map's third-axis coefficient (R-line), 0 at the stall line [-].
+
+        Returns
+        -------
+        MapLookup
+        """
         flow, pr, eff, off = k_compressor_lookup(self.kernel_args, float(n_corr_rel), float(z))
         self.count(off)
         return MapLookup(flow=flow, pr=pr, eff=eff, off_map=off)
 
     def surge_margin_pct(self, n_corr_rel: float, wc: float, pr: float) -> float:
-        """((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0)."""
+        """((PR_s/Wc_s)/(PR/Wc) - 1) * 100 at constant corrected speed (stall line = Z 0).
+
+        Parameters
+        ----------
+        n_corr_rel : float
+            Relative corrected speed [-].
+        wc : float
+            Corrected flow of the operating point [kg/s].
+        pr : float
+            Pressure ratio of the operating point [-].
+
+        Returns
+        -------
+        float
+            Surge margin [%].
+        """
         sm, off = k_surge_margin(self.kernel_args, float(n_corr_rel), float(wc), float(pr))
         self.count(off)
         return sm
@@ -208,12 +308,40 @@ class TurbineMap(_ScaledMap):
 
     @classmethod
     def scaled(cls, table: MapTable, wp_des: float, pr_des: float, eff_des: float) -> "TurbineMap":
-        """Scale so (N_rel=1, Z_des) gives the design flow parameter, PR and efficiency."""
+        """Scale so (N_rel=1, Z_des) gives the design flow parameter, PR and efficiency.
+
+        Parameters
+        ----------
+        table : MapTable
+            The unscaled map.
+        wp_des : float
+            Design flow parameter.
+        pr_des : float
+            Design expansion ratio [-].
+        eff_des : float
+            Design isentropic efficiency [-].
+
+        Returns
+        -------
+        TurbineMap
+        """
         wp, eff, _ = _at_design(table)
         return cls(table, wp_des / wp, (pr_des - 1.0) / (table.design_third - 1.0), eff_des / eff, table.design_speed)
 
     def lookup(self, n_corr_rel: float, z: float) -> MapLookup:
-        """Scaled values at relative corrected speed and Z."""
+        """Scaled values at relative corrected speed and Z.
+
+        Parameters
+        ----------
+        n_corr_rel : float
+            Relative corrected speed [-].
+        z : float
+            The map's third-axis coefficient [-].
+
+        Returns
+        -------
+        MapLookup
+        """
         flow, pr, eff, off = k_turbine_lookup(self.kernel_args, float(n_corr_rel), float(z))
         self.count(off)
         return MapLookup(flow=flow, pr=pr, eff=eff, off_map=off)

@@ -22,7 +22,20 @@ __all__ = ["static_state", "area_for_mach", "mix_out"]
 
 @njit(cache=True)
 def static_state(fs: FlowStation, area_m2: float) -> tuple[float, float, bool]:
-    """(static pressure [Pa], Mach, choked) of a stream through ``area_m2`` (subsonic)."""
+    """(static pressure [Pa], Mach, choked) of a stream through ``area_m2`` (subsonic).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+    area_m2 : float
+        Flow area [m^2].
+
+    Returns
+    -------
+    tuple
+        (static pressure [Pa], Mach [-], choked).
+    """
     g, r = k_gamma(fs.tt, fs.far), k_r(fs.far)
     ff = fs.w * math.sqrt(fs.tt) / (fs.pt * area_m2)
     m, choked = k_mach_from_ff(ff, g, r, False)
@@ -34,7 +47,20 @@ def static_state(fs: FlowStation, area_m2: float) -> tuple[float, float, bool]:
 
 @njit(cache=True)
 def area_for_mach(fs: FlowStation, mach: float) -> float:
-    """Flow area [m^2] that passes ``fs`` at Mach ``mach``."""
+    """Flow area [m^2] that passes ``fs`` at Mach ``mach``.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        The stream.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    float
+        Flow area [m^2].
+    """
     g, r = k_gamma(fs.tt, fs.far), k_r(fs.far)
     return fs.w * math.sqrt(fs.tt) / (fs.pt * flow_function(mach, g, r))
 
@@ -48,7 +74,28 @@ def _impulse(fs: FlowStation, area: float, ps: float, mach: float) -> float:
 @njit(cache=True)
 def mix_out(core: FlowStation, bypass: FlowStation, a_core: float, a_bypass: float,
             st_core: tuple[float, float, bool], st_bypass: tuple[float, float, bool]) -> FlowStation:
-    """Fully mixed stream at the exit of a constant-area mixer; ``st_*`` = :func:`static_state` of each inlet."""
+    """Fully mixed stream at the exit of a constant-area mixer; ``st_*`` = :func:`static_state` of each inlet.
+
+    Parameters
+    ----------
+    core : FlowStation
+        Core stream (station 6).
+    bypass : FlowStation
+        Bypass stream (station 16).
+    a_core : float
+        Core inlet area of the mixer [m^2].
+    a_bypass : float
+        Bypass inlet area of the mixer [m^2].
+    st_core : tuple[float, float, bool]
+        Static state of the core inlet (:func:`static_state`).
+    st_bypass : tuple[float, float, bool]
+        Static state of the bypass inlet.
+
+    Returns
+    -------
+    FlowStation
+        The mixed stream.
+    """
     ps6, m6, _ = st_core
     ps16, m16, _ = st_bypass
     imp = _impulse(core, a_core, ps6, m6) + _impulse(bypass, a_bypass, ps16, m16)

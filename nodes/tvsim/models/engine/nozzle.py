@@ -45,7 +45,22 @@ class NozzleResult:
 
 @njit(cache=True)
 def throat_capacity(fs: FlowStation, a8_eff_m2: float, p_amb: float) -> tuple[float, bool]:
-    """(mass flow the throat passes [kg/s], choked) at the given effective area (eq 35)."""
+    """(mass flow the throat passes [kg/s], choked) at the given effective area (eq 35).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        Nozzle inlet stream (station 7).
+    a8_eff_m2 : float
+        Effective throat area [m^2].
+    p_amb : float
+        Ambient static pressure [Pa].
+
+    Returns
+    -------
+    tuple
+        (mass flow [kg/s], choked).
+    """
     g, r = k_gamma(fs.tt, fs.far), k_r(fs.far)
     npr = fs.pt / p_amb
     if npr >= pt_over_ps(1.0, g):  # the critical pressure ratio
@@ -66,7 +81,28 @@ def _velocity(fs: FlowStation, p: float) -> float:
 
 @njit(cache=True)
 def k_nozzle_thrust(fs: FlowStation, a8_eff_m2: float, a9_m2: float, p_amb: float, cfg: float, c_thr: float):
-    """Gross thrust and exit state (eq 37): the fields of :class:`NozzleResult`, the regime as its index in REGIMES."""
+    """Gross thrust and exit state (eq 37): the fields of :class:`NozzleResult`, the regime as its index in REGIMES.
+
+    Parameters
+    ----------
+    fs : FlowStation
+        Nozzle inlet stream (station 7).
+    a8_eff_m2 : float
+        Effective throat area [m^2].
+    a9_m2 : float
+        Exit area [m^2].
+    p_amb : float
+        Ambient static pressure [Pa].
+    cfg : float
+        Gross thrust coefficient of the undeflected nozzle [-].
+    c_thr : float
+        Thrust coefficient of deflection C_thR [-].
+
+    Returns
+    -------
+    tuple
+        The fields of :class:`NozzleResult` in order.
+    """
     g = k_gamma(fs.tt, fs.far)
     npr = fs.pt / p_amb
     if npr < pt_over_ps(1.0, g):
@@ -89,7 +125,17 @@ def k_nozzle_thrust(fs: FlowStation, a8_eff_m2: float, a9_m2: float, p_amb: floa
 
 
 def nozzle_result(values: tuple) -> NozzleResult:
-    """The :class:`NozzleResult` of the tuple :func:`k_nozzle_thrust` returns."""
+    """The :class:`NozzleResult` of the tuple :func:`k_nozzle_thrust` returns.
+
+    Parameters
+    ----------
+    values : tuple
+        What :func:`k_nozzle_thrust` returns.
+
+    Returns
+    -------
+    NozzleResult
+    """
     fg, fg_i, v, p9, ps8, m9, npr, regime, choked = values
     return NozzleResult(fg, fg_i, v, p9, ps8, m9, npr, REGIMES[regime], bool(choked))
 
@@ -97,5 +143,25 @@ def nozzle_result(values: tuple) -> NozzleResult:
 def nozzle_thrust(
     fs: FlowStation, a8_eff_m2: float, a9_m2: float, p_amb: float, cfg: float, c_thr: float
 ) -> NozzleResult:
-    """Gross thrust and exit state (eq 37)."""
+    """Gross thrust and exit state (eq 37).
+
+    Parameters
+    ----------
+    fs : FlowStation
+        Nozzle inlet stream (station 7).
+    a8_eff_m2 : float
+        Effective throat area [m^2].
+    a9_m2 : float
+        Exit area [m^2].
+    p_amb : float
+        Ambient static pressure [Pa].
+    cfg : float
+        Gross thrust coefficient of the undeflected nozzle [-].
+    c_thr : float
+        Thrust coefficient of deflection C_thR [-].
+
+    Returns
+    -------
+    NozzleResult
+    """
     return nozzle_result(k_nozzle_thrust(fs, float(a8_eff_m2), float(a9_m2), float(p_amb), float(cfg), float(c_thr)))

@@ -89,7 +89,24 @@ def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def fd_jacobian(fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, r0: np.ndarray, step: float = 1e-6) -> np.ndarray:
-    """Forward-difference Jacobian d fun / d x at ``x`` (``r0`` = fun(x))."""
+    """Forward-difference Jacobian d fun / d x at ``x`` (``r0`` = fun(x)).
+
+    Parameters
+    ----------
+    fun : Callable[[ndarray], ndarray]
+        Residual function.
+    x : ndarray
+        Where to differentiate.
+    r0 : ndarray
+        fun(x).
+    step : float, optional
+        Relative step (at least this much absolute).
+
+    Returns
+    -------
+    ndarray
+        The n x n Jacobian.
+    """
     n = x.size
     jac = np.empty((r0.size, n))
     for k in range(n):

@@ -68,7 +68,18 @@ def _residual(model: CycleModel, setting: PowerSetting, op: OperatingInputs, hol
 
 
 def design_unknowns(model: CycleModel) -> np.ndarray:
-    """The unknowns at the design point."""
+    """The unknowns at the design point.
+
+    Parameters
+    ----------
+    model : CycleModel
+        The cycle.
+
+    Returns
+    -------
+    ndarray
+        (NL_rel, NH_rel, Z..., Wf) of the design point.
+    """
     return np.array((1.0, 1.0) + model.z_design() + (1.0,))
 
 
@@ -95,6 +106,25 @@ def solve_steady(
     Starts from ``u0`` (default: the design point). If Newton fails from there, walks a
     straight path from the design condition and power to the target in 4, 8, then 16
     steps (continuation), each step starting from the last solution.
+
+    Parameters
+    ----------
+    model : CycleModel
+        The cycle.
+    setting : PowerSetting
+        What the power is set by (fuel flow, T41 or NH).
+    op : OperatingInputs
+        Flight condition and nozzle.
+    u0 : ndarray | None, optional
+        Start of the iteration (default: the design unknowns).
+    tol : float, optional
+        Convergence: largest residual [-].
+    hold_nl_rpm : float | None, optional
+        Hold NL at this speed by A8 [rpm] (A8 then an unknown).
+
+    Returns
+    -------
+    SteadyResult
     """
     d = model.design_point
     start = design_unknowns(model) if u0 is None else np.asarray(u0, dtype=float)
@@ -147,6 +177,23 @@ def pla_setting(
     dry..max AB: dry T41 and T7 linear from the minimum to the maximum afterburner
     temperature; the A8 returned is the first guess sqrt(T7/T7_dry) of the opening that
     holds NL (``solve_steady(hold_nl_rpm=...)`` makes it exact).
+
+    Parameters
+    ----------
+    model : CycleModel
+        The cycle.
+    pla_deg : float
+        Power lever angle [deg].
+    altitude_m : float
+        Altitude [m].
+    mach : float
+        Flight Mach number [-].
+    dt_isa_k : float, optional
+        Day offset from ISA [K].
+
+    Returns
+    -------
+    tuple[PowerSetting, float | None, float]
     """
     sch = model.spec.pla
     if sch is None:
@@ -179,6 +226,31 @@ def solve_pla(
     Dry: the T41 setting at ``a8_m2`` (default the design A8). Afterburning: the max-dry
     point first, then the lit point from it with A8 free to hold the max-dry NL (unless
     ``a8_m2`` is given, which fixes A8 instead).
+
+    Parameters
+    ----------
+    model : CycleModel
+        The cycle.
+    pla_deg : float
+        Power lever angle [deg].
+    altitude_m : float
+        Altitude [m].
+    mach : float
+        Flight Mach number [-].
+    dt_isa_k : float, optional
+        Day offset from ISA [K].
+    a8_m2 : float | None, optional
+        Throat area [m^2] (default: the design A8 dry, free to hold NL lit).
+    c_a8e : float, optional
+        Flow coefficient of the throat under deflection C_A8e [-].
+    c_thr : float, optional
+        Thrust coefficient of deflection C_thR [-].
+    vector_eff_rad : float, optional
+        Effective vector angle [rad].
+
+    Returns
+    -------
+    SteadyResult
     """
     a8 = model.sizing.a8_m2 if a8_m2 is None else a8_m2
     common = dict(altitude_m=altitude_m, mach=mach, dt_isa_k=dt_isa_k, c_a8e=c_a8e, c_thr=c_thr,

@@ -76,7 +76,19 @@ class Engine:
         self.tol = tol or model.spec.step_tol
 
     def initial_state(self, inputs: EngineInputs, t_s: float = 0.0) -> EngineState:
-        """The steady state at the given fuel flow and nozzle, as a transient start."""
+        """The steady state at the given fuel flow and nozzle, as a transient start.
+
+        Parameters
+        ----------
+        inputs : EngineInputs
+            Fuel flows and nozzle.
+        t_s : float, optional
+            Time of the state [s].
+
+        Returns
+        -------
+        EngineState
+        """
         res = solve_steady(self.model, PowerSetting("wf", inputs.wf_kg_s), inputs.op)
         if not res.success:
             raise DomainError(f"no steady state to start from: {res.message}")
@@ -115,7 +127,22 @@ class Engine:
         return dnl, dnh  # eq 32
 
     def step(self, state: EngineState, inputs: EngineInputs, dt_s: float | None = None) -> EngineState:
-        """Advance one step with inputs held; never raises on a failed solve."""
+        """Advance one step with inputs held; never raises on a failed solve.
+
+        Parameters
+        ----------
+        state : EngineState
+            The state at the start of the step.
+        inputs : EngineInputs
+            Fuel flows and nozzle, held over the step.
+        dt_s : float | None, optional
+            Step [s] (default: the engine file's).
+
+        Returns
+        -------
+        EngineState
+            The state at the end of the step.
+        """
         dt = dt_s or self.dt_s
         z0 = state.z if state.z_prev is None else tuple(2.0 * a - b for a, b in zip(state.z, state.z_prev))  # linear predictor
         res, p = self._solve_at(state.nl_rpm, state.nh_rpm, z0, state.jacobian, inputs)

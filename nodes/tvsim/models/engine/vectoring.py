@@ -15,7 +15,18 @@ __all__ = ["paper_coefficients"]
 
 
 def paper_coefficients(vector_deg: float) -> tuple[float, float, float]:
-    """(C_A8e, C_thR, effective vector angle [rad]) at a geometric deflection [deg]."""
+    """(C_A8e, C_thR, effective vector angle [rad]) at a geometric deflection [deg].
+
+    Parameters
+    ----------
+    vector_deg : float
+        Geometric deflection angle [deg].
+
+    Returns
+    -------
+    tuple of float
+        (C_A8e [-], C_thR [-], effective vector angle [rad]).
+    """
     x = min(abs(vector_deg), 25.0) / 20.0
     c_a8e = 1.0 - 0.065 * x ** 3  # eq 34 values of the paper: ~0.8 % at 10 deg, 6.5 % at 20 deg
     c_thr = 1.0 - 0.005 * x ** 2  # eq 36: -0.5 % at 20 deg

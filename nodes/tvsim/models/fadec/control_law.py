@@ -109,19 +109,63 @@ class Fadec:
         self._ab_tab = (arr(ab.pla_deg), arr(ab.wf_over_p3))
 
     def demands(self, pla_deg: float, tt2_k: float) -> tuple[float, float]:
-        """(NH, NL) physical demands [rpm] from the corrected schedules."""
+        """(NH, NL) physical demands [rpm] from the corrected schedules.
+
+        Parameters
+        ----------
+        pla_deg : float
+            Power lever angle [deg].
+        tt2_k : float
+            Fan inlet total temperature [K].
+
+        Returns
+        -------
+        tuple of float
+            (NH, NL) demands [rpm].
+        """
         s = self.cfg.schedules
         pla = min(pla_deg, s.pla_deg[-1])
         th = math.sqrt(tt2_k / 288.15)
         return interp1(pla, *self._nh_tab) * th, interp1(pla, *self._nl_tab) * th
 
     def a8_scheduled(self, wf_ab_kg_s: float, p3_pa: float) -> float:
-        """Open-loop A8 for the afterburner fuel being delivered [m^2]."""
+        """Open-loop A8 for the afterburner fuel being delivered [m^2].
+
+        Parameters
+        ----------
+        wf_ab_kg_s : float
+            Afterburner fuel flow delivered [kg/s].
+        p3_pa : float
+            HPC delivery pressure [Pa].
+
+        Returns
+        -------
+        float
+            A8 [m^2].
+        """
         return interp1(wf_ab_kg_s / max(p3_pa * 1e-6, 1e-3), *self._a8_tab)
 
     def initial_state(self, wf_kg_s: float, a8_geom_m2: float, wf_ab_kg_s: float = 0.0, vector_deg: float = 0.0,
                       sensed: Sensed | None = None) -> FadecState:
-        """Bumpless start from a trimmed engine (the trim absorbs the A8 the trim found)."""
+        """Bumpless start from a trimmed engine (the trim absorbs the A8 the trim found).
+
+        Parameters
+        ----------
+        wf_kg_s : float
+            Trimmed main fuel flow [kg/s].
+        a8_geom_m2 : float
+            Trimmed geometric throat area [m^2].
+        wf_ab_kg_s : float, optional
+            Trimmed afterburner fuel flow [kg/s].
+        vector_deg : float, optional
+            Trimmed vector angle [deg].
+        sensed : Sensed | None, optional
+            The first reading (sets the held values and the compensated trim).
+
+        Returns
+        -------
+        FadecState
+        """
         a8_eff, c_ff = a8_geom_m2, 1.0
         if self.mode == "compensated":
             if sensed is None:
@@ -140,7 +184,22 @@ class Fadec:
                 lim.t41_max_k - s.t41_k, s.sm_hpc_pct - lim.sm_hpc_min_pct, nl_d - s.nl_rpm)
 
     def vector_step(self, current_deg: float, demand_deg: float, dt: float) -> float:
-        """The vector-angle command after one step of ``dt`` toward the demand: range, then rate."""
+        """The vector-angle command after one step of ``dt`` toward the demand: range, then rate.
+
+        Parameters
+        ----------
+        current_deg : float
+            The command now [deg].
+        demand_deg : float
+            The pilot's demand [deg].
+        dt : float
+            Time step [s].
+
+        Returns
+        -------
+        float
+            The next command [deg].
+        """
         lim = self.cfg.limits
         target = min(max(demand_deg, -lim.vector_range_deg), lim.vector_range_deg)
         dv = lim.vector_rate_deg_s * dt
@@ -149,12 +208,42 @@ class Fadec:
     def hold(self, state: FadecState, last: FadecOutput, dt: float) -> tuple[FadecState, FadecOutput]:
         """Accommodation of a lost engine input (docs/FAULTS.md): the last fuel and A8 commands held (the fuel never
         raised), the vector angle stepped toward neutral at its rate; the state follows the angle, so the return to
-        :meth:`step` is bumpless."""
+        :meth:`step` is bumpless.
+
+        Parameters
+        ----------
+        state : FadecState
+            The controller state.
+        last : FadecOutput
+            The last commands.
+        dt : float
+            Time step [s].
+
+        Returns
+        -------
+        tuple
+            (new state, the held commands).
+        """
         out = replace(last, vector_cmd_deg=self.vector_step(state.vector_deg, 0.0, dt))
         return replace(state, vector_deg=out.vector_cmd_deg), out
 
     def step(self, state: FadecState, s: Sensed, dt: float) -> tuple[FadecState, FadecOutput]:
-        """One control step of ``dt`` seconds."""
+        """One control step of ``dt`` seconds.
+
+        Parameters
+        ----------
+        state : FadecState
+            The controller state.
+        s : Sensed
+            This step's readings.
+        dt : float
+            Time step [s].
+
+        Returns
+        -------
+        tuple
+            (new state, commands).
+        """
         cfg, lim, g = self.cfg, self.cfg.limits, self.cfg.gains
         errs = self._errors(s)
         prev = state.prev_errors

@@ -10,6 +10,8 @@ __all__ = ["ControllerConfig"]
 
 
 class Schedules(StrictModel):
+    """Corrected speed demands against PLA: NH and NL [rpm] at each PLA breakpoint [deg], increasing."""
+
     pla_deg: tuple[float, ...]
     nh_corr_rpm: tuple[float, ...]
     nl_corr_rpm: tuple[float, ...]
@@ -25,6 +27,8 @@ class Schedules(StrictModel):
 
 
 class Afterburner(StrictModel):
+    """Afterburner: the PLA it lights at [deg], its fuel schedule Wf_ab/P3 against PLA, and the fuel's rate limit [kg/s^2]."""
+
     pla_light_deg: float = Field(ge=30.0, le=120.0)
     pla_deg: tuple[float, ...]
     wf_over_p3: tuple[float, ...]
@@ -38,6 +42,8 @@ class Afterburner(StrictModel):
 
 
 class A8Schedule(StrictModel):
+    """Open-loop A8 [m^2] against Wf_ab/P3, and the largest trim of it the NL loop may add (a fraction)."""
+
     wf_ab_over_p3: tuple[float, ...]
     a8_m2: tuple[float, ...]
     trim_max: float = Field(gt=0.0, le=0.5)
@@ -50,6 +56,9 @@ class A8Schedule(StrictModel):
 
 
 class Limits(StrictModel):
+    """Limit protection: the largest T41, NH and NL, the smallest HPC surge margin, the fuel flow's
+    range and rates, the A8 range and rate, the vector rate."""
+
     t41_max_k: float = Field(gt=800.0, le=2300.0)
     nh_max_rpm: float = Field(gt=0.0)
     nl_max_rpm: float = Field(gt=0.0)
@@ -66,11 +75,15 @@ class Limits(StrictModel):
 
 
 class Gain(StrictModel):
+    """One PI loop's proportional and integral gains (in the loop's units)."""
+
     kp: float = Field(ge=0.0)
     ki: float = Field(ge=0.0)
 
 
 class Gains(StrictModel):
+    """The loops' gains: NH by fuel, the NH, NL, T41 and surge-margin limiters, NL by A8."""
+
     nh: Gain
     nh_max: Gain
     nl_max: Gain

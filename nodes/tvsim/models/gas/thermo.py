@@ -107,35 +107,119 @@ def _s(a, t: float) -> float:
 
 @njit(cache=True)
 def k_h(t: float, far: float) -> float:
+    """Compiled :meth:`Gas.h`: specific enthalpy, absolute [J/kg].
+
+    Parameters
+    ----------
+    t : float
+        Temperature [K].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        Specific enthalpy [J/kg].
+    """
     a, d = _sets(t)
     return (_h(a, t) + far * _h(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
 def k_cp(t: float, far: float) -> float:
+    """Compiled :meth:`Gas.cp`: specific heat at constant pressure.
+
+    Parameters
+    ----------
+    t : float
+        Temperature [K].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        cp [J/(kg K)].
+    """
     a, d = _sets(t)
     return (_cp(a, t) + far * _cp(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
 def k_phi(t: float, far: float) -> float:
+    """Compiled :meth:`Gas.phi`: the entropy function s0(T).
+
+    Parameters
+    ----------
+    t : float
+        Temperature [K].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        phi [J/(kg K)].
+    """
     a, d = _sets(t)
     return (_s(a, t) + far * _s(d, t)) / (1.0 + far)
 
 
 @njit(cache=True)
 def k_r(far: float) -> float:
+    """Compiled :meth:`Gas.r`: the gas constant of the stream.
+
+    Parameters
+    ----------
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        R [J/(kg K)].
+    """
     return (_R_AIR + far * _R_DLT) / (1.0 + far)
 
 
 @njit(cache=True)
 def k_gamma(t: float, far: float) -> float:
+    """Compiled :meth:`Gas.gamma`: the ratio of specific heats.
+
+    Parameters
+    ----------
+    t : float
+        Temperature [K].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        gamma [-].
+    """
     cp = k_cp(t, far)
     return cp / (cp - k_r(far))
 
 
 @njit(cache=True)
 def k_t_from_h(h: float, far: float, t_guess: float) -> float:
+    """Compiled :meth:`Gas.t_from_h`: the temperature of an enthalpy (Newton on cp).
+
+    Parameters
+    ----------
+    h : float
+        Specific enthalpy, absolute [J/kg].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+    t_guess : float
+        Start of the Newton iteration [K].
+
+    Returns
+    -------
+    float
+        Temperature [K], held inside 150-3500 K.
+    """
     t = min(max(t_guess, _T_MIN), _T_MAX)
     inv = 1.0 / (1.0 + far)
     for _ in range(30):  # Newton on cp
@@ -149,6 +233,22 @@ def k_t_from_h(h: float, far: float, t_guess: float) -> float:
 
 @njit(cache=True)
 def k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
+    """Compiled :meth:`Gas.t_from_phi`: the temperature of an entropy function value (Newton on cp/T).
+
+    Parameters
+    ----------
+    phi : float
+        Entropy function [J/(kg K)].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+    t_guess : float
+        Start of the Newton iteration [K].
+
+    Returns
+    -------
+    float
+        Temperature [K], held inside 150-3500 K.
+    """
     t = min(max(t_guess, _T_MIN), _T_MAX)
     for _ in range(30):  # Newton on cp/T
         dt = (k_phi(t, far) - phi) * t / k_cp(t, far)
@@ -160,6 +260,22 @@ def k_t_from_phi(phi: float, far: float, t_guess: float) -> float:
 
 @njit(cache=True)
 def k_isentropic_t(t1: float, p_ratio: float, far: float) -> float:
+    """Compiled :meth:`Gas.isentropic_t`: the temperature after an isentropic step.
+
+    Parameters
+    ----------
+    t1 : float
+        Temperature before the step [K].
+    p_ratio : float
+        p2/p1 [-].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        Temperature after the step [K].
+    """
     phi2 = k_phi(t1, far) + k_r(far) * math.log(p_ratio)
     g = k_gamma(t1, far)
     return k_t_from_phi(phi2, far, t1 * p_ratio ** ((g - 1.0) / g))
@@ -167,6 +283,24 @@ def k_isentropic_t(t1: float, p_ratio: float, far: float) -> float:
 
 @njit(cache=True)
 def k_compress(t1: float, pr: float, eff: float, far: float):
+    """Compiled :meth:`Gas.compress`: adiabatic compression.
+
+    Parameters
+    ----------
+    t1 : float
+        Temperature before the step [K].
+    pr : float
+        p2/p1 [-].
+    eff : float
+        Isentropic efficiency [-].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    tuple
+        (t2 [K], specific work h2 - h1 [J/kg]).
+    """
     h1 = k_h(t1, far)
     dh = (k_h(k_isentropic_t(t1, pr, far), far) - h1) / eff
     return k_t_from_h(h1 + dh, far, t1 * pr ** 0.3), dh
@@ -174,6 +308,24 @@ def k_compress(t1: float, pr: float, eff: float, far: float):
 
 @njit(cache=True)
 def k_expand(t1: float, pr: float, eff: float, far: float):
+    """Compiled :meth:`Gas.expand`: adiabatic expansion.
+
+    Parameters
+    ----------
+    t1 : float
+        Temperature before the step [K].
+    pr : float
+        p1/p2 > 1 [-].
+    eff : float
+        Isentropic efficiency [-].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    tuple
+        (t2 [K], specific work h1 - h2 > 0 [J/kg]).
+    """
     h1 = k_h(t1, far)
     dh = (h1 - k_h(k_isentropic_t(t1, 1.0 / pr, far), far)) * eff
     return k_t_from_h(h1 - dh, far, t1 * pr ** -0.25), dh
@@ -181,6 +333,24 @@ def k_expand(t1: float, pr: float, eff: float, far: float):
 
 @njit(cache=True)
 def k_work_to_pr(t1: float, dh: float, eff: float, far: float) -> float:
+    """Compiled :meth:`Gas.work_to_pr`: the expansion ratio of a turbine's specific work.
+
+    Parameters
+    ----------
+    t1 : float
+        Inlet temperature [K].
+    dh : float
+        Specific work delivered [J/kg].
+    eff : float
+        Isentropic efficiency [-].
+    far : float
+        Fuel-air ratio of the stream [-] (0: dry air).
+
+    Returns
+    -------
+    float
+        p1/p2 [-].
+    """
     t2s = k_t_from_h(k_h(t1, far) - dh / eff, far, t1 * 0.8)
     return math.exp((k_phi(t1, far) - k_phi(t2s, far)) / k_r(far))
 
@@ -197,7 +367,18 @@ burner's reactant enthalpy left at its default) [J/kg]."""
 
 
 def fuel_enthalpy_j_kg(lhv_j_kg: float) -> float:
-    """Absolute enthalpy at 298.15 K of a CH_1.9167 fuel of lower heating value ``lhv_j_kg`` [J/kg]."""
+    """Absolute enthalpy at 298.15 K of a CH_1.9167 fuel of lower heating value ``lhv_j_kg`` [J/kg].
+
+    Parameters
+    ----------
+    lhv_j_kg : float
+        Lower heating value at 298.15 K [J/kg].
+
+    Returns
+    -------
+    float
+        Absolute enthalpy of the fuel [J/kg].
+    """
     return lhv_j_kg + H_PRODUCTS_J_KG
 FAR_STOICH = -_air_moles()["O2"] / _fuel_delta_moles()["O2"]
 """Stoichiometric fuel-air ratio of the kerosene [-]."""
@@ -218,23 +399,86 @@ class Gas:
 
     # -- properties ---------------------------------------------------------------------
     def h(self, t: float, far: float = 0.0) -> float:
-        """Specific enthalpy, absolute (formation included) [J/kg]."""
+        """Specific enthalpy, absolute (formation included) [J/kg].
+
+        Parameters
+        ----------
+        t : float
+            Temperature [K].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            Specific enthalpy [J/kg].
+        """
         return k_h(float(t), float(far))
 
     def cp(self, t: float, far: float = 0.0) -> float:
-        """Specific heat at constant pressure [J/(kg K)]."""
+        """Specific heat at constant pressure [J/(kg K)].
+
+        Parameters
+        ----------
+        t : float
+            Temperature [K].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            cp [J/(kg K)].
+        """
         return k_cp(float(t), float(far))
 
     def phi(self, t: float, far: float = 0.0) -> float:
-        """Entropy function s0(T) at fixed composition [J/(kg K)]."""
+        """Entropy function s0(T) at fixed composition [J/(kg K)].
+
+        Parameters
+        ----------
+        t : float
+            Temperature [K].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            phi [J/(kg K)].
+        """
         return k_phi(float(t), float(far))
 
     def r(self, far: float = 0.0) -> float:
-        """Gas constant [J/(kg K)]."""
+        """Gas constant [J/(kg K)].
+
+        Parameters
+        ----------
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            R [J/(kg K)].
+        """
         return k_r(float(far))
 
     def gamma(self, t: float, far: float = 0.0) -> float:
-        """Ratio of specific heats [-]."""
+        """Ratio of specific heats [-].
+
+        Parameters
+        ----------
+        t : float
+            Temperature [K].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            gamma [-].
+        """
         return k_gamma(float(t), float(far))
 
     @property
@@ -249,33 +493,123 @@ class Gas:
 
     # -- inversions ---------------------------------------------------------------------
     def t_from_h(self, h: float, far: float = 0.0, t_guess: float = 800.0) -> float:
-        """Temperature with enthalpy ``h`` (Newton on cp) [K]."""
+        """Temperature with enthalpy ``h`` (Newton on cp) [K].
+
+        Parameters
+        ----------
+        h : float
+            Specific enthalpy, absolute [J/kg].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+        t_guess : float, optional
+            Start of the Newton iteration [K].
+
+        Returns
+        -------
+        float
+            Temperature [K].
+        """
         return k_t_from_h(float(h), float(far), float(t_guess))
 
     def t_from_phi(self, phi: float, far: float = 0.0, t_guess: float = 800.0) -> float:
-        """Temperature with entropy function ``phi`` (Newton on cp/T) [K]."""
+        """Temperature with entropy function ``phi`` (Newton on cp/T) [K].
+
+        Parameters
+        ----------
+        phi : float
+            Entropy function [J/(kg K)].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+        t_guess : float, optional
+            Start of the Newton iteration [K].
+
+        Returns
+        -------
+        float
+            Temperature [K].
+        """
         return k_t_from_phi(float(phi), float(far), float(t_guess))
 
     def isentropic_t(self, t1: float, p_ratio: float, far: float = 0.0) -> float:
-        """Temperature after an isentropic step from t1 by p2/p1 = ``p_ratio`` [K]."""
+        """Temperature after an isentropic step from t1 by p2/p1 = ``p_ratio`` [K].
+
+        Parameters
+        ----------
+        t1 : float
+            Temperature before the step [K].
+        p_ratio : float
+            p2/p1 [-].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            Temperature after the step [K].
+        """
         return k_isentropic_t(float(t1), float(p_ratio), float(far))
 
     def compress(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic compression by ``pr`` with isentropic efficiency ``eff``.
 
-        Returns (t2 [K], specific work h2 - h1 [J/kg]).
+        Parameters
+        ----------
+        t1 : float
+            Temperature before the step [K].
+        pr : float
+            p2/p1 [-].
+        eff : float
+            Isentropic efficiency [-].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        tuple of float
+            (t2 [K], h2 - h1 [J/kg]).
         """
         return k_compress(float(t1), float(pr), float(eff), float(far))
 
     def expand(self, t1: float, pr: float, eff: float, far: float = 0.0) -> tuple[float, float]:
         """Adiabatic expansion by ``pr`` = p1/p2 > 1 with isentropic efficiency ``eff``.
 
-        Returns (t2 [K], specific work h1 - h2 > 0 [J/kg]).
+        Parameters
+        ----------
+        t1 : float
+            Temperature before the step [K].
+        pr : float
+            p1/p2 > 1 [-].
+        eff : float
+            Isentropic efficiency [-].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        tuple of float
+            (t2 [K], h1 - h2 [J/kg]).
         """
         return k_expand(float(t1), float(pr), float(eff), float(far))
 
     def work_to_pr(self, t1: float, dh: float, eff: float, far: float = 0.0) -> float:
-        """Expansion ratio p1/p2 of a turbine that delivers ``dh`` [J/kg] at ``eff``."""
+        """Expansion ratio p1/p2 of a turbine that delivers ``dh`` [J/kg] at ``eff``.
+
+        Parameters
+        ----------
+        t1 : float
+            Inlet temperature [K].
+        dh : float
+            Specific work delivered [J/kg].
+        eff : float
+            Isentropic efficiency [-].
+        far : float, optional
+            Fuel-air ratio of the stream [-] (0: dry air).
+
+        Returns
+        -------
+        float
+            p1/p2 [-].
+        """
         return k_work_to_pr(float(t1), float(dh), float(eff), float(far))
 
 

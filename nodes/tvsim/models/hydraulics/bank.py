@@ -50,7 +50,13 @@ class Faults:
     open_wire: tuple[bool, bool, bool, bool] = (False, False, False, False)
 
     def any(self) -> np.ndarray:
-        """Per channel: any fault active."""
+        """Per channel: any fault active.
+
+        Returns
+        -------
+        ndarray of bool
+            Per channel.
+        """
         return np.array([a or b or (c != 0.0) or d or e for a, b, c, d, e in zip(
             self.supply_loss, self.stuck_spool, self.sensor_bias_m, self.sensor_freeze, self.open_wire)])
 
@@ -76,10 +82,12 @@ class BankState:
 
     @property
     def position_m(self) -> np.ndarray:
+        """Piston positions [m]."""
         return self.y[:, 0]
 
     @property
     def velocity_m_s(self) -> np.ndarray:
+        """Piston velocities [m/s]."""
         return self.y[:, 1]
 
 
@@ -115,6 +123,30 @@ def feedforward_current(v, f_load, aa, ab, ps, pr, k_or, i_rated):
     With u = |v| / (K_or |s|): u^2 (Aa^3 + Ab^3) = ps Aa - pr Ab + F extending (supply -> A),
     ps Ab - pr Aa - F retracting (supply -> B). Past the stall load (u^2 <= 0) it is held at 1 %
     of the no-load value (full opening, the valve saturates anyway).
+
+    Parameters
+    ----------
+    v : float
+        Piston velocity asked for [m/s].
+    f_load : float
+        Load on the piston [N].
+    aa : float
+        Cap-side piston area [m^2].
+    ab : float
+        Rod-side piston area [m^2].
+    ps : float
+        Supply pressure [Pa].
+    pr : float
+        Return pressure [Pa].
+    k_or : float
+        Orifice coefficient of the metering lands [m^3/(s Pa^0.5)] at full opening.
+    i_rated : float
+        Rated valve current [A].
+
+    Returns
+    -------
+    float
+        Valve current [A].
     """
     den = aa ** 3 + ab ** 3
     if v > 0.0:
@@ -214,6 +246,16 @@ def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
     w_h = sqrt(beta (Aa^2/Va + Ab^2/Vb) / m); valve poles |w_v|; the orifice pressure-flow
     pole beta K_c / V at full opening near the laminar transition (its largest slope).
     RK4 is stable for |lambda h| < 2.78 on the imaginary axis.
+
+    Parameters
+    ----------
+    cfg : ActuatorConfig
+        The actuator file.
+
+    Returns
+    -------
+    dict of str to float
+        Eigenvalue magnitudes [rad/s] and the RK4 margin [-].
     """
     h = cfg.integration.substep_s
     out: dict[str, float] = {"substep_s": h}
@@ -268,7 +310,19 @@ class ActuatorBank:
         self._zero_rates = np.zeros((0, 0))  # command-rate feed-forward off (the kernel only reads it)
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
-        """At rest at ``positions_m`` with chamber pressures holding ``loads_n``."""
+        """At rest at ``positions_m`` with chamber pressures holding ``loads_n``.
+
+        Parameters
+        ----------
+        positions_m : array_like, optional
+            Piston positions [m] (default: mid-stroke).
+        loads_n : array_like, optional
+            Loads [N] (default: none).
+
+        Returns
+        -------
+        BankState
+        """
         n = len(self.channels)
         x = np.zeros(n) if positions_m is None else np.asarray(positions_m, dtype=float)
         f = np.zeros(n) if loads_n is None else np.asarray(loads_n, dtype=float)
@@ -335,6 +389,26 @@ class ActuatorBank:
         :class:`Faults` or a sequence of n; ``command_rates_m_s`` (n, channels) switches on the
         command-rate feed-forward. Returns the final state and the piston positions [m] after
         each period, shape (n, channels). The same bits as n calls of :meth:`step`.
+
+        Parameters
+        ----------
+        state : BankState
+            The state at the start.
+        dt_s : float
+            Bus period [s].
+        commands_m : array_like
+            Commands [m], shape (n, channels).
+        loads_n : array_like
+            Loads [N], shape (n, channels).
+        faults : Faults or sequence of Faults, optional
+            Fault inputs (one for all steps, or one per step for :meth:`run`).
+        command_rates_m_s : array_like, optional
+            Command rates [m/s] for the feed-forward (None: off).
+
+        Returns
+        -------
+        tuple
+            (final state, positions [m] after each period).
         """
         cmd, load = np.atleast_2d(np.asarray(commands_m, dtype=float)), np.atleast_2d(np.asarray(loads_n, dtype=float))
         n_steps, n = cmd.shape[0], len(self.channels)
@@ -372,6 +446,25 @@ class ActuatorBank:
         """Advance ``dt_s`` (a whole number of substeps, at least one) and return the new state.
 
         ``command_rates_m_s`` (per channel, optional) switches on the command-rate feed-forward.
+
+        Parameters
+        ----------
+        state : BankState
+            The state at the start.
+        dt_s : float
+            Step [s].
+        commands_m : array_like
+            Stroke commands [m], one per running channel (rows of them for :meth:`run`).
+        loads_n : array_like
+            Loads on the pistons [N], as the commands.
+        faults : Faults, optional
+            Fault inputs (one for all steps, or one per step for :meth:`run`).
+        command_rates_m_s : array_like, optional
+            Command rates [m/s] for the feed-forward (None: off).
+
+        Returns
+        -------
+        BankState
         """
         rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
         return self.run(state, dt_s, np.asarray(commands_m, dtype=float)[None], np.asarray(loads_n, dtype=float)[None],

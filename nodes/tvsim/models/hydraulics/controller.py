@@ -15,7 +15,40 @@ __all__ = ["pid"]
 
 @njit(cache=True, error_model="numpy")
 def pid(cmd, meas, integ, dfilt, dt, kp, ki, kd, wd, band, i_max, i_ff=0.0):
-    """(current [A], new integrator, new derivative-filter state, saturated)."""
+    """(current [A], new integrator, new derivative-filter state, saturated).
+
+    Parameters
+    ----------
+    cmd : float
+        Position command [m].
+    meas : float
+        Measured position [m].
+    integ : float
+        Integrator [m s].
+    dfilt : float
+        Derivative-filter state [m].
+    dt : float
+        Time step [s].
+    kp : float
+        Proportional gain [A/m].
+    ki : float
+        Integral gain [A/(m s)].
+    kd : float
+        Derivative gain [A s/m].
+    wd : float
+        Derivative filter bandwidth [rad/s].
+    band : float
+        Integrate only while the error is below this [m].
+    i_max : float
+        Current limit [A].
+    i_ff : float, optional
+        Feed-forward current [A].
+
+    Returns
+    -------
+    tuple
+        (current [A], integrator, derivative-filter state, saturated).
+    """
     e = cmd - meas
     # filtered derivative of -meas: dfilt tracks meas through a first-order lag
     d = -wd * (meas - dfilt)

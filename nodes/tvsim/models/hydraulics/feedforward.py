@@ -24,7 +24,20 @@ class CommandRate:
         self._rate = np.zeros(n)
 
     def rate(self, t: float, command: np.ndarray) -> np.ndarray:
-        """The rate at time ``t`` [s] of the held ``command`` [m]."""
+        """The rate at time ``t`` [s] of the held ``command`` [m].
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        command : ndarray
+            The held commands [m], one per channel.
+
+        Returns
+        -------
+        ndarray
+            The rate [m/s] per channel.
+        """
         if self._last is None:
             self._last = command.copy()
         elif np.any(command != self._last):

@@ -16,6 +16,9 @@ CHANNELS = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
 
 
 class Fluid(StrictModel):
+    """The hydraulic fluid: density [kg/m^3], bulk modulus [Pa], vapour pressure [Pa], the
+    laminar-turbulent transition of the orifice law [Pa]."""
+
     density_kg_m3: float = Field(gt=500.0, le=1200.0)
     bulk_modulus_pa: float = Field(gt=1e8, le=3e9)
     vapour_pressure_pa: float = Field(ge=0.0, le=1e5)
@@ -23,6 +26,8 @@ class Fluid(StrictModel):
 
 
 class Supply(StrictModel):
+    """Supply and return pressures [Pa]."""
+
     pressure_pa: float = Field(gt=1e6, le=50e6)
     return_pa: float = Field(ge=0.0, le=2e6)
 
@@ -48,16 +53,23 @@ class Relief(StrictModel):
 
 
 class Integration(StrictModel):
+    """The fixed substep of the explicit RK4 integration [s]."""
+
     substep_s: float = Field(gt=1e-7, le=1e-3)
 
 
 class Sensor(StrictModel):
+    """The position sensor (LVDT): first-order bandwidth [Hz], noise [m] and its seed."""
+
     bandwidth_hz: float = Field(gt=1.0, le=1e5)
     noise_std_m: float = Field(ge=0.0, le=1e-2)
     seed: int = 1
 
 
 class Valve(StrictModel):
+    """The servo valve: rated flow [m^3/s] at the rated drop [Pa] and current [A], second-order
+    natural frequency [Hz] and damping, spool underlap (a fraction)."""
+
     rated_flow_m3_s: float = Field(gt=0.0, le=0.05)
     rated_drop_pa: float = Field(gt=1e5, le=30e6)
     rated_current_a: float = Field(gt=0.0, le=1.0)
@@ -67,6 +79,9 @@ class Valve(StrictModel):
 
 
 class Controller(StrictModel):
+    """The position loop: PID gains on the position error [A/m, A/(m s), A s/m], derivative
+    filter [Hz], the error band the integrator works in [m]."""
+
     kp_a_m: float = Field(ge=0.0, le=1e3)
     ki_a_m_s: float = Field(ge=0.0, le=1e5)
     kd_a_s_m: float = Field(ge=0.0, le=1e2)
@@ -75,6 +90,8 @@ class Controller(StrictModel):
 
 
 class ActuatorType(StrictModel):
+    """One actuator type (A8 or A9): bore and rod [m], stops [m], dead volume [m^3], moving mass [kg], friction, leakage."""
+
     cap_bore_m: float = Field(gt=0.005, le=0.5)
     rod_diameter_m: float = Field(ge=0.0, le=0.5)
     end_stops_m: tuple[float, float]
@@ -107,6 +124,8 @@ class ActuatorType(StrictModel):
 
 
 class Types(StrictModel):
+    """The two actuator types: A8 (throat) and A9 (exit)."""
+
     a8: ActuatorType
     a9: ActuatorType
 
@@ -130,17 +149,49 @@ class ActuatorConfig(StrictModel):
         return self
 
     def of(self, channel: int) -> ActuatorType:
-        """Type of channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower)."""
+        """Type of channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+
+        Parameters
+        ----------
+        channel : int
+            Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+
+        Returns
+        -------
+        ActuatorType
+        """
         return self.types.a8 if channel < 2 else self.types.a9
 
     def areas_m2(self, channel: int) -> tuple[float, float]:
-        """(cap-side area, rod-side area)."""
+        """(cap-side area, rod-side area).
+
+        Parameters
+        ----------
+        channel : int
+            Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+
+        Returns
+        -------
+        tuple of float
+            [m^2].
+        """
         t = self.of(channel)
         a_cap = math.pi / 4 * t.cap_bore_m ** 2
         return a_cap, a_cap - math.pi / 4 * t.rod_diameter_m ** 2
 
     def stall_force_n(self, channel: int) -> tuple[float, float]:
-        """(extending, retracting) stall force [N] at supply vs return pressure."""
+        """(extending, retracting) stall force [N] at supply vs return pressure.
+
+        Parameters
+        ----------
+        channel : int
+            Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+
+        Returns
+        -------
+        tuple of float
+            [N].
+        """
         aa, ab = self.areas_m2(channel)
         ps, pr = self.supply.pressure_pa, self.supply.return_pa
         return ps * aa - pr * ab, ps * ab - pr * aa
@@ -149,7 +200,18 @@ class ActuatorConfig(StrictModel):
         """(most compressive, most tensile) load [N] the actuator can take: the chamber the load
         compresses at the relief valves' full-flow pressure, the other at the vapour pressure. Within
         it the chamber pressures stay below the full-flow pressure; a load beyond the stall force
-        drives the piston back (through the servo valve into supply, or through the relief valve)."""
+        drives the piston back (through the servo valve into supply, or through the relief valve).
+
+        Parameters
+        ----------
+        channel : int
+            Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+
+        Returns
+        -------
+        tuple of float
+            [N].
+        """
         aa, ab = self.areas_m2(channel)
         pf, pv = self.relief.full_flow_pa, self.fluid.vapour_pressure_pa
         return -(pf * aa - pv * ab), pf * ab - pv * aa
@@ -157,7 +219,19 @@ class ActuatorConfig(StrictModel):
     def installed(self, a8_stops_m: tuple[float, float], a9_stops_m: tuple[float, float]) -> "ActuatorConfig":
         """The actuators as mounted on the nozzle: each piston stops at the tighter of its own stops and
         the linkage's mechanical stroke limits (which the nozzle kinematics can always place); the
-        cylinder itself, and so its chamber volumes, are unchanged."""
+        cylinder itself, and so its chamber volumes, are unchanged.
+
+        Parameters
+        ----------
+        a8_stops_m : tuple[float, float]
+            The linkage's stroke limits of the A8 actuators [m].
+        a9_stops_m : tuple[float, float]
+            Those of the A9 actuators [m].
+
+        Returns
+        -------
+        ActuatorConfig
+        """
         def tighter(t: ActuatorType, lim: tuple[float, float]) -> ActuatorType:
             lo, hi = t.end_stops_m
             return t.model_copy(update={"mount_stops_m": (max(lo, lim[0]), min(hi, lim[1]))})
@@ -177,7 +251,18 @@ NPARAM = 29
 
 
 def pack(cfg: ActuatorConfig) -> np.ndarray:
-    """Parameters as a (4, NPARAM) float array for the compiled kernel."""
+    """Parameters as a (4, NPARAM) float array for the compiled kernel.
+
+    Parameters
+    ----------
+    cfg : ActuatorConfig
+        The actuator file.
+
+    Returns
+    -------
+    ndarray
+        Shape (4, NPARAM).
+    """
     out = np.zeros((4, NPARAM))
     for ch in range(4):
         t = cfg.of(ch)

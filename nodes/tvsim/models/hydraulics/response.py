@@ -25,7 +25,28 @@ class StepMetrics:
 
 
 def run_profile(bank: ActuatorBank, t_end_s: float, dt_s: float, command_fn, load_fn, state: BankState | None = None):
-    """Simulate with command_fn(t) -> (4,) and load_fn(t) -> (4,); returns a dict of arrays."""
+    """Simulate with command_fn(t) -> (4,) and load_fn(t) -> (4,); returns a dict of arrays.
+
+    Parameters
+    ----------
+    bank : ActuatorBank
+        The actuators.
+    t_end_s : float
+        Duration [s].
+    dt_s : float
+        Step [s].
+    command_fn : callable
+        t -> commands [m], shape (4,).
+    load_fn : callable
+        t -> loads [N], shape (4,).
+    state : BankState | None, optional
+        Start (default: at rest at the first command and load).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Time histories by name (t_s, cmd_m, x_m, ...).
+    """
     n = int(round(t_end_s / dt_s))
     st = state or bank.initial_state(command_fn(0.0), load_fn(0.0))
     keys = ("t_s", "cmd_m", "x_m", "v_m_s", "pa_pa", "pb_pa", "spool", "current_a", "sensor_m", "load_n", "status")
@@ -43,7 +64,27 @@ def run_profile(bank: ActuatorBank, t_end_s: float, dt_s: float, command_fn, loa
 
 
 def step_metrics(rec: dict, ch: int, t0: float, t1: float, x0: float, x1: float) -> StepMetrics:
-    """Metrics of the step from x0 to x1 commanded at t0 and held until t1."""
+    """Metrics of the step from x0 to x1 commanded at t0 and held until t1.
+
+    Parameters
+    ----------
+    rec : dict
+        What :func:`run_profile` returned.
+    ch : int
+        Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+    t0 : float
+        Time of the step [s].
+    t1 : float
+        End of the hold [s].
+    x0 : float
+        Position before [m].
+    x1 : float
+        Position commanded [m].
+
+    Returns
+    -------
+    StepMetrics
+    """
     t, x = rec["t_s"], rec["x_m"][:, ch]
     win = (t > t0) & (t <= t1)
     tw, xw = t[win], x[win]
@@ -59,7 +100,26 @@ def step_metrics(rec: dict, ch: int, t0: float, t1: float, x0: float, x1: float)
 
 
 def frequency_response(bank: ActuatorBank, ch: int, freqs_hz, amplitude_m: float = 0.001, dt_s: float = 0.001):
-    """Closed-loop position response x/x_cmd at each frequency: (gain [-], phase [deg])."""
+    """Closed-loop position response x/x_cmd at each frequency: (gain [-], phase [deg]).
+
+    Parameters
+    ----------
+    bank : ActuatorBank
+        The actuators.
+    ch : int
+        Channel 0-3 (A8 upper, A8 lower, A9 upper, A9 lower).
+    freqs_hz : array_like
+        Frequencies [Hz].
+    amplitude_m : float, optional
+        Amplitude of the sine command [m].
+    dt_s : float, optional
+        Step [s].
+
+    Returns
+    -------
+    tuple of ndarray
+        (gain [-], phase [deg]) at each frequency.
+    """
     gains, phases = [], []
     for f in freqs_hz:
         periods_settle, periods_meas = 2, 4

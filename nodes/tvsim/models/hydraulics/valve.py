@@ -20,7 +20,20 @@ __all__ = ["orifice", "spool_flows", "spool_accel"]
 
 @njit(cache=True, error_model="numpy")
 def orifice(dp: float, p_tr: float) -> float:
-    """sign(dp) sqrt(|dp|), linear below ``p_tr`` [Pa^0.5]."""
+    """sign(dp) sqrt(|dp|), linear below ``p_tr`` [Pa^0.5].
+
+    Parameters
+    ----------
+    dp : float
+        Pressure drop [Pa].
+    p_tr : float
+        Laminar-turbulent transition pressure [Pa].
+
+    Returns
+    -------
+    float
+        [Pa^0.5].
+    """
     if dp > p_tr:
         return math.sqrt(dp)
     if dp < -p_tr:
@@ -30,7 +43,32 @@ def orifice(dp: float, p_tr: float) -> float:
 
 @njit(cache=True, error_model="numpy")
 def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: float, under: float, p_tr: float):
-    """(Q into chamber A, Q into chamber B) [m^3/s] at spool s and the four pressures."""
+    """(Q into chamber A, Q into chamber B) [m^3/s] at spool s and the four pressures.
+
+    Parameters
+    ----------
+    s : float
+        Spool opening [-], -1 to 1.
+    pa : float
+        Cap-side chamber pressure [Pa].
+    pb : float
+        Rod-side chamber pressure [Pa].
+    ps : float
+        Supply pressure [Pa].
+    pr : float
+        Return pressure [Pa].
+    k_or : float
+        Orifice coefficient of the metering lands [m^3/(s Pa^0.5)] at full opening.
+    under : float
+        Underlap [-].
+    p_tr : float
+        Laminar-turbulent transition pressure [Pa].
+
+    Returns
+    -------
+    tuple
+        (Q into A, Q into B) [m^3/s].
+    """
     open_pa = max(0.0, under + s)
     open_at = max(0.0, under - s)
     open_pb = max(0.0, under - s)
@@ -45,5 +83,26 @@ def spool_flows(s: float, pa: float, pb: float, ps: float, pr: float, k_or: floa
 
 @njit(cache=True, error_model="numpy")
 def spool_accel(s: float, sdot: float, i: float, i_rated: float, wv: float, zv: float) -> float:
-    """Spool acceleration [1/s^2] of the second-order valve."""
+    """Spool acceleration [1/s^2] of the second-order valve.
+
+    Parameters
+    ----------
+    s : float
+        Spool opening [-].
+    sdot : float
+        Spool velocity [1/s].
+    i : float
+        Valve current [A].
+    i_rated : float
+        Rated current [A].
+    wv : float
+        Natural frequency [rad/s].
+    zv : float
+        Damping [-].
+
+    Returns
+    -------
+    float
+        [1/s^2].
+    """
     return wv * wv * (i / i_rated - s) - 2.0 * zv * wv * sdot

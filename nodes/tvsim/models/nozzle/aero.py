@@ -85,7 +85,13 @@ class NozzleInlet:
 
 
 def check_inlet(inlet: NozzleInlet) -> None:
-    """The model's domain: a finite state with outflow (Pt7 above ambient), hot gas, gamma above 1."""
+    """The model's domain: a finite state with outflow (Pt7 above ambient), hot gas, gamma above 1.
+
+    Parameters
+    ----------
+    inlet : NozzleInlet
+        Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+    """
     v = (inlet.pt_pa, inlet.tt_k, inlet.gamma, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa)
     if not all(math.isfinite(x) for x in v) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
             or inlet.gamma <= 1.0:
@@ -99,7 +105,18 @@ def check_inlet(inlet: NozzleInlet) -> None:
 
 
 def ideal_thrust(inlet: NozzleInlet) -> float:
-    """W7 times the velocity of the full isentropic expansion to ambient [N] (eq 20)."""
+    """W7 times the velocity of the full isentropic expansion to ambient [N] (eq 20).
+
+    Parameters
+    ----------
+    inlet : NozzleInlet
+        Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+
+    Returns
+    -------
+    float
+        Ideal thrust [N].
+    """
     gm = float(inlet.gamma)
     cp = gm * inlet.r_j_kg_k / (gm - 1)
     v = math.sqrt(2 * cp * inlet.tt_k * (1 - (inlet.p_amb_pa / inlet.pt_pa) ** ((gm - 1) / gm)))
@@ -178,14 +195,36 @@ class NozzleAero:
         self._s_d = self._fd * geom.l_dp_m
 
     def min_section_ratio(self, pose: NozzlePose) -> float:
-        """Minimum channel height / geometric throat height (geometric part of eq 34)."""
+        """Minimum channel height / geometric throat height (geometric part of eq 34).
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+
+        Returns
+        -------
+        float
+            [-].
+        """
         (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
         h = k_min_section(float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx), float(ply),
                           self._fd)
         return min(h, pose.h8_m) / pose.h8_m
 
     def c_a8e(self, pose: NozzlePose) -> float:
-        """Effective throat-area coefficient (eq 34)."""
+        """Effective throat-area coefficient (eq 34).
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+
+        Returns
+        -------
+        float
+            C_A8e [-].
+        """
         k = self.g.aero.turning_discharge_k
         return self.min_section_ratio(pose) * (1.0 - k * math.sin(pose.vector_geom_rad) ** 2)
 
@@ -239,6 +278,21 @@ class NozzleAero:
         (gauge, on a line that tilts with the throat). Where a divergent flap is turned into that
         direction, the flow is turned parallel to it. Its Mach number is the one that passes W7
         through the line at that direction.
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+        p_conv : ndarray
+            Wall pressures of the convergent flaps [Pa] (upper, lower).
+        c_a8e : float
+            The pose's C_A8e [-].
+
+        Returns
+        -------
+        StartFlow
         """
         g, gm, t = self.g, float(inlet.gamma), _tables(round(float(inlet.gamma), 4))
         pts = (float(v) for v in (*pose.d_upper, *pose.d_lower, *pose.p_upper, *pose.p_lower))
@@ -307,7 +361,22 @@ class NozzleAero:
                              float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa))
 
     def c_th(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None) -> float:
-        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20); ``c_a8e`` that of ``pose`` if known."""
+        """Thrust coefficient |F| / F_ideal at one pose (eq 19-20); ``c_a8e`` that of ``pose`` if known.
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+        c_a8e : float | None, optional
+            The pose's C_A8e [-] (None: computed).
+
+        Returns
+        -------
+        float
+            C_th [-].
+        """
         _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet, c_a8e)
         _, fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)
         return math.hypot(fx, fz) / ideal_thrust(inlet)
@@ -318,6 +387,21 @@ class NozzleAero:
 
         ``reference_pose`` (the same A8 and A9 undeflected) gives C_th,axis for C_thR;
         without it C_thR is 1.
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+        with_reference : bool, optional
+            Compute C_thR against the undeflected reference pose.
+        reference_pose : NozzlePose | None, optional
+            That reference (default: the same A8 and A9 undeflected, when ``with_reference``).
+
+        Returns
+        -------
+        FlapLoads
         """
         c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
         (pe_u, xe_u, pe_l, xe_l, f_u, xc_u, f_l, xc_l), fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)  # eq 17, 21-23

@@ -30,7 +30,18 @@ MU_TABLE_POINTS = 4096
 def pm_table(g: float) -> tuple[np.ndarray, np.ndarray]:
     """The Mach angle mu and the pressure ratio p/pt at Prandtl-Meyer angles nu = (k h)^3,
     k = 0 .. MU_TABLE_POINTS - 1, M from 1 to 10 (h in a trailing slot): lookups without a search
-    for :func:`k_moc_walls` and the wall pressures (uniform in nu^(1/3), where both are smooth)."""
+    for :func:`k_moc_walls` and the wall pressures (uniform in nu^(1/3), where both are smooth).
+
+    Parameters
+    ----------
+    g : float
+        Ratio of specific heats [-].
+
+    Returns
+    -------
+    tuple of ndarray
+        (mu [rad], p/pt [-]), each with the step h last.
+    """
     m = 1.0 + np.geomspace(1e-8, 9.0, 6000)
     a = math.sqrt((g + 1) / (g - 1))
     b = np.sqrt(m * m - 1.0)
@@ -55,7 +66,20 @@ def _by_nu(nu: float, tab) -> float:
 
 
 def area_mach_table(g: float, supersonic: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(A/A*, M) on one branch, dense in log(A/A* - 1), ascending in A/A*."""
+    """(A/A*, M) on one branch, dense in log(A/A* - 1), ascending in A/A*.
+
+    Parameters
+    ----------
+    g : float
+        Ratio of specific heats [-].
+    supersonic : bool
+        The supersonic branch (else subsonic).
+
+    Returns
+    -------
+    tuple of ndarray
+        (A/A* [-], M [-]).
+    """
     if supersonic:
         m = 1.0 + np.geomspace(1e-7, 5.0, 6000)
     else:
@@ -92,7 +116,26 @@ def _m_from_area(ar: float, g: float, supersonic: bool, tab_ar, tab_m) -> float:
 @njit(f"float64(float64, float64, float64, float64, float64, float64, float64, float64, {_V})", cache=True)
 def k_min_section(dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float, plx: float, ply: float,
                   fd) -> float:
-    """Minimum distance of either divergent wall's points to the other wall (the channel's minimum height)."""
+    """Minimum distance of either divergent wall's points to the other wall (the channel's minimum height).
+
+    Parameters
+    ----------
+    dux, duy : float
+        Throat hinge D of the upper side (x, y) [m].
+    dlx, dly : float
+        Throat hinge D of the lower side (x, y) [m].
+    pux, puy : float
+        Exit point P of the upper divergent flap (x, y) [m].
+    plx, ply : float
+        Exit point P of the lower divergent flap (x, y) [m].
+    fd : ndarray
+        Fractions along the divergent flaps (0 at D, 1 at P) of the wall points [-].
+
+    Returns
+    -------
+    float
+        The minimum height [m].
+    """
     best = math.inf
     for side in range(2):
         if side == 0:  # upper points against the lower wall
@@ -112,7 +155,30 @@ def k_min_section(dux: float, duy: float, dlx: float, dly: float, pux: float, pu
       f"float64, {_V}, {_V})", cache=True)
 def k_channel(dux: float, duy: float, dlx: float, dly: float, pux: float, puy: float, plx: float, ply: float,
               e_half: float, fc, fd):
-    """Channel heights along the convergent (hinges E to D) and divergent (D to exit) flaps [m]."""
+    """Channel heights along the convergent (hinges E to D) and divergent (D to exit) flaps [m].
+
+    Parameters
+    ----------
+    dux, duy : float
+        Throat hinge D of the upper side (x, y) [m].
+    dlx, dly : float
+        Throat hinge D of the lower side (x, y) [m].
+    pux, puy : float
+        Exit point P of the upper divergent flap (x, y) [m].
+    plx, ply : float
+        Exit point P of the lower divergent flap (x, y) [m].
+    e_half : float
+        Half height of the channel at the convergent hinges E [m].
+    fc : ndarray
+        Fractions along the convergent flaps (0 at E, 1 at D) of the wall points [-].
+    fd : ndarray
+        Fractions along the divergent flaps (0 at D, 1 at P) of the wall points [-].
+
+    Returns
+    -------
+    tuple of ndarray
+        (convergent heights, divergent heights) [m].
+    """
     h_conv = np.empty(fc.size)
     for i in range(fc.size):
         f = fc[i]
@@ -140,14 +206,36 @@ def _wall_mach(p: float, pt: float, g: float) -> float:
 @njit("float64(float64)", cache=True)
 def schmucker_ratio(m: float) -> float:
     """Schmucker's (1973) separation pressure ratio p_sep / p_amb at the wall Mach number ``m`` (held at its
-    M = 1.33 value below that)."""
+    M = 1.33 value below that).
+
+    Parameters
+    ----------
+    m : float
+        Wall Mach number at separation [-].
+
+    Returns
+    -------
+    float
+        p_sep / p_amb [-].
+    """
     return (1.88 * max(m, SCHMUCKER_MIN_MACH) - 1.0) ** -0.64
 
 
 @njit("float64(float64)", cache=True)
 def zukoski_plateau(m: float) -> float:
     """Zukoski's (1967) plateau pressure of a turbulent separation over the pressure at separation, at
-    the Mach number ``m`` there: 1 + m / 2."""
+    the Mach number ``m`` there: 1 + m / 2.
+
+    Parameters
+    ----------
+    m : float
+        Mach number at separation [-].
+
+    Returns
+    -------
+    float
+        p_plateau / p_sep [-].
+    """
     return 1.0 + 0.5 * m
 
 
@@ -233,6 +321,48 @@ def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy
     divergent flap turned into it. M0: the Mach number that passes W7 through the line at th0
     (the supersonic one of its flow area over A8 C_A8e, at least ``m_min``). Two fixed-point
     passes (direction and Mach depend on each other weakly).
+
+    Parameters
+    ----------
+    dux, duy : float
+        Throat hinge D of the upper side (x, y) [m].
+    dlx, dly : float
+        Throat hinge D of the lower side (x, y) [m].
+    pux, puy : float
+        Exit point P of the upper divergent flap (x, y) [m].
+    plx, ply : float
+        Exit point P of the lower divergent flap (x, y) [m].
+    e_half : float
+        Half height of the channel at the convergent hinges E [m].
+    width : float
+        Channel width [m].
+    p_conv : ndarray
+        Convergent wall pressures [Pa], upper then lower.
+    s_c : ndarray
+        Positions of those points along the flap [m].
+    pt : float
+        Inlet total pressure [Pa].
+    tt : float
+        Inlet total temperature [K].
+    g : float
+        Ratio of specific heats [-].
+    r : float
+        Gas constant [J/(kg K)].
+    w_flow : float
+        Mass flow [kg/s].
+    p_amb : float
+        Ambient static pressure [Pa].
+    c_a8e : float
+        The pose's C_A8e [-].
+    m_min : float
+        Smallest start Mach number [-].
+    sup_ar, sup_m : ndarray
+        The supersonic (A/A*, M) table of :func:`area_mach_table`.
+
+    Returns
+    -------
+    tuple of float
+        (th_c [rad], th0 [rad], M0 [-], V0 [m/s]).
     """
     twu = math.atan2(puy - duy, pux - dux)
     twl = math.atan2(ply - dly, plx - dlx)
@@ -251,13 +381,19 @@ def k_start_flow(dux: float, duy: float, dlx: float, dly: float, pux: float, puy
     return th_c, th, m0, v0
 
 
-@njit(f"int64({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, float64, float64, float64, float64, float64, float64, float64, "
-      f"float64, int64, float64, {_V})", cache=True)
-def _moc_start_line(xs, ys, th, nu, mu, dlx: float, dly: float, dux: float, duy: float, th0: float, nu0: float,
-                    twl: float, twu: float, n: int, rays_per_rad: float, tab_mu) -> int:
-    """Fill row 0 of the point arrays with the start line of :func:`k_moc_walls`, lower wall first:
-    the lower wall's fan at D_l (if it turns away), ``n`` uniform points on D_l-D_u, the upper fan at
-    D_u. Returns the number of points."""
+@njit(f"Tuple(({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, int64))(float64, float64, float64, float64, float64, float64, "
+      f"float64, float64, int64, float64, {_V})", cache=True)
+def _moc_start_line(dlx: float, dly: float, dux: float, duy: float, th0: float, nu0: float, twl: float, twu: float,
+                    n: int, rays_per_rad: float, tab_mu):
+    """The two rows of point arrays (x, y, theta, nu, mu) of :func:`k_moc_walls`, row 0 holding its start
+    line, lower wall first: the lower wall's fan at D_l (if it turns away), ``n`` uniform points on
+    D_l-D_u, the upper fan at D_u. Returns the arrays and the number of points."""
+    cap = n + 2 * int(rays_per_rad * math.pi + 2) + 8
+    xs = np.empty((2, cap))
+    ys = np.empty((2, cap))
+    th = np.empty((2, cap))
+    nu = np.empty((2, cap))
+    mu = np.empty((2, cap))
     k = 0
     turn_l = th0 - twl  # lower fan at D_l (C+ rays; theta + nu constant across), most turned ray first
     if turn_l > 1e-12:
@@ -277,7 +413,21 @@ def _moc_start_line(xs, ys, th, nu, mu, dlx: float, dly: float, dux: float, duy:
             k += 1
     for i in range(k):
         mu[0, i] = _by_nu(nu[0, i], tab_mu)
-    return k
+    return xs, ys, th, nu, mu, k
+
+
+@njit(f"UniTuple(int64, 2)({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, int64, int64, int64, int64, float64, float64, float64, "
+      f"float64, float64, {_V}, {_V}, {_V}, int64)", cache=True)
+def _moc_wall(xs, ys, th, nu, mu, c: int, j: int, o: int, m: int, sgn: float, tw: float, x0: float, y0: float,
+              length: float, tab_mu, rec_f, rec_nu, n_rec: int):
+    """Point ``m`` of row ``o`` on a wall (:func:`_wall_point` from point ``j`` of row ``c``), recorded in
+    (``rec_f``, ``rec_nu``) if it lies further along the wall than the last record. Returns (records, clamped)."""
+    x, y, v, mw, f, cl = _wall_point(xs[c, j], ys[c, j], th[c, j], nu[c, j], mu[c, j], sgn, tw, x0, y0, length, tab_mu)
+    xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, tw, v, mw
+    if f > rec_f[n_rec - 1]:
+        rec_f[n_rec], rec_nu[n_rec] = f, v
+        n_rec += 1
+    return n_rec, cl
 
 
 @njit(f"UniTuple(int64, 2)({_M2}, {_M2}, {_M2}, {_M2}, {_M2}, int64, int64, int64, int64, {_V})", cache=True)
@@ -316,7 +466,36 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
     follow from the Riemann invariants (C-: theta + nu, C+: theta - nu), the positions from
     averaged characteristic slopes; a wall point takes its wall's angle. Should an interior or
     wall point come out below Mach 1 it keeps the sonic state (counted, none in the envelope).
-    Returns (nu upper, nu lower, clamps).
+
+    Parameters
+    ----------
+    dlx, dly : float
+        Throat hinge D of the lower side (x, y) [m].
+    dux, duy : float
+        Throat hinge D of the upper side (x, y) [m].
+    plx, ply : float
+        Exit point P of the lower divergent flap (x, y) [m].
+    pux, puy : float
+        Exit point P of the upper divergent flap (x, y) [m].
+    g : float
+        Ratio of specific heats [-].
+    th0 : float
+        Start flow angle [rad].
+    m0 : float
+        Start Mach number [-].
+    n : int
+        Points on the throat line.
+    rays_per_rad : float
+        Rays per radian of a centred fan.
+    fd : ndarray
+        Fractions along the divergent flaps (0 at D, 1 at P) of the wall points [-].
+    tab_mu : ndarray
+        The mu table of :func:`pm_table`.
+
+    Returns
+    -------
+    tuple
+        (nu on the upper wall [rad], nu on the lower wall [rad], points clamped to sonic).
     """
     twu = math.atan2(puy - duy, pux - dux)
     twl = math.atan2(ply - dly, plx - dlx)
@@ -324,19 +503,11 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
     ll = math.hypot(plx - dlx, ply - dly)
     nu0 = _pm(m0, g)
     x_end = max(pux, plx)
-    cap = n + 2 * int(rays_per_rad * math.pi + 2) + 8
-    xs = np.empty((2, cap))
-    ys = np.empty((2, cap))
-    th = np.empty((2, cap))
-    nu = np.empty((2, cap))
-    mu = np.empty((2, cap))
     c = 0
-    size = _moc_start_line(xs, ys, th, nu, mu, dlx, dly, dux, duy, th0, nu0, twl, twu, n, rays_per_rad, tab_mu)
+    xs, ys, th, nu, mu, size = _moc_start_line(dlx, dly, dux, duy, th0, nu0, twl, twu, n, rays_per_rad, tab_mu)
     # wall records (fraction along the flap, nu), monotonic in the fraction
-    rec_fu = np.empty(_MAX_ROWS + 2)
-    rec_nu_u = np.empty(_MAX_ROWS + 2)
-    rec_fl = np.empty(_MAX_ROWS + 2)
-    rec_nu_l = np.empty(_MAX_ROWS + 2)
+    rec = np.empty((4, _MAX_ROWS + 2))
+    rec_fu, rec_nu_u, rec_fl, rec_nu_l = rec[0], rec[1], rec[2], rec[3]
     rec_fu[0], rec_nu_u[0] = 0.0, nu[c, size - 1]
     rec_fl[0], rec_nu_l[0] = 0.0, nu[c, 0]
     nu_n, nl_n = 1, 1
@@ -348,22 +519,13 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
         o = 1 - c
         m = 0
         if walls_next:  # lower wall point from the lowest point's C- characteristic
-            x, y, v, mw, f, cl = _wall_point(xs[c, 0], ys[c, 0], th[c, 0], nu[c, 0], mu[c, 0], -1.0, twl, dlx, dly, ll, tab_mu)
-            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, twl, v, mw
+            nl_n, cl = _moc_wall(xs, ys, th, nu, mu, c, 0, o, m, -1.0, twl, dlx, dly, ll, tab_mu, rec_fl, rec_nu_l, nl_n)
             m, clamps = m + 1, clamps + cl
-            if f > rec_fl[nl_n - 1]:
-                rec_fl[nl_n], rec_nu_l[nl_n] = f, v
-                nl_n += 1
         m, cl = _moc_interior(xs, ys, th, nu, mu, c, o, m, size, tab_mu)
         clamps += cl
         if walls_next:  # upper wall point from the highest point's C+ characteristic
-            j = size - 1
-            x, y, v, mw, f, cl = _wall_point(xs[c, j], ys[c, j], th[c, j], nu[c, j], mu[c, j], 1.0, twu, dux, duy, lu, tab_mu)
-            xs[o, m], ys[o, m], th[o, m], nu[o, m], mu[o, m] = x, y, twu, v, mw
+            nu_n, cl = _moc_wall(xs, ys, th, nu, mu, c, size - 1, o, m, 1.0, twu, dux, duy, lu, tab_mu, rec_fu, rec_nu_u, nu_n)
             m, clamps = m + 1, clamps + cl
-            if f > rec_fu[nu_n - 1]:
-                rec_fu[nu_n], rec_nu_u[nu_n] = f, v
-                nu_n += 1
         c, size = o, m
         walls_next = not walls_next
         if np.min(xs[c, :size]) > x_end:  # every characteristic is past the exit
@@ -373,7 +535,28 @@ def k_moc_walls(dlx: float, dly: float, dux: float, duy: float, plx: float, ply:
 
 @njit(f"float64[::1]({_V}, float64, float64, float64, float64, {_V}, {_V})", cache=True)
 def k_subsonic_pressures(h, width: float, a_star: float, pt: float, g: float, sub_ar, sub_m):
-    """Wall static pressures of quasi-1D subsonic flow in channel heights ``h`` (A/A*, subsonic branch)."""
+    """Wall static pressures of quasi-1D subsonic flow in channel heights ``h`` (A/A*, subsonic branch).
+
+    Parameters
+    ----------
+    h : ndarray
+        Channel heights [m].
+    width : float
+        Channel width [m].
+    a_star : float
+        Sonic area [m^2].
+    pt : float
+        Inlet total pressure [Pa].
+    g : float
+        Ratio of specific heats [-].
+    sub_ar, sub_m : ndarray
+        The subsonic (A/A*, M) table of :func:`area_mach_table`.
+
+    Returns
+    -------
+    ndarray
+        Wall static pressures [Pa].
+    """
     p = np.empty(h.size)
     for i in range(h.size):
         p[i] = pt / pt_over_ps(_m_from_area(max(h[i] * width / a_star, 1.0), g, False, sub_ar, sub_m), g)
@@ -389,6 +572,44 @@ def k_pressures(h_div, fd, width: float, a_star: float, pt: float, g: float, cho
     Choked: the Prandtl-Meyer angles of :func:`k_moc_walls`, plus the pressure of the compression
     pocket (``dp_u``/``dp_l`` at the hinge, falling linearly to 0 at the fraction ``pocket_f``).
     Unchoked: subsonic diffusion. Then separation by the criterion ``sep_mode`` (:func:`_separate`).
+
+    Parameters
+    ----------
+    h_div : ndarray
+        Divergent channel heights [m].
+    fd : ndarray
+        Fractions along the divergent flaps (0 at D, 1 at P) of the wall points [-].
+    width : float
+        Channel width [m].
+    a_star : float
+        Sonic area [m^2].
+    pt : float
+        Inlet total pressure [Pa].
+    g : float
+        Ratio of specific heats [-].
+    choked : bool
+        The throat is choked.
+    nu_u, nu_l : ndarray
+        Prandtl-Meyer angles on the upper and lower walls [rad] (:func:`k_moc_walls`).
+    dp_u, dp_l : float
+        Compression-pocket pressure at the upper and lower hinge [Pa].
+    pocket_f : float
+        Fraction of the flap the pocket spans [-].
+    sep_mode : int
+        Separation criterion (SEPARATION_SUMMERFIELD or SEPARATION_SCHMUCKER).
+    k_sep : float
+        Summerfield's p_sep / p_amb [-].
+    p_amb : float
+        Ambient static pressure [Pa].
+    sub_ar, sub_m : ndarray
+        The subsonic (A/A*, M) table of :func:`area_mach_table`.
+    pm_pr : ndarray
+        The p/pt table of :func:`pm_table`.
+
+    Returns
+    -------
+    tuple
+        (upper pressures [Pa], lower pressures [Pa], upper separated, lower separated).
     """
     if choked:
         p_u = np.empty(h_div.size)
@@ -408,7 +629,28 @@ def k_pressures(h_div, fd, width: float, a_star: float, pt: float, g: float, cho
 @njit(f"UniTuple(float64, 8)({_V}, {_V}, {_V}, {_V}, {_V}, {_V}, float64, float64)", cache=True)
 def k_resultants(p_cu, p_cl, p_u, p_l, s_c, s_d, width: float, p_amb: float):
     """P_E and X_E on the upper and lower convergent flaps (eq 23), F and X_C on the upper and lower
-    divergent flaps (eq 21-22): (P_E,u, X_E,u, P_E,l, X_E,l, F_u, X_C,u, F_l, X_C,l)."""
+    divergent flaps (eq 21-22): (P_E,u, X_E,u, P_E,l, X_E,l, F_u, X_C,u, F_l, X_C,l).
+
+    Parameters
+    ----------
+    p_cu, p_cl : ndarray
+        Convergent wall pressures, upper and lower [Pa].
+    p_u, p_l : ndarray
+        Divergent wall pressures, upper and lower [Pa].
+    s_c : ndarray
+        Positions along a convergent flap [m].
+    s_d : ndarray
+        Positions along a divergent flap [m].
+    width : float
+        Channel width [m].
+    p_amb : float
+        Ambient static pressure [Pa].
+
+    Returns
+    -------
+    tuple of float
+        The eight resultants [N] and centres [m].
+    """
     out = np.zeros(8)
     for j, (p, s) in enumerate(((p_cu, s_c), (p_cl, s_c), (p_u, s_d), (p_l, s_d))):
         f, fs = _moments(p - p_amb, s)
@@ -425,6 +667,36 @@ def k_exit_thrust(p_up: float, p_lo: float, ups_u: float, ups_l: float, seg_x: f
 
     Pressure linear across the exit, flow direction linear from wall to wall, velocity from
     the isentropic expansion to the local pressure, mass flux renormalised to the throat flow.
+
+    Parameters
+    ----------
+    p_up, p_lo : float
+        Static pressure at the upper and lower exit point [Pa].
+    ups_u, ups_l : float
+        Flow angle at the upper and lower wall [rad].
+    seg_x, seg_y : float
+        The exit segment, lower to upper exit point [m].
+    fe : ndarray
+        Fractions across the segment [-].
+    width : float
+        Channel width [m].
+    pt : float
+        Inlet total pressure [Pa].
+    tt : float
+        Inlet total temperature [K].
+    g : float
+        Ratio of specific heats [-].
+    r : float
+        Gas constant [J/(kg K)].
+    w_flow : float
+        Mass flow [kg/s].
+    p_amb : float
+        Ambient static pressure [Pa].
+
+    Returns
+    -------
+    tuple of float
+        (F_x, F_z) [N].
     """
     cp = g * r / (g - 1)
     seg_len = math.hypot(seg_x, seg_y)
@@ -470,6 +742,44 @@ def k_wall_thrust(pe_u: float, pe_l: float, f_u: float, f_l: float, e_half: floa
     (height H7, axial flow), the four flaps and the exit; the side walls are parallel and add
     nothing. Eq 17's exit-plane integral equals it for any flow that satisfies the momentum
     equation with these wall pressures: the thrust of the load model.
+
+    Parameters
+    ----------
+    pe_u, pe_l : float
+        Convergent flap resultants, upper and lower [N].
+    f_u, f_l : float
+        Divergent flap resultants, upper and lower [N].
+    e_half : float
+        Half height of the channel at the convergent hinges E [m].
+    dux, duy : float
+        Throat hinge D of the upper side (x, y) [m].
+    dlx, dly : float
+        Throat hinge D of the lower side (x, y) [m].
+    pux, puy : float
+        Exit point P of the upper divergent flap (x, y) [m].
+    plx, ply : float
+        Exit point P of the lower divergent flap (x, y) [m].
+    h7 : float
+        Channel height at station 7 [m].
+    width : float
+        Channel width [m].
+    pt : float
+        Inlet total pressure [Pa].
+    tt : float
+        Inlet total temperature [K].
+    g : float
+        Ratio of specific heats [-].
+    r : float
+        Gas constant [J/(kg K)].
+    w_flow : float
+        Mass flow [kg/s].
+    p_amb : float
+        Ambient static pressure [Pa].
+
+    Returns
+    -------
+    tuple of float
+        (F_x, F_z) [N].
     """
     a7 = h7 * width
     m7, _ = k_mach_from_ff(w_flow * math.sqrt(tt) / (pt * a7), g, r, False)

@@ -40,11 +40,39 @@ class Nozzle:
         self.aero = aero
 
     def at_demand(self, a8_m2: float, a9_m2: float, vector_deg: float, inlet: NozzleInlet) -> LoadEstimate:
-        """Loads at the pose the inverse kinematics gives for the demands."""
+        """Loads at the pose the inverse kinematics gives for the demands.
+
+        Parameters
+        ----------
+        a8_m2 : float
+            Geometric throat area [m^2].
+        a9_m2 : float
+            Exit area [m^2].
+        vector_deg : float
+            Geometric vector (deflection) angle [deg].
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+
+        Returns
+        -------
+        LoadEstimate
+        """
         return self.at_pose(self.kin.inverse(a8_m2, a9_m2, vector_deg), inlet)
 
     def at_pose(self, pose: NozzlePose, inlet: NozzleInlet) -> LoadEstimate:
-        """Loads at a pose (e.g. from the sensed strokes through the forward kinematics)."""
+        """Loads at a pose (e.g. from the sensed strokes through the forward kinematics).
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+
+        Returns
+        -------
+        LoadEstimate
+        """
         ref = self.kin.inverse(pose.a8_m2, pose.a9_m2, 0.0) if abs(pose.vector_geom_rad) > 1e-9 else None
         loads = self.aero.loads(pose, inlet, reference_pose=ref)
         up, lo = actuator_forces(self.kin, pose, loads)
@@ -55,7 +83,24 @@ def engine_coefficients(nozzle: Nozzle, point, a8_m2: float, vector_deg: float) 
     """(C_A8e, C_thR, effective vector angle [rad]) of the nozzle model at an engine operating point
     (a :class:`~tvsim.models.engine.cycle.CyclePoint`): its nozzle inlet (station 7) at the geometric
     throat ``a8_m2``, A9 on the A9/A8 schedule for its NPR, deflected by ``vector_deg``. The point's
-    station 7 flow has already passed the deflected throat, so it is taken as it is."""
+    station 7 flow has already passed the deflected throat, so it is taken as it is.
+
+    Parameters
+    ----------
+    nozzle : Nozzle
+        The nozzle model.
+    point : CyclePoint
+        The engine operating point.
+    a8_m2 : float
+        Geometric throat area [m^2].
+    vector_deg : float
+        Geometric vector (deflection) angle [deg].
+
+    Returns
+    -------
+    tuple of float
+        (C_A8e [-], C_thR [-], effective vector angle [rad]).
+    """
     from tvsim.models.gas import GAS
     from tvsim.models.nozzle.aero import NozzleInlet
 
@@ -67,7 +112,24 @@ def engine_coefficients(nozzle: Nozzle, point, a8_m2: float, vector_deg: float) 
 
 
 def a9_for_npr(a8_m2: float, npr: float, gamma: float, ratio_range: tuple[float, float]) -> float:
-    """A9 of the A9/A8 schedule: the ideal expansion ratio for the NPR, within the range."""
+    """A9 of the A9/A8 schedule: the ideal expansion ratio for the NPR, within the range.
+
+    Parameters
+    ----------
+    a8_m2 : float
+        Geometric throat area [m^2].
+    npr : float
+        Nozzle pressure ratio Pt7/p_amb [-].
+    gamma : float
+        Ratio of specific heats of the gas [-].
+    ratio_range : tuple of float
+        The A9/A8 envelope (smallest, largest).
+
+    Returns
+    -------
+    float
+        A9 [m^2].
+    """
     from tvsim.models.gas import area_ratio
 
     if npr <= (0.5 * (gamma + 1)) ** (gamma / (gamma - 1)):
@@ -78,7 +140,26 @@ def a9_for_npr(a8_m2: float, npr: float, gamma: float, ratio_range: tuple[float,
 
 def a9_schedule(nozzle: "Nozzle", a8_m2: float, npr: float, tt7_k: float, far7: float) -> float:
     """The A9 demand: full expansion at ``npr`` of the station-7 gas (its gamma at Tt7 and its
-    fuel-air ratio), within the nozzle's A9/A8 envelope. The FADEC, the trim and the load spectrum use it."""
+    fuel-air ratio), within the nozzle's A9/A8 envelope. The FADEC, the trim and the load spectrum use it.
+
+    Parameters
+    ----------
+    nozzle : Nozzle
+        The nozzle model (its A9/A8 envelope).
+    a8_m2 : float
+        Geometric throat area [m^2].
+    npr : float
+        Nozzle pressure ratio Pt7/p_amb [-].
+    tt7_k : float
+        Nozzle inlet total temperature [K].
+    far7 : float
+        Its fuel-air ratio [-].
+
+    Returns
+    -------
+    float
+        A9 [m^2].
+    """
     from tvsim.models.gas import GAS
 
     return a9_for_npr(a8_m2, npr, GAS.gamma(tt7_k, far7), nozzle.kin.g.envelope.a9_over_a8)
@@ -86,7 +167,18 @@ def a9_schedule(nozzle: "Nozzle", a8_m2: float, npr: float, tt7_k: float, far7: 
 
 def c_a8e_function(nozzle: "Nozzle"):
     """C_A8e(A8 [m^2], vector [deg], A9/A8) of the nozzle model, for the compensated FADEC (memoised):
-    the pose of that demand (the A9/A8 of the FADEC's last nozzle demand) and its effective throat."""
+    the pose of that demand (the A9/A8 of the FADEC's last nozzle demand) and its effective throat.
+
+    Parameters
+    ----------
+    nozzle : Nozzle
+        The nozzle model.
+
+    Returns
+    -------
+    callable
+        (A8 [m^2], vector [deg], A9/A8 [-]) -> C_A8e [-].
+    """
     cache: dict = {}
 
     def c_a8e_of(a8: float, vec: float, a9_over_a8: float) -> float:

@@ -348,7 +348,19 @@ class EulerChannel:
     # ---- the solve
     def solve(self, pose: NozzlePose, inlet: NozzleInlet) -> EulerSolution:
         """The steady flow at ``pose`` from the inlet total state (``inlet.w_kg_s`` is not used:
-        the channel passes what its throat passes)."""
+        the channel passes what its throat passes).
+
+        Parameters
+        ----------
+        pose : NozzlePose
+            The nozzle pose (areas, flap angles, strokes).
+        inlet : NozzleInlet
+            Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
+
+        Returns
+        -------
+        EulerSolution
+        """
         check_inlet(inlet)
         s, g, gm = self.s, self.g, float(inlet.gamma)
         gr = _Grid(pose, g.h7_m / 2, g.throat_arc_radius_m if s.throat_arc else 0.0, s)

@@ -148,20 +148,58 @@ class Kinematics:
 
     # -- A9 chain -----------------------------------------------------------------------
     def rod_angle(self, d, ups: float) -> float:
-        """Angle delta of the pull rod A-B with the horizontal [rad] (eq 3)."""
+        """Angle delta of the pull rod A-B with the horizontal [rad] (eq 3).
+
+        Parameters
+        ----------
+        d : tuple of float
+            Point D of the side [m].
+        ups : float
+            Divergent flap angle upsilon [rad].
+
+        Returns
+        -------
+        float
+            delta [rad].
+        """
         bx, by = lk.b_point(self.k, d[0], d[1], ups)
         return math.asin((self.g.r_a_m - by) / self.g.l_ab_m)
 
     # -- global assembly ----------------------------------------------------------------
     def side_points(self, side: SideAngles, upper: bool) -> dict[str, tuple[float, float]]:
-        """Side-local points E, G, D, P, B, H, K, N, M, A of one side."""
+        """Side-local points E, G, D, P, B, H, K, N, M, A of one side.
+
+        Parameters
+        ----------
+        side : SideAngles
+            The side's flap angles.
+        upper : bool
+            The upper side (else the lower, mirrored).
+
+        Returns
+        -------
+        dict of str to tuple
+            Name -> (x, y) [m].
+        """
         ok, *pts = lk.side_point_values(self.kt, float(side.eps), float(side.ups))
         if not ok:
             self._check_side(side)
         return dict(zip(("E", "G", "D", "P", "B", "H", "K", "N", "M", "A"), pts))
 
     def pose_from_angles(self, upper: SideAngles, lower: SideAngles) -> NozzlePose:
-        """Pose (areas, tilt, vector angle, strokes) from the four flap angles."""
+        """Pose (areas, tilt, vector angle, strokes) from the four flap angles.
+
+        Parameters
+        ----------
+        upper : SideAngles
+            Flap angles of the upper side.
+        lower : SideAngles
+            Flap angles of the lower side.
+
+        Returns
+        -------
+        NozzlePose
+        """
         strokes, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl = lk.pose_values(self.kt, upper.eps, upper.ups, lower.eps,
                                                                             lower.ups)
         if not all(math.isfinite(s) for s in strokes):
@@ -170,7 +208,17 @@ class Kinematics:
         return NozzlePose(strokes, upper, lower, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl)
 
     def forward(self, strokes_m: tuple[float, float, float, float]) -> NozzlePose:
-        """Four strokes (A8 upper, A8 lower, A9 upper, A9 lower) [m] -> pose."""
+        """Four strokes (A8 upper, A8 lower, A9 upper, A9 lower) [m] -> pose.
+
+        Parameters
+        ----------
+        strokes_m : tuple of float
+            The four strokes [m].
+
+        Returns
+        -------
+        NozzlePose
+        """
         if not all(math.isfinite(s) for s in strokes_m):
             raise KinematicsError(f"strokes {tuple(strokes_m)} m must be finite")
         s = tuple(float(x) for x in strokes_m)
@@ -180,7 +228,22 @@ class Kinematics:
         return self.pose_from_angles(SideAngles(eu, uu), SideAngles(el, ul))
 
     def inverse_angles(self, a8_m2: float, a9_m2: float, vector_deg: float) -> tuple[SideAngles, SideAngles]:
-        """Flap angles for A8, A9 and a geometric vector angle (throat tilted per config)."""
+        """Flap angles for A8, A9 and a geometric vector angle (throat tilted per config).
+
+        Parameters
+        ----------
+        a8_m2 : float
+            Geometric throat area [m^2].
+        a9_m2 : float
+            Exit area [m^2].
+        vector_deg : float
+            Geometric vector (deflection) angle [deg].
+
+        Returns
+        -------
+        tuple
+            (upper, lower) flap angles.
+        """
         g = self.g
         if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
             raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
@@ -194,7 +257,22 @@ class Kinematics:
         return SideAngles(eu, uu), SideAngles(el, ul)
 
     def clamp_demand(self, a8_m2: float, a9_m2: float, vector_deg: float) -> tuple[float, float, float, bool]:
-        """The demand saturated to the envelope (A8, A9/A8, vector angle), and whether it was clipped."""
+        """The demand saturated to the envelope (A8, A9/A8, vector angle), and whether it was clipped.
+
+        Parameters
+        ----------
+        a8_m2 : float
+            Geometric throat area [m^2].
+        a9_m2 : float
+            Exit area [m^2].
+        vector_deg : float
+            Geometric vector (deflection) angle [deg].
+
+        Returns
+        -------
+        tuple
+            (A8 [m^2], A9 [m^2], vector [deg], clipped).
+        """
         if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
             raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         env = self.g.envelope
@@ -204,12 +282,37 @@ class Kinematics:
         return a8, a9, vec, (a8, a9, vec) != (a8_m2, a9_m2, vector_deg)
 
     def inverse(self, a8_m2: float, a9_m2: float, vector_deg: float) -> NozzlePose:
-        """Demands -> pose (including the four strokes)."""
+        """Demands -> pose (including the four strokes).
+
+        Parameters
+        ----------
+        a8_m2 : float
+            Geometric throat area [m^2].
+        a9_m2 : float
+            Exit area [m^2].
+        vector_deg : float
+            Geometric vector (deflection) angle [deg].
+
+        Returns
+        -------
+        NozzlePose
+        """
         up, lo = self.inverse_angles(a8_m2, a9_m2, vector_deg)
         return self.pose_from_angles(up, lo)
 
     def stroke_flags(self, strokes_m) -> list[str]:
-        """Names of the strokes beyond their limits."""
+        """Names of the strokes beyond their limits.
+
+        Parameters
+        ----------
+        strokes_m : sequence of float
+            The four strokes [m].
+
+        Returns
+        -------
+        list of str
+            Their names, e.g. ``a8_upper``.
+        """
         g = self.g
         names = ("a8_upper", "a8_lower", "a9_upper", "a9_lower")
         lim = (g.stroke_limits_m.a8, g.stroke_limits_m.a8, g.stroke_limits_m.a9, g.stroke_limits_m.a9)
@@ -223,6 +326,11 @@ class Kinematics:
         ------
         KinematicsError
             Naming the strokes the linkage cannot place.
+
+        Parameters
+        ----------
+        n : int, optional
+            Grid points per stroke.
         """
         lim = self.g.stroke_limits_m
         for s8 in np.linspace(lim.a8[0], lim.a8[1], n):
@@ -241,6 +349,11 @@ class Kinematics:
         ------
         KinematicsError
             Naming the pose that fails.
+
+        Parameters
+        ----------
+        n : int, optional
+            Grid points per envelope axis.
         """
         env = self.g.envelope
         for i in range(n):

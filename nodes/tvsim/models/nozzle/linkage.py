@@ -53,7 +53,24 @@ class Linkage(NamedTuple):
 
 @njit(cache=True)
 def circle_intersections(c0x: float, c0y: float, r0: float, c1x: float, c1y: float, r1: float):
-    """(found, x0, y0, x1, y1): the two intersections of two circles."""
+    """(found, x0, y0, x1, y1): the two intersections of two circles.
+
+    Parameters
+    ----------
+    c0x, c0y : float
+        Centre of the first circle [m].
+    r0 : float
+        Its radius [m].
+    c1x, c1y : float
+        Centre of the second circle [m].
+    r1 : float
+        Its radius [m].
+
+    Returns
+    -------
+    tuple
+        (found, x0, y0, x1, y1) [m].
+    """
     dx, dy = c1x - c0x, c1y - c0y
     d = math.hypot(dx, dy)
     if d > r0 + r1 or d < abs(r0 - r1) or d == 0.0:
@@ -66,7 +83,22 @@ def circle_intersections(c0x: float, c0y: float, r0: float, c1x: float, c1y: flo
 
 @njit(cache=True)
 def side_of(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
-    """Sign of the cross product (b - a) x (p - a)."""
+    """Sign of the cross product (b - a) x (p - a).
+
+    Parameters
+    ----------
+    ax, ay : float
+        Point a [m].
+    bx, by : float
+        Point b [m].
+    px, py : float
+        Point p [m].
+
+    Returns
+    -------
+    float
+        -1, 0 or 1.
+    """
     return math.copysign(1.0, (bx - ax) * (py - ay) - (by - ay) * (px - ax))
 
 
@@ -84,33 +116,98 @@ def _pick(c0x, c0y, r0, c1x, c1y, r1, ax, ay, bx, by, sign):
 # -- A8 chain (eq 9-16) -------------------------------------------------------------------
 @njit(cache=True)
 def g_point(k: Linkage, eps: float):
-    """Rod pin G on the convergent flap at angle ``eps``."""
+    """Rod pin G on the convergent flap at angle ``eps``.
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    eps : float
+        Convergent flap angle [rad].
+
+    Returns
+    -------
+    tuple of float
+        (x, y) [m].
+    """
     return k.e_x + k.l_eg * math.cos(eps), k.e_y - k.l_eg * math.sin(eps)
 
 
 @njit(cache=True)
 def d_point(k: Linkage, eps: float):
-    """Throat hinge D at the convergent flap's end."""
+    """Throat hinge D at the convergent flap's end.
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    eps : float
+        Convergent flap angle [rad].
+
+    Returns
+    -------
+    tuple of float
+        (x, y) [m].
+    """
     return k.e_x + k.l_ed * math.cos(eps), k.e_y - k.l_ed * math.sin(eps)
 
 
 @njit(cache=True)
 def h_point(k: Linkage, eps: float):
-    """(found, x, y) of the rocker's rod pin H (closure of N-H and G-H, eq 11-12)."""
+    """(found, x, y) of the rocker's rod pin H (closure of N-H and G-H, eq 11-12).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    eps : float
+        Convergent flap angle [rad].
+
+    Returns
+    -------
+    tuple
+        (found, x, y) [m].
+    """
     gx, gy = g_point(k, eps)
     return _pick(k.n_x, k.n_y, k.l_nh, gx, gy, k.l_gh, k.n_x, k.n_y, gx, gy, k.sign_h)
 
 
 @njit(cache=True)
 def k_point_from_h(k: Linkage, hx: float, hy: float):
-    """The rocker's actuator pin K from H (the rocker is rigid, eq 10)."""
+    """The rocker's actuator pin K from H (the rocker is rigid, eq 10).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    hx, hy : float
+        Pin H [m].
+
+    Returns
+    -------
+    tuple of float
+        (x, y) [m].
+    """
     ang = math.atan2(hy - k.n_y, hx - k.n_x) + k.bend
     return k.n_x + k.l_kn * math.cos(ang), k.n_y + k.l_kn * math.sin(ang)
 
 
 @njit(cache=True)
 def actuator_length(k: Linkage, eps: float) -> float:
-    """A8 stroke [m] at convergent angle ``eps`` (NaN: rod G-H cannot reach the rocker)."""
+    """A8 stroke [m] at convergent angle ``eps`` (NaN: rod G-H cannot reach the rocker).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    eps : float
+        Convergent flap angle [rad].
+
+    Returns
+    -------
+    float
+        A8 stroke [m].
+    """
     ok, hx, hy = h_point(k, eps)
     if not ok:
         return math.nan
@@ -125,6 +222,24 @@ def eps_from_a8_stroke(k: Linkage, s_tab: np.ndarray, e_tab: np.ndarray, lo: flo
     A start from the dense table of the closed-form inverse (``s_tab`` increasing, empty when
     the stroke is not monotone over the bracket), then Newton; outside the table a safeguarded
     Newton on the bracket [lo, hi].
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    s_tab : ndarray
+        Strokes of the inverse table [m], increasing.
+    e_tab : ndarray
+        Their convergent angles [rad].
+    lo, hi : float
+        The bracket of convergent angles [rad].
+    stroke : float
+        A8 stroke [m].
+
+    Returns
+    -------
+    tuple
+        (convergent angle [rad], status).
     """
     if s_tab.size > 0 and s_tab[0] <= stroke <= s_tab[-1]:
         eps = np.interp(stroke, s_tab, e_tab)
@@ -164,13 +279,43 @@ def eps_from_a8_stroke(k: Linkage, s_tab: np.ndarray, e_tab: np.ndarray, lo: flo
 # -- A9 chain (eq 1-4) --------------------------------------------------------------------
 @njit(cache=True)
 def b_point(k: Linkage, dx: float, dy: float, ups: float):
-    """The divergent flap's bracket B at angle ``ups`` about the hinge D."""
+    """The divergent flap's bracket B at angle ``ups`` about the hinge D.
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    dx, dy : float
+        Throat hinge D [m].
+    ups : float
+        Divergent flap angle [rad].
+
+    Returns
+    -------
+    tuple of float
+        (x, y) [m].
+    """
     return dx + k.r_b * math.cos(ups + k.b_off), dy + k.r_b * math.sin(ups + k.b_off)
 
 
 @njit(cache=True)
 def x_a(k: Linkage, dx: float, dy: float, ups: float) -> float:
-    """A9 stroke [m] at divergent angle ``ups`` (eq 3: rod angle from dy / L_AB; NaN: out of reach)."""
+    """A9 stroke [m] at divergent angle ``ups`` (eq 3: rod angle from dy / L_AB; NaN: out of reach).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    dx, dy : float
+        Throat hinge D [m].
+    ups : float
+        Divergent flap angle [rad].
+
+    Returns
+    -------
+    float
+        A9 stroke [m].
+    """
     bx, by = b_point(k, dx, dy, ups)
     h = k.r_a - by
     if abs(h) >= k.l_ab:
@@ -180,7 +325,22 @@ def x_a(k: Linkage, dx: float, dy: float, ups: float) -> float:
 
 @njit(cache=True)
 def ups_from_a9_stroke(k: Linkage, dx: float, dy: float, stroke: float) -> float:
-    """Divergent angle [rad] at A9 stroke ``stroke`` with the hinge at D (NaN: out of reach)."""
+    """Divergent angle [rad] at A9 stroke ``stroke`` with the hinge at D (NaN: out of reach).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    dx, dy : float
+        Throat hinge D [m].
+    stroke : float
+        A9 stroke [m].
+
+    Returns
+    -------
+    float
+        Divergent flap angle [rad].
+    """
     ax = k.x_a0 + stroke
     ok, bx, by = _pick(dx, dy, k.r_b, ax, k.r_a, k.l_ab, ax, k.r_a, dx, dy, k.sign_b)
     if not ok:
@@ -191,7 +351,22 @@ def ups_from_a9_stroke(k: Linkage, dx: float, dy: float, stroke: float) -> float
 @njit(cache=True)
 def side_point_values(kt: tuple, eps: float, ups: float):
     """(found, E, G, D, P, B, H, K, N, M, A) of one side (side-local points); found False when
-    rod G-H or rod A-B cannot close (the caller names which)."""
+    rod G-H or rod A-B cannot close (the caller names which).
+
+    Parameters
+    ----------
+    kt : tuple
+        The side's linkage constants as a tuple.
+    eps : float
+        Convergent flap angle [rad].
+    ups : float
+        Divergent flap angle [rad].
+
+    Returns
+    -------
+    tuple
+        (found, then ten (x, y) points [m]).
+    """
     k = Linkage(*kt)
     gx, gy = g_point(k, eps)
     dx, dy = d_point(k, eps)
@@ -207,7 +382,22 @@ def side_point_values(kt: tuple, eps: float, ups: float):
 @njit(cache=True)
 def pose_values(kt: tuple, eu: float, uu: float, el: float, ul: float):
     """(strokes x4, A8, A9, h8, h9, throat tilt, vector angle, D upper, D lower, P upper, P lower)
-    from the four flap angles; global points (the lower side mirrored)."""
+    from the four flap angles; global points (the lower side mirrored).
+
+    Parameters
+    ----------
+    kt : tuple
+        The linkage constants of both sides (upper, lower) as tuples.
+    eu, uu : float
+        Convergent and divergent angles of the upper side [rad].
+    el, ul : float
+        Those of the lower side [rad].
+
+    Returns
+    -------
+    tuple
+        The pose's values in the order above (SI).
+    """
     k = Linkage(*kt)
     dux, duy = d_point(k, eu)
     dlx, dly = d_point(k, el)
@@ -224,7 +414,28 @@ def pose_values(kt: tuple, eu: float, uu: float, el: float, ul: float):
 @njit(cache=True)
 def forward_angles(kt: tuple, s_tab: np.ndarray, e_tab: np.ndarray, lo: float, hi: float,
                    s8u: float, s8l: float, s9u: float, s9l: float):
-    """(eps upper, ups upper, eps lower, ups lower, status, failing chain 0-3) from the four strokes."""
+    """(eps upper, ups upper, eps lower, ups lower, status, failing chain 0-3) from the four strokes.
+
+    Parameters
+    ----------
+    kt : tuple
+        The linkage constants of both sides (upper, lower) as tuples.
+    s_tab : ndarray
+        Strokes of the inverse table [m], increasing.
+    e_tab : ndarray
+        Their convergent angles [rad].
+    lo, hi : float
+        The bracket of convergent angles [rad].
+    s8u, s8l : float
+        A8 strokes, upper and lower [m].
+    s9u, s9l : float
+        A9 strokes, upper and lower [m].
+
+    Returns
+    -------
+    tuple
+        (four angles [rad], status, failing chain).
+    """
     k = Linkage(*kt)
     eu, st = eps_from_a8_stroke(k, s_tab, e_tab, lo, hi, s8u)
     if st != OK:
@@ -252,7 +463,24 @@ def _throat_residual(k: Linkage, eu: float, el: float, h8: float, tilt: float):
 
 @njit(cache=True)
 def throat_angles(k: Linkage, eps0: float, h8: float, tilt: float):
-    """(eps upper, eps lower, found): convergent angles giving throat length ``h8`` at ``tilt`` (2x2 Newton)."""
+    """(eps upper, eps lower, found): convergent angles giving throat length ``h8`` at ``tilt`` (2x2 Newton).
+
+    Parameters
+    ----------
+    k : Linkage
+        The side's linkage constants.
+    eps0 : float
+        Start of the Newton iteration [rad].
+    h8 : float
+        Throat height [m].
+    tilt : float
+        Throat tilt [rad].
+
+    Returns
+    -------
+    tuple
+        (eps upper [rad], eps lower [rad], found).
+    """
     eu = el = eps0
     for _ in range(60):
         r0, r1 = _throat_residual(k, eu, el, h8, tilt)
@@ -282,7 +510,28 @@ def _exit_height(k: Linkage, dux, duy, dlx, dly, beta: float, delta: float) -> f
 @njit(cache=True)
 def inverse_angles(kt: tuple, eps0: float, a8_m2: float, a9_m2: float, delta: float, tilt: float):
     """(eps upper, ups upper, eps lower, ups lower, status): flap angles for A8, A9, vector angle
-    ``delta`` [rad] and throat ``tilt`` [rad]; status NO_SOLUTION: no throat, OUT_OF_REACH: no exit."""
+    ``delta`` [rad] and throat ``tilt`` [rad]; status NO_SOLUTION: no throat, OUT_OF_REACH: no exit.
+
+    Parameters
+    ----------
+    kt : tuple
+        The linkage constants of both sides (upper, lower) as tuples.
+    eps0 : float
+        Start of the Newton iteration [rad].
+    a8_m2 : float
+        Throat area [m^2].
+    a9_m2 : float
+        Exit area [m^2].
+    delta : float
+        Vector angle [rad].
+    tilt : float
+        Throat tilt [rad].
+
+    Returns
+    -------
+    tuple
+        (four angles [rad], status).
+    """
     k = Linkage(*kt)
     eu, el, ok = throat_angles(k, eps0, a8_m2 / k.width, tilt)
     if not ok:

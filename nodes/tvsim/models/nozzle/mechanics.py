@@ -90,7 +90,27 @@ def _statics(kt: tuple, eps: float, ups: float, p_e: float, x_e: float, f: float
 
 
 def side_forces(kin: Kinematics, side: SideAngles, p_e: float, x_e: float, f: float, x_c: float) -> SideForces:
-    """Actuator forces of one side from its flap resultants (side-local frame); compiled statics."""
+    """Actuator forces of one side from its flap resultants (side-local frame); compiled statics.
+
+    Parameters
+    ----------
+    kin : Kinematics
+        The linkage.
+    side : SideAngles
+        The side's flap angles.
+    p_e : float
+        Resultant of the divergent flap [N] (eq 21-22).
+    x_e : float
+        Its centre along the flap [m] (eq 23).
+    f : float
+        Resultant of the convergent flap [N].
+    x_c : float
+        Its centre along the flap [m].
+
+    Returns
+    -------
+    SideForces
+    """
     ok, *values = _statics(kin.kt, float(side.eps), float(side.ups), float(p_e), float(x_e), float(f), float(x_c))
     if not ok:
         kin.side_points(side, upper=True)  # raises the error that names the chain
@@ -98,7 +118,22 @@ def side_forces(kin: Kinematics, side: SideAngles, p_e: float, x_e: float, f: fl
 
 
 def actuator_forces(kin: Kinematics, pose: NozzlePose, loads) -> tuple[SideForces, SideForces]:
-    """(upper, lower) forces from a :class:`~tvsim.models.nozzle.aero.FlapLoads`."""
+    """(upper, lower) forces from a :class:`~tvsim.models.nozzle.aero.FlapLoads`.
+
+    Parameters
+    ----------
+    kin : Kinematics
+        The linkage.
+    pose : NozzlePose
+        The nozzle pose (areas, flap angles, strokes).
+    loads : FlapLoads
+        The flap resultants.
+
+    Returns
+    -------
+    tuple
+        (upper, lower) actuator forces.
+    """
     up = side_forces(kin, pose.upper, loads.conv_force_n[0], loads.conv_centre_m[0], loads.div_force_n[0], loads.div_centre_m[0])
     lo = side_forces(kin, pose.lower, loads.conv_force_n[1], loads.conv_centre_m[1], loads.div_force_n[1], loads.div_centre_m[1])
     return up, lo

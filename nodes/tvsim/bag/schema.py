@@ -9,7 +9,7 @@ from pathlib import Path
 from tvsim.bus.msgdefs import PACKAGE
 from tvsim.paths import msgs_dir
 
-__all__ = ["msg_path", "schema_text"]
+__all__ = ["msg_path", "schema_text", "type_hash"]
 
 _PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32",
                "int64", "uint64", "string", "wstring"}
@@ -61,3 +61,19 @@ def schema_text(type_name: str) -> str:
     for dep in sorted(seen):
         parts.append("=" * 80 + "\nMSG: " + dep + "\n" + seen[dep].rstrip("\n"))
     return "\n".join(parts) + "\n"
+
+
+def type_hash(type_name: str) -> str:
+    """The RIHS01 type hash of ``pkg/msg/Name`` (rosidl's type description hash), from the
+    ``share/pkg/msg/Name.json`` its package installs; "" when no prefix has it."""
+    import json
+
+    parts = type_name.split("/")
+    pkg, name = parts[0], parts[-1]
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        p = Path(prefix) / "share" / pkg / "msg" / f"{name}.json"
+        if prefix and p.is_file():
+            for entry in json.loads(p.read_text()).get("type_hashes", []):
+                if entry.get("type_name") == f"{pkg}/msg/{name}":
+                    return str(entry.get("hash_string", ""))
+    return ""

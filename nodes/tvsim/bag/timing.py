@@ -5,7 +5,8 @@ The rate is the inverse least-squares period of the header stamps.
 Every tvsim message starts with ``std_msgs/Header header`` and ``uint64 seq``, so stamp and
 sequence number are read straight from the CDR bytes (no deserialisation). Period jitter is
 |interval between header stamps - configured period|; latency is log (receive) time minus
-header stamp (zero by construction in a lockstep bag, whose log time is the stamp).
+publish time (the header stamp in realtime; zero by construction in a lockstep bag, whose log and
+publish times are both the run's epoch plus the stamp).
 """
 
 from __future__ import annotations
@@ -84,13 +85,13 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
     stamps: dict[str, list[int]] = {}
     seqs: dict[str, list[int]] = {}
     logs: dict[str, list[int]] = {}
-    for topic, typ, log_t, _pub, data in iter_raw(bag):
+    for topic, typ, log_t, pub_t, data in iter_raw(bag):
         try:
             st, seq = header_fields(data) if typ != "rosgraph_msgs/msg/Clock" else (header_stamp_ns(data), None)
         except struct.error:
             continue
         stamps.setdefault(topic, []).append(st)
-        logs.setdefault(topic, []).append(log_t)
+        logs.setdefault(topic, []).append(log_t - pub_t + st)  # latency = log - publish time, on the stamps' axis
         if seq is not None:
             seqs.setdefault(topic, []).append(seq)
     out = {}
@@ -201,16 +202,16 @@ def chain_latency(bag: Path, chain: tuple[str, ...], settle_s: float = 0.0) -> d
 
     For every sample of ``chain[0]`` the chain follows, topic by topic, the first sample stamped
     at or after the previous one (the next step of the node that reads it), and adds up the
-    hops' latencies (log time - header stamp). Returns p50, p99 and max of these sums [ms], the
+    hops' latencies (log time - publish time). Returns p50, p99 and max of these sums [ms], the
     number of chains, and ``hop_p99_sum_ms``, the sum of each hop's own p99 (a bound that takes
     every hop's tail at once). Chains starting in the first ``settle_s`` or running past the end
     of the bag are left out.
     """
     per: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     raw: dict[str, list[tuple[int, int]]] = {t: [] for t in chain}
-    for topic, _typ, log_t, _pub, data in iter_raw(bag, list(chain)):
+    for topic, _typ, log_t, pub_t, data in iter_raw(bag, list(chain)):
         try:
-            raw[topic].append((header_stamp_ns(data), log_t))
+            raw[topic].append((header_stamp_ns(data), log_t - pub_t + header_stamp_ns(data)))
         except struct.error:
             continue
     for topic, rows in raw.items():

@@ -213,6 +213,7 @@ COMMANDS = {  # name -> function; the order is the order of --help
     "run": graph_cli.run_cmd, "node": graph_cli.node_cmd, "record": graph_cli.record_cmd, "demo": graph_cli.demo_cmd,
     "graph": graph_cli.graph_cmd, "rehearse": graph_cli.rehearse_cmd,
     "analyze": bag_cli.analyze_cmd, "compare": bag_cli.compare_cmd, "play": bag_cli.play_cmd, "rrd": bag_cli.rrd_cmd,
+    "reindex": bag_cli.reindex_cmd,
 }
 for _name, _fn in COMMANDS.items():
     app.command(_name)(_fn)

@@ -1,4 +1,4 @@
-"""Bag commands of the CLI: analyze, compare, play, rrd."""
+"""Bag commands of the CLI: analyze, compare, play, rrd, reindex."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import typer
 
 from tvsim.jsonio import dumps
 
-__all__ = ["analyze_cmd", "compare_cmd", "play_cmd", "rrd_cmd"]
+__all__ = ["analyze_cmd", "compare_cmd", "play_cmd", "rrd_cmd", "reindex_cmd"]
 
 
 def _bad(exc: Exception) -> typer.Exit:
@@ -130,3 +130,26 @@ def rrd_cmd(
     except BadBag as exc:
         raise _bad(exc) from None
     typer.echo(f"wrote {out} ({n} rows); open it with: ./tvsim exec rerun {out}")
+
+
+def reindex_cmd(
+    bag: Path = typer.Argument(..., help="Bag directory (or its .mcap)."),
+) -> None:
+    """Rebuild a bag's metadata.yaml, and its MCAP summary if the file was cut (as ros2 bag reindex).
+
+    After a recorder was killed the .mcap has no summary; the readable records are copied into a complete
+    file that replaces it (the cut one is kept as *.mcap.cut), and metadata.yaml is written from it.
+
+    Examples: ./tvsim reindex bags/rt1  |  ./tvsim reindex bags/rt1/rt1_0.mcap
+    """
+    from tvsim.bag.reindex import reindex
+    from tvsim.errors import BadBag
+
+    if not bag.exists():
+        raise _bad(FileNotFoundError(f"{bag}: no such bag"))
+    try:
+        rep = reindex(bag)
+    except BadBag as exc:
+        raise _bad(exc) from None
+    what = "summary rebuilt (the cut file kept as " + rep.mcap.name + ".cut), " if rep.rebuilt_summary else ""
+    typer.echo(f"{rep.mcap.parent}: {what}metadata.yaml written: {rep.messages} messages on {rep.topics} topics")

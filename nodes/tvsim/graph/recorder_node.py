@@ -3,9 +3,12 @@
 It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve``), so a live
 view adds no subscriber to the bus; with ``out`` empty it writes no bag (``--no-record``).
 
-Log time: in lockstep the message's header stamp (simulation time, as rosbag2 records with
-use_sim_time); in realtime the receive wall time (rosbag2's default). Publish time: the
-header stamp. The run manifest goes into the MCAP as a metadata record.
+Times, in ns since the epoch: in realtime the log time is the receive wall time (rosbag2's
+default) and the publish time the header stamp (the publisher's wall time). In lockstep both are
+the run's start wall time (``epoch_ns`` of the manifest, else the recorder's start) plus the
+header stamp (simulated time), so the bag starts when the run did and its timelines are the
+simulation's. The run manifest and this clock (``tvsim_clock``: mode, epoch) go into the MCAP as
+metadata records.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from pathlib import Path
 import rclpy
 from rclpy.node import Node
 
-from tvsim.bag.schema import schema_text
+from tvsim.bag.schema import schema_text, type_hash
 from tvsim.bag.timing import header_stamp_ns
 from tvsim.bag.writer import BagWriter, TopicInfo, qos_yaml
 from tvsim.bus.ros import init_ros, message_class, qos_profile
@@ -24,6 +27,7 @@ from tvsim.bus.topics import load_bus
 
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
 
+REORDER_WINDOW_NS = {"lockstep": 500_000_000, "realtime": 200_000_000}  # the nodes' lead; arrival skew
 READER_DEPTH = 1000  # reader-side history (depth is not part of QoS compatibility)
 MATCH_TIMEOUT_S = 60.0  # the supervisor's own readiness timeout reports what is missing after that
 
@@ -43,8 +47,9 @@ class RecorderNode(Node):
         out_text = self.get_parameter("out").value
         self.lockstep = self.get_parameter("clock").value == "lockstep"
         self.bus = bus = load_bus()
-        topics = [TopicInfo(t.name, t.type, qos_yaml(bus.qos_of(t)), schema_text(t.type)) for t in bus.topics]
-        self.bag = BagWriter(Path(out_text), topics).start() if out_text else None
+        topics = [TopicInfo(t.name, t.type, qos_yaml(bus.qos_of(t)), schema_text(t.type), type_hash(t.type)) for t in bus.topics]
+        clock = "lockstep" if self.lockstep else "realtime"
+        self.bag = BagWriter(Path(out_text), topics, reorder_window_ns=REORDER_WINDOW_NS[clock]).start() if out_text else None
         self.live = None
         rerun_out, serve = self.get_parameter("rerun_out").value, bool(self.get_parameter("rerun_serve").value)
         if rerun_out or serve:
@@ -55,10 +60,16 @@ class RecorderNode(Node):
                 print(f"rerun live: connect a viewer with  ./tvsim exec rerun --connect {self.live.url}", flush=True)
                 print("rerun live: or open the web viewer at http://localhost:9090 (it connects itself)", flush=True)
         manifest = self.get_parameter("manifest").value
-        if manifest and self.bag is not None:
+        facts = {}
+        if manifest:
             import json
 
-            self.bag.add_metadata("tvsim_manifest", json.loads(Path(manifest).read_text()))
+            facts = json.loads(Path(manifest).read_text())
+        self.epoch_ns = int(facts.get("epoch_ns", 0)) or time.time_ns()  # lockstep: wall time of simulated t = 0
+        if self.bag is not None:
+            if facts:
+                self.bag.add_metadata("tvsim_manifest", facts)
+            self.bag.add_metadata("tvsim_clock", {"clock_mode": clock, "epoch_ns": str(self.epoch_ns if self.lockstep else 0)})
         self.received = 0
         self.wait_for = [x for x in str(self.get_parameter("wait_for").value).split(",") if x]
         self._subs: dict = {}
@@ -82,9 +93,12 @@ class RecorderNode(Node):
             if self.bag is not None:
                 stamp = header_stamp_ns(data)
                 # realtime: log time = when the events executor hands the message over (it runs the
-                # callback as the middleware signals it); lockstep: the simulated time of the stamp.
+                # callback as the middleware signals it); lockstep: the simulated time on the run's epoch.
                 # (The Jazzy EventsExecutor cannot hand raw messages with their MessageInfo.)
-                self.bag.write(topic, data, stamp if self.lockstep else time.time_ns(), stamp)
+                if self.lockstep:
+                    self.bag.write(topic, data, self.epoch_ns + stamp, self.epoch_ns + stamp)
+                else:
+                    self.bag.write(topic, data, time.time_ns(), stamp)
             if self.live is not None:
                 self.live.feed(topic, data)
             self.received += 1

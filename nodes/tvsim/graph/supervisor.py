@@ -354,7 +354,8 @@ def _commands(plan: _Plan) -> dict[str, list[str]]:
         import tempfile
 
         mf = Path(tempfile.mkdtemp(prefix="tvsim-run-")) / "manifest.json"
-        mf.write_text(json.dumps({**_manifest(plan.sc_path, clock, plan.controller), "duration_s": plan.sim_s}))
+        mf.write_text(json.dumps({**_manifest(plan.sc_path, clock, plan.controller), "duration_s": plan.sim_s,
+                                  "epoch_ns": time.time_ns()}))
         waits = [t.name for t in plan.bus.topics if t.rate_hz and (t.publisher in plan.launched or t.publisher in plan.external)]
         waits += [t for t in plan.replay_topics if t not in waits] + ["/tvsim/tick"]
         cmds["recorder"] = (base + ["record", "--out", str(record), "--clock", clock, "--manifest", str(mf)] + live_args

@@ -129,7 +129,8 @@ def test_the_type_hashes_are_filled(which, lockstep_bag, realtime_bag):
     from mcap.reader import make_reader
 
     bag = lockstep_bag if which == "lockstep" else realtime_bag
-    hashes = {t["topic_metadata"]["name"]: t["topic_metadata"]["type_description_hash"] for t in _metadata(bag)["topics_with_message_count"]}
+    topics = [t["topic_metadata"] for t in _metadata(bag)["topics_with_message_count"]]
+    hashes = {t["name"]: t["type_description_hash"] for t in topics}
     assert hashes and all(h.startswith("RIHS01_") and len(h) == 71 for h in hashes.values()), hashes
     with open(mcap_file(bag), "rb") as fh:
         channels = make_reader(fh).get_summary().channels.values()

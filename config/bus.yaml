@@ -53,6 +53,12 @@ qos_profiles:
     history: keep_last
     depth: 100
     liveliness: automatic
+  diagnostics:        # /diagnostics as diagnostic_updater publishes it: reliable, the last few
+    reliability: reliable
+    durability: volatile
+    history: keep_last
+    depth: 10
+    liveliness: automatic
   clock:              # /clock as rclcpp::ClockQoS: best effort, depth 1
     reliability: best_effort
     durability: volatile
@@ -192,6 +198,13 @@ topics:
     rate_hz: 10
     qos: health
     description: heartbeat of every node
+  - name: /diagnostics
+    type: diagnostic_msgs/msg/DiagnosticArray
+    publisher: all
+    subscribers: [recorder]
+    rate_hz: 1
+    qos: diagnostics
+    description: "every node's health as ROS diagnostics (OK, WARN, ERROR), for rqt_runtime_monitor, Foxglove or an aggregator"
   - name: /tvsim/faults
     type: tvsim_msgs/msg/FaultEvent
     publisher: all

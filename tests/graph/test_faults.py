@@ -224,3 +224,18 @@ def test_noise_shows_in_the_bag_as_injected(faulted):
 
     step = lambda v: float(np.median(np.abs(np.diff(v))))  # noqa: E731 - sample-to-sample change
     assert len(noisy) > 20 and step(noisy) > 0.02 and step(noisy) > 10 * step(quiet)  # std 0.05 on a smooth signal
+
+
+def test_diagnostics_show_the_safe_mode_as_error_and_a_healthy_start_as_ok(faulted):
+    msgs, events = faulted
+    status = defaultdict(list)  # node -> [(t, level, message)]
+    for _, arr in msgs["/diagnostics"]:
+        for st in arr.status:
+            status[st.name].append((_t(arr), st.level[0] if isinstance(st.level, bytes) else st.level, st.message))
+    assert set(status) == {f"tvsim/{n}" for n in ("flight_conditions", "controller", "nozzle_kinematics", "actuators",
+                                                  "load_estimator", "engine")}
+    assert all(len(v) >= 3 for v in status.values()), {k: len(v) for k, v in status.items()}  # about 1 Hz over 5 s
+    ctl = status["tvsim/controller"]
+    t_nan = _injected(events, "nan", "/engine/state")
+    assert ctl[0][1] == 0 and ctl[0][0] < t_nan  # OK before the faults (the first report, at the start)
+    assert any(level == 2 and "safe mode" in text for t, level, text in ctl if t >= t_nan), ctl  # NaN engine state -> safe

@@ -129,3 +129,21 @@ def test_the_tick_clock_keeps_the_horizon_and_the_stop():
     c.on_tick(0, True, 0)
     assert c.stopped and c.final_tick is None
     assert tick_stamp_ns(3, 0.005) == 15_000_000
+
+
+def test_diagnostics_levels_follow_the_counters():
+    from tvsim.graph.diagnostics import ERROR, OK, WARN, Counters, assess
+
+    start = Counters(10, 0, 0, 0, 0.001, (), False)
+    assert assess(start, None).level == OK and assess(start, None).message == "running"
+    over = Counters(20, 2, 0, 0, 0.02, (), False)
+    assert assess(over, start).level == WARN and "2 overruns" in assess(over, start).message
+    assert assess(Counters(30, 2, 0, 0, 0.02, (), False), over).level == OK  # no new overrun in the period
+    safe = Counters(40, 2, 3, 0, 0.02, ("engine",), True, safe_entries=1, stale_entries=1)
+    a = assess(safe, over)
+    assert a.level == ERROR and "safe mode on engine" in a.message and "3 inputs rejected" in a.message
+    assert dict(a.values)["safe_inputs"] == "engine" and dict(a.values)["rejected_inputs"] == "3"
+    recovered = Counters(50, 2, 3, 0, 0.02, (), False, safe_entries=2, stale_entries=2)  # in and out within the period
+    assert assess(recovered, safe).level == ERROR and "recovered" in assess(recovered, safe).message
+    domain = Counters(60, 2, 5, 2, 0.02, (), False, 2, 2)
+    assert assess(domain, recovered).level == ERROR and "2 steps outside the model's domain" in assess(domain, recovered).message

@@ -87,7 +87,7 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
     logs: dict[str, list[int]] = {}
     for topic, typ, log_t, pub_t, data in iter_raw(bag):
         try:
-            st, seq = header_fields(data) if typ != "rosgraph_msgs/msg/Clock" else (header_stamp_ns(data), None)
+            st, seq = header_fields(data) if typ.startswith("tvsim_msgs/") else (header_stamp_ns(data), None)  # others: no seq
         except struct.error:
             continue
         stamps.setdefault(topic, []).append(st)

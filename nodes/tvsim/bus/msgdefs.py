@@ -32,7 +32,7 @@ __all__ = [
 PACKAGE = "tvsim_msgs"
 
 # Types from other packages that may appear in the topic table.
-EXTERNAL_TYPES: tuple[str, ...] = ("rosgraph_msgs/msg/Clock",)
+EXTERNAL_TYPES: tuple[str, ...] = ("rosgraph_msgs/msg/Clock", "diagnostic_msgs/msg/DiagnosticArray")
 
 
 @dataclass(frozen=True)

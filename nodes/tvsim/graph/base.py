@@ -22,6 +22,7 @@ from tvsim.bus.convert import set_header, stamp_of, to_msg
 from tvsim.bus.ros import init_ros, message_class, qos_profile
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
+from tvsim.graph.diagnostics import DIAGNOSTICS_PERIOD_S, Counters, assess
 from tvsim.graph.injection import FaultInjector
 from tvsim.graph.inputs import InputGuard
 from tvsim.graph.pacing import TickClock, run_lockstep, run_realtime
@@ -68,6 +69,8 @@ class BusNode(Node):
         self._first_t: float | None = None
         self._step_stamp = 0  # stamp of the step being computed [ns]
         self._last_outs: dict[str, Any] = {}  # held when a step's inputs lie outside the model's domain
+        self._diag_due_ns = 0  # stamp of the next /diagnostics message
+        self._diag_last: Counters | None = None
 
     def _declare_parameters(self) -> None:
         self.declare_parameter("scenario", "cruise_vector_20")
@@ -131,7 +134,7 @@ class BusNode(Node):
             if self.clock_mode == "lockstep":
                 qos.depth = max(qos.depth, WRITER_DEPTH)
             self._pubs[key] = self.create_publisher(message_class(self.bus.topic(topic).type), topic, qos)
-        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done"):
+        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics"):
             spec = self.bus.topic(topic)
             self._pubs[topic] = self.create_publisher(message_class(spec.type), topic, qos_profile(self.bus.qos_of(spec)))
         tick = self.bus.topic("/tvsim/tick")
@@ -222,6 +225,27 @@ class BusNode(Node):
                        rejected_inputs=self.rejected, last_step_s=self.last_step_s, max_step_s=self.max_step_s,
                        state=state, detail="" if self.is_matched else "waiting for subscribers")
         self.publish("/tvsim/health", h, stamp_ns)
+        if stamp_ns >= self._diag_due_ns:
+            self._diagnostics(stamp_ns)
+
+    def counters(self) -> Counters:
+        """The node's health counters now."""
+        g = self.guard
+        return Counters(self.step_count, self.overruns, g.rejected, g.domain_errors, self.max_step_s, tuple(sorted(g.safe)), g.stale,
+                        g.safe_entries, g.stale_entries)
+
+    def _diagnostics(self, stamp_ns: int) -> None:
+        """This node's DiagnosticStatus on /diagnostics (tvsim.graph.diagnostics), once a period."""
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        now = self.counters()
+        a = assess(now, self._diag_last)
+        self._diag_last, self._diag_due_ns = now, stamp_ns + int(DIAGNOSTICS_PERIOD_S * 1e9)
+        msg = DiagnosticArray(status=[DiagnosticStatus(level=bytes([a.level]), name=f"tvsim/{self.get_name()}", message=a.message,
+                                                       hardware_id="tvsim", values=[KeyValue(key=k, value=v) for k, v in a.values])])
+        msg.header.stamp.sec, msg.header.stamp.nanosec = int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000)
+        self.seq["/diagnostics"] = self.seq.get("/diagnostics", 0) + 1
+        self._pubs["/diagnostics"].publish(msg)
 
     # -- the step -------------------------------------------------------------------------
     def compute(self, tick: int, t_s: float) -> dict[str, Any]:

@@ -64,7 +64,10 @@ class InputGuard:
     safe_after_s: float
     report: Report
     clock: Callable[[], float] = time.monotonic
-    rejected: int = 0  # samples rejected (NodeHealth.rejected_inputs)
+    rejected: int = 0  # samples rejected, and steps on inputs outside the model's domain (NodeHealth.rejected_inputs)
+    domain_errors: int = 0  # of those, the steps
+    stale_entries: int = 0  # times an input went stale
+    safe_entries: int = 0  # times an input went to safe mode
     latest: dict[str, Any] = field(default_factory=dict)  # the value each input holds
     history: dict[str, dict[int, Any]] = field(default_factory=dict)  # lockstep: source stamp -> value
     safe: set[str] = field(default_factory=set)  # inputs in safe mode
@@ -185,9 +188,11 @@ class InputGuard:
             age = now - last
             if age > self.deadline_s[key] and key not in self._stale:
                 self._stale.add(key)
+                self.stale_entries += 1
                 self.report("stale_input", f"{topic}: no valid sample for {age * 1e3:.0f} ms; holding the last valid value", 1)
             if age > self.safe_after_s and key not in self.safe:
                 self.safe.add(key)
+                self.safe_entries += 1
                 self.report("safe_mode", f"{topic}: lost for {age:.2f} s; {safe_action(key)}", 2)
             if age <= self.deadline_s[key] and key in self._stale:
                 self._stale.discard(key)
@@ -198,6 +203,7 @@ class InputGuard:
     def model_rejected(self, exc: Exception) -> None:
         """The held inputs lie outside the model's domain: count it, report the first of the episode."""
         self.rejected += 1
+        self.domain_errors += 1
         if ("model", "rejected_input") not in self._reported:
             self._reported.add(("model", "rejected_input"))
             self.report("rejected_input", f"inputs outside the model's domain ({exc}); holding the last outputs", 1)

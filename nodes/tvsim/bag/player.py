@@ -2,20 +2,28 @@
 
 Messages go out raw (the recorded CDR bytes) on their topics, with the QoS offered at
 recording time (channel metadata ``offered_qos_profiles``), at their recorded log times scaled
-by the rate (absolute deadlines from the start, so no drift; plain sleeps, no busy wait).
-Optionally ``/clock`` carries the bag's log time, published before each message.
+by the rate (absolute deadlines from the start, so no drift; plain sleeps, no busy wait). They
+stream from the file's chunk index (memory flat in the bag's size; a cut file streams record by
+record). As ``ros2 bag play``: ``clock_hz`` publishes /clock with the bag's time at that rate
+(and then the bag's own /clock is not republished), ``delay_s`` waits before the first message,
+``start_paused`` holds until resumed (SIGUSR1 toggles pause and resume; Enter resumes on a
+terminal), ``exclude`` leaves topics out and ``remap`` renames them (FROM:=TO).
 """
 
 from __future__ import annotations
 
+import os
+import select
 import signal
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterator
 
 import yaml
 
-__all__ = ["PlayResult", "play", "recorded_qos", "load_messages"]
+__all__ = ["PlayResult", "PlayOptions", "BagStream", "play", "recorded_qos", "load_messages", "parse_remaps"]
 
 _NS = 1_000_000_000
 WRITER_DEPTH = 1000  # writer-side history (depth is not part of QoS compatibility)
@@ -36,8 +44,38 @@ class PlayResult:
     wall_s: float = 0.0
     interrupted: bool = False
     loops: int = 0
+    clock_ticks: int = 0  # /clock messages published (clock_hz > 0)
+    paused_s: float = 0.0  # time spent paused
 
 
+@dataclass(frozen=True)
+class PlayOptions:
+    """How to play (the ``ros2 bag play`` options tvsim has)."""
+
+    rate: float = 1.0
+    loop: bool = False
+    clock_hz: float = 0.0  # publish /clock at this rate (0: not)
+    topics: tuple[str, ...] | None = None  # only these (before remapping)
+    exclude: tuple[str, ...] = ()
+    remap: tuple[tuple[str, str], ...] = ()  # (recorded topic, published topic)
+    start_s: float = 0.0
+    end_s: float | None = None
+    delay_s: float = 0.0
+    start_paused: bool = False
+    progress: bool = True
+    wait_s: float = 3.0  # wait this long for subscribers to match before the first message
+    settle_s: float = 1.0  # then this long: a reader the writer matched may not have matched the writer yet
+
+
+def parse_remaps(items: list[str]) -> tuple[tuple[str, str], ...]:
+    """``FROM:=TO`` pairs (ros2 bag play --remap); ValueError naming a malformed one."""
+    out = []
+    for item in items:
+        src, sep, dst = item.partition(":=")
+        if not sep or not src.startswith("/") or not dst.startswith("/"):
+            raise ValueError(f"--remap {item!r}: expected /FROM:=/TO, e.g. /fcc/flight_condition:=/rig/flight_condition")
+        out.append((src, dst))
+    return tuple(out)
 def _ms(d) -> float | None:
     if not isinstance(d, dict):
         return None
@@ -66,131 +104,276 @@ def recorded_qos(meta: dict):
         return None
 
 
-def load_messages(bag: Path, topics: list[str] | None, start_s: float, end_s: float | None):
-    """(channels {topic: (type, qos spec or None)}, [(log_ns, topic, bytes)]) within the window."""
-    from mcap.records import Channel, Message, Schema
-    from mcap.stream_reader import StreamReader
+class BagStream:
+    """The messages of a bag in log-time order, streamed: from the chunk index of a complete file,
+    record by record from a cut one. ``channels`` maps each topic to (type, recorded QoS or None)."""
 
-    from tvsim.bag.analysis import bag_state
-    from tvsim.bag.reader import mcap_file
+    def __init__(self, bag: Path) -> None:
+        from mcap.reader import make_reader
 
-    bag_state(bag)  # raises BadBag with the reason when unreadable
-    schemas, chans, msgs = {}, {}, []
-    with open(mcap_file(bag), "rb") as fh:
+        from tvsim.bag.reader import mcap_file
+        from tvsim.errors import BadBag
+
         try:
-            for rec in StreamReader(fh, skip_magic=False).records:
-                if isinstance(rec, Schema):
-                    schemas[rec.id] = rec.name
-                elif isinstance(rec, Channel):
-                    chans[rec.id] = (rec.topic, schemas.get(rec.schema_id, ""), dict(rec.metadata))
-                elif isinstance(rec, Message):
-                    topic = chans[rec.channel_id][0]
-                    if topics is None or topic in topics:
-                        msgs.append((rec.log_time, topic, rec.data))
-        except Exception:  # noqa: BLE001 - a cut file plays up to the cut
-            pass
-    msgs.sort(key=lambda m: m[0])
-    if msgs:
-        t_first = msgs[0][0]
-        lo = t_first + int(start_s * _NS)
-        hi = None if end_s is None else t_first + int(end_s * _NS)
-        msgs = [m for m in msgs if m[0] >= lo and (hi is None or m[0] <= hi)]
-    channels = {t: (typ, recorded_qos(meta)) for t, typ, meta in chans.values() if topics is None or t in topics}
+            self.path = mcap_file(bag)
+        except FileNotFoundError as exc:
+            raise BadBag(str(exc)) from None
+        with open(self.path, "rb") as fh:
+            if fh.read(5) != b"\x89MCAP":
+                raise BadBag(f"{self.path}: not an MCAP file (no magic)")
+        try:
+            with open(self.path, "rb") as fh:
+                summary = make_reader(fh).get_summary()
+        except Exception:  # noqa: BLE001 - no summary or footer: a cut file
+            summary = None
+        self.indexed = summary is not None and summary.statistics is not None and bool(summary.chunk_indexes)
+        if self.indexed:
+            chans = {c.id: (c.topic, summary.schemas[c.schema_id].name if c.schema_id in summary.schemas else "", dict(c.metadata))
+                     for c in summary.channels.values()}
+            st = summary.statistics
+            self.first_ns, self.last_ns = (st.message_start_time, st.message_end_time) if st.message_count else (None, None)
+        else:
+            chans, self.first_ns, self.last_ns = self._scan()
+        self.channels = {t: (typ, recorded_qos(meta)) for t, typ, meta in chans.values()}
+
+    def _records(self):
+        from mcap.stream_reader import StreamReader
+
+        with open(self.path, "rb") as fh:
+            try:
+                yield from StreamReader(fh, skip_magic=False).records
+            except Exception:  # noqa: BLE001 - a cut file reads up to the cut
+                return
+
+    def _scan(self) -> tuple[dict, int | None, int | None]:
+        """Channels and the first and last log time of a cut file (one streaming pass)."""
+        from mcap.records import Channel, Message, Schema
+
+        schemas, chans, first, last = {}, {}, None, None
+        for rec in self._records():
+            if isinstance(rec, Schema):
+                schemas[rec.id] = rec.name
+            elif isinstance(rec, Channel):
+                chans[rec.id] = (rec.topic, schemas.get(rec.schema_id, ""), dict(rec.metadata))
+            elif isinstance(rec, Message):
+                first = rec.log_time if first is None else min(first, rec.log_time)
+                last = rec.log_time if last is None else max(last, rec.log_time)
+        return chans, first, last
+
+    def window_ns(self, start_s: float, end_s: float | None) -> tuple[int, int | None]:
+        """The log-time window [lo, hi] of seconds into the bag."""
+        first = self.first_ns or 0
+        return first + int(start_s * _NS), None if end_s is None else first + int(end_s * _NS)
+
+    def messages(self, topics: set[str] | None, start_s: float = 0.0, end_s: float | None = None) -> Iterator[tuple[int, str, bytes]]:
+        """(log time [ns], topic, CDR bytes) of ``topics`` (None: all) in the window, in log-time order."""
+        lo, hi = self.window_ns(start_s, end_s)
+        if self.indexed:
+            from mcap.reader import make_reader
+
+            with open(self.path, "rb") as fh:
+                for _s, ch, m in make_reader(fh).iter_messages(topics=None if topics is None else list(topics), start_time=lo,
+                                                               end_time=None if hi is None else hi + 1, log_time_order=True):
+                    yield m.log_time, ch.topic, m.data
+            return
+        from mcap.records import Channel, Message
+
+        names: dict[int, str] = {}
+        for rec in self._records():
+            if isinstance(rec, Channel):
+                names[rec.id] = rec.topic
+            elif isinstance(rec, Message) and rec.log_time >= lo and (hi is None or rec.log_time <= hi):
+                topic = names.get(rec.channel_id)
+                if topic is not None and (topics is None or topic in topics):
+                    yield rec.log_time, topic, rec.data
+
+
+def load_messages(bag: Path, topics: list[str] | None, start_s: float, end_s: float | None):
+    """(channels {topic: (type, qos spec or None)}, [(log_ns, topic, bytes)]) within the window, all in memory
+    (the graph's --replay of a few topics; ``play`` streams)."""
+    stream = BagStream(bag)
+    want = None if topics is None else set(topics)
+    msgs = list(stream.messages(want, start_s, end_s))
+    channels = {t: c for t, c in stream.channels.items() if want is None or t in want}
     return channels, msgs
 
 
-def _writers(node, bag: Path, channels: dict, clock: bool):
-    """({topic: publisher} with each channel's recorded QoS, the /clock publisher or None)."""
+def _writers(node, bag: Path, channels: dict, opts: PlayOptions):
+    """({recorded topic: publisher on its remapped name} with each channel's recorded QoS, the /clock
+    publisher or None)."""
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from tvsim.bag.analysis import BadBag
     from tvsim.bus.ros import message_class, qos_profile
+    from tvsim.errors import BadBag
 
+    remap = dict(opts.remap)
     pubs = {}
     for t, (typ, spec) in channels.items():
         try:
             cls = message_class(typ)
-        except (ImportError, AttributeError, ValueError) as exc:
+        except Exception as exc:  # noqa: BLE001 - BusError, ImportError: the type is not built here
             raise BadBag(f"{bag}: topic {t}: unknown message type {typ!r} ({exc})") from None
         qos = qos_profile(spec) if spec else QoSProfile(depth=10)
         qos.depth = max(qos.depth, WRITER_DEPTH)  # a lockstep bag replays bursts (same log time): keep them all
-        pubs[t] = node.create_publisher(cls, t, qos)
+        pubs[t] = node.create_publisher(cls, remap.get(t, t), qos)
     clock_pub = None
-    if clock:
+    if opts.clock_hz > 0:
         from rosgraph_msgs.msg import Clock
 
         clock_pub = node.create_publisher(Clock, "/clock", QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
     return pubs, clock_pub
 
 
-def _play_once(msgs: list, rate: float, pubs: dict, clock_pub, stop: list, progress) -> int:
-    """One pass over ``msgs`` at their log times scaled by ``rate`` (absolute deadlines from the start, plain
-    sleeps), /clock first when given; until the end or a signal in ``stop``. How many were published."""
-    first = msgs[0][0]
-    t0 = time.monotonic()
-    n = 0
-    for i, (log_t, topic, data) in enumerate(msgs):
-        left = t0 + (log_t - first) * 1e-9 / rate - time.monotonic()
-        if left > 0:
-            time.sleep(left)  # no busy wait: it would take the core the receivers need
-        if stop:
-            break
-        if clock_pub is not None:
-            from rosgraph_msgs.msg import Clock
+class _Pacer:
+    """Deadlines at the bag's log times scaled by the rate, shifted by the time spent paused; /clock
+    at its rate in between (the bag's time then, frozen while paused)."""
 
-            c = Clock()
-            c.clock.sec, c.clock.nanosec = log_t // _NS, log_t % _NS
-            clock_pub.publish(c)
+    def __init__(self, first_ns: int, opts: PlayOptions, clock_pub, stop: list, paused: list) -> None:
+        self.first, self.rate, self.clock_pub, self.stop, self.paused = first_ns, opts.rate, clock_pub, stop, paused
+        self.period = 1.0 / opts.clock_hz if opts.clock_hz > 0 else None
+        self.t0 = time.monotonic()
+        self.paused_s = 0.0
+        self.next_clock = self.t0
+        self.ticks = 0
+        self.frozen_ns: int | None = first_ns if paused else None  # paused from the start: at the window's start
+        self._said = False
+
+    def bag_time_ns(self, now: float) -> int:
+        """The bag's time at monotonic ``now`` (frozen while paused)."""
+        if self.frozen_ns is not None:
+            return self.frozen_ns
+        return self.first + int((now - self.t0 - self.paused_s) * self.rate * _NS)
+
+    def _tick_clock(self, now: float) -> None:
+        from rosgraph_msgs.msg import Clock
+
+        t = self.bag_time_ns(now)
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = t // _NS, t % _NS
+        self.clock_pub.publish(c)
+        self.ticks += 1
+        self.next_clock += self.period
+        if self.next_clock < now:  # a stall: no burst of ticks to catch up
+            self.next_clock = now + self.period
+
+    def _hold(self, now: float) -> None:
+        """Paused: /clock frozen, resume on SIGUSR1 or Enter on a terminal."""
+        if self.frozen_ns is None:
+            self.frozen_ns = self.bag_time_ns(now)
+        if not self._said:
+            self._said = True
+            print(f"paused at {(self.frozen_ns - self.first) * 1e-9:.3f} s into the window: Enter or kill -USR1 {os.getpid()} "
+                  "resumes", file=sys.stderr, flush=True)
+        if sys.stdin.isatty() and select.select([sys.stdin], [], [], 0.05)[0]:
+            sys.stdin.readline()
+            self.paused.clear()
+        else:
+            time.sleep(0.05)
+        self.paused_s += time.monotonic() - now
+        if not self.paused:
+            self.frozen_ns, self._said = None, False
+            print("resumed", file=sys.stderr, flush=True)
+
+    def wait_until(self, log_ns: int) -> bool:
+        """Sleep until the message at ``log_ns`` is due; False when stopped by a signal."""
+        while not self.stop:
+            now = time.monotonic()
+            if self.period is not None and now >= self.next_clock:
+                self._tick_clock(now)
+                continue
+            if self.paused:
+                self._hold(now)
+                continue
+            deadline = self.t0 + self.paused_s + (log_ns - self.first) * 1e-9 / self.rate
+            if now >= deadline:
+                return True
+            wake = min(deadline, self.next_clock) if self.period is not None else deadline
+            time.sleep(max(wake - now, 0.0))  # no busy wait: it would take the core the receivers need
+        return False
+
+
+def _play_once(stream: BagStream, topics: set[str], pubs: dict, clock_pub, opts: PlayOptions, stop: list, paused: list,
+               progress) -> tuple[int, int, float]:
+    """One pass over the window at its log times scaled by the rate, until the end or a signal in ``stop``.
+    Returns (messages published, /clock ticks, seconds paused)."""
+    lo, _hi = stream.window_ns(opts.start_s, opts.end_s)
+    pacer = _Pacer(lo, opts, clock_pub, stop, paused)
+    n = 0
+    for log_t, topic, data in stream.messages(topics, opts.start_s, opts.end_s):
+        if not pacer.wait_until(log_t):
+            break
         pubs[topic].publish(data)
         n += 1
-        if i % 200 == 0:
-            progress((log_t - first) * 1e-9)
-    return n
+        if n % 200 == 0:
+            progress((log_t - lo) * 1e-9)
+    return n, pacer.ticks, pacer.paused_s
 
 
-def play(bag: Path, rate: float = 1.0, loop: bool = False, clock: bool = False, topics: list[str] | None = None,
-         start_s: float = 0.0, end_s: float | None = None, progress: bool = True, wait_s: float = 3.0) -> PlayResult:
+def _selected(stream: BagStream, bag: Path, opts: PlayOptions) -> set[str]:
+    """The topics to play: ``opts.topics`` (all) less the excluded, less the bag's /clock when one is published."""
+    from tvsim.errors import BadBag
+
+    have = set(stream.channels)
+    if opts.topics:
+        missing = sorted(set(opts.topics) - have)
+        if missing:
+            raise BadBag(f"{bag}: no topic {', '.join(missing)} in the bag (it has {', '.join(sorted(have))})")
+    chosen = set(opts.topics or have) - set(opts.exclude) - ({"/clock"} if opts.clock_hz > 0 else set())
+    unknown = sorted(src for src, _dst in opts.remap if src not in have)
+    if unknown:
+        raise BadBag(f"{bag}: --remap of {', '.join(unknown)}: no such topic in the bag")
+    if not chosen:
+        raise BadBag(f"{bag}: no topic left to play")
+    return chosen
+
+
+def _spin_for(ex, seconds: float, stop: list) -> None:
+    t_end = time.monotonic() + seconds
+    while time.monotonic() < t_end and not stop:
+        ex.spin_once(timeout_sec=min(0.05, max(t_end - time.monotonic(), 0.0)))
+
+
+def play(bag: Path, opts: PlayOptions = PlayOptions()) -> PlayResult:
     """Play the bag; returns when done or on SIGINT/SIGTERM."""
     import rclpy
     from rich.progress import Progress
 
-    from tvsim.bag.analysis import BadBag
-    from tvsim.bus.ros import init_ros
+    from tvsim.bus.ros import init_ros, own_executor
+    from tvsim.errors import BadBag
 
-    channels, msgs = load_messages(bag, topics, start_s, end_s)
-    if topics:
-        missing = sorted(set(topics) - set(channels))
-        if missing:
-            raise BadBag(f"{bag}: no topic {', '.join(missing)} in the bag (it has {', '.join(sorted(channels))})")
-    if not msgs:
+    stream = BagStream(bag)
+    topics = _selected(stream, bag, opts)
+    lo, hi = stream.window_ns(opts.start_s, opts.end_s)
+    if stream.first_ns is None or lo > (stream.last_ns or 0):
         raise BadBag(f"{bag}: no message to play in the chosen window")
     stop: list[int] = []
-    old = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
+    paused: list[bool] = [True] if opts.start_paused else []
+    handlers = {signal.SIGINT: lambda signum, _f: stop.append(signum), signal.SIGTERM: lambda signum, _f: stop.append(signum),
+                signal.SIGUSR1: lambda _s, _f: paused.clear() if paused else paused.append(True)}
+    old = {s: signal.signal(s, h) for s, h in handlers.items()}
     init_ros(args=["--ros-args", "--disable-external-lib-logs"], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    from tvsim.bus.ros import own_executor
-
     node = rclpy.create_node("tvsim_player")
     ex = own_executor(node)
-    res = PlayResult(topics=sorted(channels))
+    res = PlayResult(topics=sorted(topics))
     try:
-        pubs, clock_pub = _writers(node, bag, channels, clock)
+        pubs, clock_pub = _writers(node, bag, {t: stream.channels[t] for t in topics}, opts)
         t_wait = time.monotonic()
-        while time.monotonic() - t_wait < wait_s and not stop and any(p.get_subscription_count() == 0 for p in pubs.values()):
+        while time.monotonic() - t_wait < opts.wait_s and not stop and any(p.get_subscription_count() == 0 for p in pubs.values()):
             ex.spin_once(timeout_sec=0.05)
+        # discovery runs both ways, apart: a volatile reader that matches the writer after its first samples misses them
+        _spin_for(ex, opts.settle_s + opts.delay_s, stop)
         t_wall0 = time.monotonic()
-        first = msgs[0][0]
-        span_ns = max(msgs[-1][0] - first, 1)
-        with Progress(disable=not progress, transient=True) as bar:
-            task = bar.add_task(f"play {Path(bag).name} x{rate:g}", total=span_ns * 1e-9)
+        span_s = max(((hi if hi is not None else stream.last_ns) or lo) - lo, 1) * 1e-9
+        with Progress(disable=not opts.progress, transient=True) as bar:
+            task = bar.add_task(f"play {Path(bag).name} x{opts.rate:g}", total=span_s)
             while not stop:
-                res.published += _play_once(msgs, rate, pubs, clock_pub, stop, lambda t_s: bar.update(task, completed=t_s))
-                res.loops += 1
-                if not loop:
+                n, ticks, held = _play_once(stream, topics, pubs, clock_pub, opts, stop, paused,
+                                            lambda t_s: bar.update(task, completed=t_s))
+                res.published, res.clock_ticks, res.paused_s, res.loops = res.published + n, res.clock_ticks + ticks, \
+                    res.paused_s + held, res.loops + 1
+                if not opts.loop:
                     break
-        # let reliable writers deliver what is queued before the participant goes away
-        t_flush = time.monotonic()
-        while time.monotonic() - t_flush < 0.5:
-            ex.spin_once(timeout_sec=0.05)
+        _spin_for(ex, 0.5, [])  # let reliable writers deliver what is queued before the participant goes away
         res.wall_s = time.monotonic() - t_wall0
         res.interrupted = bool(stop)
     finally:

@@ -77,34 +77,48 @@ def play_cmd(
     bag: Path = typer.Argument(..., help="Bag directory (or its .mcap)."),
     rate: float = typer.Option(1.0, "--rate", min=0.01, max=100.0, help="Playback speed factor."),
     loop: bool = typer.Option(False, "--loop", help="Start again at the end (until Ctrl-C)."),
-    clock: bool = typer.Option(False, "--clock", help="Also publish /clock from the bag's time (for use_sim_time nodes)."),
+    clock: float = typer.Option(0.0, "--clock", min=0.0, max=10000.0, help="Publish /clock with the bag's time at this rate "
+                                "[Hz] (for use_sim_time nodes; 0: not). The bag's own /clock is then not republished."),
     topics: list[str] = typer.Option([], "--topics", help="Only these topics (repeatable)."),
+    exclude: list[str] = typer.Option([], "--exclude-topics", help="Leave these topics out (repeatable)."),
+    remap: list[str] = typer.Option([], "--remap", help="Publish a topic under another name, /FROM:=/TO (repeatable)."),
     start: float = typer.Option(0.0, "--start", min=0.0, max=1e6, help="Start this many seconds into the bag."),
     end: Optional[float] = typer.Option(None, "--end", min=0.0, max=1e6, help="Stop this many seconds into the bag."),
+    delay: float = typer.Option(0.0, "--delay", min=0.0, max=3600.0, help="Wait this many seconds before the first message."),
+    start_paused: bool = typer.Option(False, "--start-paused", help="Start paused: resume with Enter (a terminal) or "
+                                      "kill -USR1 PID (which toggles pause and resume)."),
     domain: Optional[int] = typer.Option(None, "--domain", min=0, max=232, help="ROS_DOMAIN_ID to publish on."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
 ) -> None:
     """Republish a bag's messages on their topics with the recorded QoS and timing (like ros2 bag play).
 
-    Examples: ./tvsim play bags/run1  |  ./tvsim play bags/run1 --rate 2 --topics /fcc/flight_condition --clock  |
-    ./tvsim play BAG --start 1 --end 5 --loop
+    Examples: ./tvsim play bags/run1  |  ./tvsim play bags/run1 --rate 2 --topics /fcc/flight_condition --clock 100  |
+    ./tvsim play BAG --start 1 --end 5 --loop  |  ./tvsim play BAG --exclude-topics /tvsim/tick --remap /engine/state:=/rig/engine_state
+    |  ./tvsim play BAG --start-paused --delay 2
     """
     import os
 
-    from tvsim.bag.analysis import BadBag
-    from tvsim.bag.player import play
+    from tvsim.bag.player import PlayOptions, parse_remaps, play
+    from tvsim.errors import BadBag
 
     if domain is not None:
         os.environ["ROS_DOMAIN_ID"] = str(domain)
     if end is not None and end <= start:
         raise typer.BadParameter("must be after --start", param_hint="--end")
+    try:
+        remaps = parse_remaps(remap)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc), param_hint="--remap") from None
     if not bag.exists():
         raise _bad(FileNotFoundError(f"{bag}: no such bag"))
+    opts = PlayOptions(rate=rate, loop=loop, clock_hz=clock, topics=tuple(topics) or None, exclude=tuple(exclude), remap=remaps,
+                       start_s=start, end_s=end, delay_s=delay, start_paused=start_paused, progress=not quiet)
     try:
-        res = play(bag, rate=rate, loop=loop, clock=clock, topics=topics or None, start_s=start, end_s=end, progress=not quiet)
+        res = play(bag, opts)
     except BadBag as exc:
         raise _bad(exc) from None
     typer.echo(f"played {res.published} messages on {len(res.topics)} topics in {res.wall_s:.2f} s"
+               + (f", {res.clock_ticks} /clock" if res.clock_ticks else "") + (f", paused {res.paused_s:.1f} s" if res.paused_s else "")
                + (" (stopped by Ctrl-C)" if res.interrupted else ""))
     if res.interrupted:
         raise typer.Exit(130)

@@ -215,8 +215,9 @@ COMMANDS = {  # name -> function; the order is the order of --help
     "analyze": bag_cli.analyze_cmd, "compare": bag_cli.compare_cmd, "play": bag_cli.play_cmd, "rrd": bag_cli.rrd_cmd,
     "reindex": bag_cli.reindex_cmd,
 }
+_PASS_THROUGH = {"allow_extra_args": True, "ignore_unknown_options": True}  # --ros-args ... goes on to the nodes
 for _name, _fn in COMMANDS.items():
-    app.command(_name)(_fn)
+    app.command(_name, context_settings=_PASS_THROUGH if _name in ("run", "node") else None)(_fn)
 app.add_typer(actuator_cli.app, name="actuator")
 
 

@@ -87,15 +87,16 @@ def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optiona
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
                replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False,
                external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = (),
-               lockstep_lead: Optional[int] = None):
+               lockstep_lead: Optional[int] = None, ros_args: tuple[str, ...] = ()):
     from tvsim.graph.supervisor import run
 
     from tvsim.domains import DomainInUse
+    from tvsim.errors import ConfigError
 
     try:
         res = run(scenario, clock, bag, duration, controller, quiet, None if quiet and not show_progress else _Progress(), restart,
-                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults, lockstep_lead)
-    except (ValueError, DomainInUse) as exc:
+                  replay, replay_topics, rerun, rerun_serve, external, ready_timeout, faults, lockstep_lead, ros_args)
+    except (ValueError, DomainInUse, ConfigError) as exc:
         typer.echo(f"tvsim run: {exc}", err=True)
         raise typer.Exit(2) from None
     sys.stderr.write("\n")
@@ -104,7 +105,16 @@ def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optiona
     return res
 
 
+def _ros_args(ctx: typer.Context) -> tuple[str, ...]:
+    """What follows ``--ros-args`` on the command line (typer leaves it in ``ctx.args``); BadParameter on other extras."""
+    extra = list(ctx.args)
+    if extra and extra[0] != "--ros-args":
+        raise typer.BadParameter(f"unexpected {' '.join(extra)} (ROS arguments go after --ros-args)", param_hint="ARGS")
+    return tuple(extra[1:])
+
+
 def run_cmd(
+    ctx: typer.Context,
     scenario: str = typer.Argument(..., help="Scenario name under config/scenarios/ or a path."),
     clock: str = typer.Option("lockstep", "--clock", help="lockstep (deterministic, /tvsim/tick) or realtime (wall clock)."),
     record: Optional[Path] = typer.Option(None, "--record", help="Bag directory to write (default: a new dated one under bags/)."),
@@ -146,7 +156,8 @@ def run_cmd(
     ./tvsim run cruise_vector_20 --controller compensated --replay bags/run1 --replay-topics /fcc/flight_condition  |
     ./tvsim run cruise_vector_20 --clock realtime --external actuators  |
     ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1  |
-    ./tvsim run cruise_vector_20 --lockstep-lead 0
+    ./tvsim run cruise_vector_20 --lockstep-lead 0  |
+    ./tvsim run cruise_vector_20 --clock realtime --ros-args -p safe_after_s:=0.8 --log-level debug  (to every node)
     """
     held = _check_run_args(clock, controller, domain)  # noqa: F841 - a --domain auto claim, held until the run ends
     _set_peers(peer)
@@ -157,7 +168,7 @@ def run_cmd(
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
                      replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve, external=tuple(external),
-                     ready_timeout=ready_timeout, faults=tuple(fault), lockstep_lead=lockstep_lead)
+                     ready_timeout=ready_timeout, faults=tuple(fault), lockstep_lead=lockstep_lead, ros_args=_ros_args(ctx))
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
         typer.echo(res.reason)
@@ -188,6 +199,7 @@ def demo_cmd(
 
 
 def node_cmd(
+    ctx: typer.Context,
     name: str = typer.Argument(..., help="Node: " + ", ".join(NODE_MODULES)),
     scenario: str = typer.Option("cruise_vector_20", "--scenario", help="Scenario name or path."),
     clock: str = typer.Option("lockstep", "--clock", help="lockstep or realtime."),
@@ -201,7 +213,9 @@ def node_cmd(
     """Run one node of the graph (normally started by ./tvsim run).
 
     Examples: ./tvsim node engine --scenario cruise_vector_20 --clock realtime  |
-    ./tvsim node actuators --recording --peer 10.0.0.1  (on a second host of a rig network)
+    ./tvsim node actuators --recording --peer 10.0.0.1  (on a second host of a rig network)  |
+    ./tvsim node controller --ros-args --params-file my_controller.yaml -p safe_after_s:=1.0
+    (its config/params/NAME.yaml first, then these)
     """
     import importlib
 
@@ -216,7 +230,14 @@ def node_cmd(
                 parse_fault(spec)
             except ValueError as exc:
                 raise typer.BadParameter(str(exc), param_hint="--faults") from None
-    args = node_ros_args(scenario, clock, controller, recording, absent, faults)
+    from tvsim.errors import ConfigError
+    from tvsim.loaders import load_node_params, node_params_path
+
+    try:
+        load_node_params(name)
+    except ConfigError as exc:
+        raise typer.BadParameter(str(exc), param_hint="config/params") from None
+    args = node_ros_args(scenario, clock, controller, recording, absent, faults, str(node_params_path(name)), _ros_args(ctx))
     raise typer.Exit(importlib.import_module(NODE_MODULES[name]).main(args))
 
 

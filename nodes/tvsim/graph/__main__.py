@@ -20,8 +20,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--recording", action="store_true")
     ap.add_argument("--absent", default="")
     ap.add_argument("--faults", default="")
-    a = ap.parse_args(argv)
-    args = node_ros_args(a.scenario, a.clock, a.controller, a.recording, a.absent, a.faults)
+    ap.add_argument("--params-file", default=None, help="the node's ROS parameter file (config/params/NAME.yaml)")
+    argv = sys.argv[1:] if argv is None else list(argv)
+    cut = argv.index("--ros-args") if "--ros-args" in argv else len(argv)
+    a = ap.parse_args(argv[:cut])
+    args = node_ros_args(a.scenario, a.clock, a.controller, a.recording, a.absent, a.faults, a.params_file, tuple(argv[cut + 1:]))
     return int(importlib.import_module(NODE_MODULES[a.name]).main(args) or 0)
 
 

@@ -22,10 +22,11 @@ from tvsim.bus.convert import set_header, stamp_of, to_msg
 from tvsim.bus.ros import init_ros, message_class, qos_profile
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
-from tvsim.graph.diagnostics import DIAGNOSTICS_PERIOD_S, Counters, assess
+from tvsim.graph.diagnostics import Counters, assess
 from tvsim.graph.injection import FaultInjector
 from tvsim.graph.inputs import InputGuard
 from tvsim.graph.pacing import TickClock, run_lockstep, run_realtime
+from tvsim.graph.params import DESCRIPTIONS, RANGES, READ_ONLY, TUNABLE, NodeParams
 from tvsim.loaders import load_scenario
 from tvsim.sim.faults import parse_faults
 from tvsim.sim.runner import Rates
@@ -47,14 +48,13 @@ class BusNode(Node):
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
-        self._declare_parameters()
         self.bus = load_bus()
         self.inputs, self.outputs = self.bus.inputs_of(name), self.bus.outputs_of(name)
+        self._declare_parameters()
         self.rates = Rates.from_bus(self.bus)
         self.every = self.rates.every(name)
         self.period_s = self.rates.periods[name]
         self.phase_s = self.bus.nodes[name].phase_ms / 1000.0  # realtime: offset of the steps into the frame
-        self.safe_after_s = self.bus.nodes[name].safe_after_s
         self.step_count = self.overruns = 0
         self.last_step_s = self.max_step_s = 0.0
         self.seq: dict[str, int] = {}
@@ -73,12 +73,24 @@ class BusNode(Node):
         self._diag_last: Counters | None = None
 
     def _declare_parameters(self) -> None:
-        self.declare_parameter("scenario", "cruise_vector_20")
-        self.declare_parameter("clock", "lockstep")
-        self.declare_parameter("controller", "")
-        self.declare_parameter("recording", False)
-        self.declare_parameter("absent", "")  # comma list of nodes not running (replaced by a bag replay or external)
-        self.declare_parameter("faults", "")  # ';'-separated --fault specs (validated by the supervisor)
+        """The parameters of tvsim/graph/params.py with descriptors: launch ones read-only, tunables with their
+        ranges; a runtime set the node cannot take is refused with the reason (``_check_set``)."""
+        from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+
+        defaults = NodeParams()
+        for name in READ_ONLY:
+            self.declare_parameter(name, getattr(defaults, name), ParameterDescriptor(description=DESCRIPTIONS[name], read_only=True))
+        for name in TUNABLE:
+            lo, hi = RANGES[name]
+            self.declare_parameter(name, getattr(defaults, name), ParameterDescriptor(
+                description=DESCRIPTIONS[name], floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]))
+        self.add_on_set_parameters_callback(self._check_set)
+        self.add_post_set_parameters_callback(self._apply_set)
+        refused = self._check_set([self.get_parameter("safe_after_s")])
+        if not refused.successful:  # a parameter file's value: the node does not start on it
+            raise ValueError(refused.reason)
+        self.safe_after_s = self._safe_after(float(self.get_parameter("safe_after_s").value))
+        self.diagnostics_period_s = float(self.get_parameter("diagnostics_period_s").value)
         self.scenario_name = self.get_parameter("scenario").value
         self.clock_mode = self.get_parameter("clock").value
         self.controller_mode = self.get_parameter("controller").value or None
@@ -87,6 +99,33 @@ class BusNode(Node):
         self.extra_faults = parse_faults(self.get_parameter("faults").value)
         if self.clock_mode not in ("lockstep", "realtime"):
             raise ValueError(f"parameter clock: must be lockstep or realtime (got {self.clock_mode!r})")
+
+    def _safe_after(self, value: float) -> float:
+        """safe_after_s in effect: the parameter, or (0) the node's entry in config/bus.yaml."""
+        return value if value > 0.0 else self.bus.nodes[self.get_name()].safe_after_s
+
+    def _longest_deadline_s(self) -> float:
+        return max((self.bus.qos_of(self.bus.topic(t)).deadline_ms or 0.0) / 1000.0 for t in self.inputs.values()) if self.inputs else 0.0
+
+    def _check_set(self, params) -> Any:
+        """Refuse, with the reason, a runtime value the node cannot take (rclpy refuses read-only ones and ranges)."""
+        from rcl_interfaces.msg import SetParametersResult
+
+        for p in params:
+            if p.name == "safe_after_s" and 0.0 < float(p.value) <= self._longest_deadline_s():
+                return SetParametersResult(successful=False, reason=(
+                    f"safe_after_s {p.value:g} s: must be above the longest input deadline ({self._longest_deadline_s():g} s), "
+                    "or 0 for config/bus.yaml's"))
+        return SetParametersResult(successful=True)
+
+    def _apply_set(self, params) -> None:
+        for p in params:
+            if p.name == "safe_after_s":
+                self.safe_after_s = self._safe_after(float(p.value))
+                if hasattr(self, "guard"):
+                    self.guard.safe_after_s = self.safe_after_s
+            elif p.name == "diagnostics_period_s":
+                self.diagnostics_period_s = float(p.value)
 
     # -- the held inputs (tvsim.graph.inputs) ---------------------------------------------
     @property
@@ -122,6 +161,7 @@ class BusNode(Node):
 
         self.spinner = own_executor(self)
         self.guard = InputGuard.for_node(self.bus, self.get_name(), initial, self.clock_mode == "realtime", self._report)
+        self.guard.safe_after_s = self.safe_after_s
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
             self.create_subscription(message_class(spec.type), topic, self._receiver(key), qos_profile(self.bus.qos_of(spec)))
@@ -240,7 +280,7 @@ class BusNode(Node):
 
         now = self.counters()
         a = assess(now, self._diag_last)
-        self._diag_last, self._diag_due_ns = now, stamp_ns + int(DIAGNOSTICS_PERIOD_S * 1e9)
+        self._diag_last, self._diag_due_ns = now, stamp_ns + int(self.diagnostics_period_s * 1e9)
         msg = DiagnosticArray(status=[DiagnosticStatus(level=bytes([a.level]), name=f"tvsim/{self.get_name()}", message=a.message,
                                                        hardware_id="tvsim", values=[KeyValue(key=k, value=v) for k, v in a.values])])
         msg.header.stamp.sec, msg.header.stamp.nanosec = int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000)

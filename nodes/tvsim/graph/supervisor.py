@@ -265,7 +265,7 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
         replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
         rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S,
-        faults: tuple[str, ...] = (), lockstep_lead: int | None = None) -> RunResult:
+        faults: tuple[str, ...] = (), lockstep_lead: int | None = None, ros_args: tuple[str, ...] = ()) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
@@ -276,7 +276,9 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     for, checked against the bus table (types, QoS) and watched. ``faults`` are --fault specs
     (tvsim/sim/faults.py), added to the scenario's own ``faults:``. ``lockstep_lead`` overrides
     ``lockstep.lead_ticks`` of config/bus.yaml (0: the strict protocol). The run holds its ROS domain
-    (tvsim/domains.py): a second run on the same domain is refused (DomainInUse).
+    (tvsim/domains.py): a second run on the same domain is refused (DomainInUse). Each node gets its parameter
+    file ``config/params/NODE.yaml`` (checked here: ConfigError naming the key), then the run's ``-p``, then
+    ``ros_args`` (the user's ``--ros-args ...``).
     """
     from tvsim.bus.topics import load_bus
     from tvsim.loaders import named_path, load_scenario
@@ -300,11 +302,15 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
         raise ValueError(f"--lockstep-lead: must be 0-{bus.max_lead_ticks()} (below the history depth of every stepped "
                          f"topic's QoS; got {lockstep_lead})")
     lead = bus.lockstep.lead_ticks if lockstep_lead is None else lockstep_lead
+    from tvsim.loaders import load_node_params
+
+    for n in launched:
+        load_node_params(n)  # a bad parameter file: one line naming it, before anything starts
     from tvsim.domains import HELD_ENV, claim
 
     plan = _Plan(scenario, sc, sc_path, bus, clock, record, duration or sc.duration_s, controller, quiet, tuple(restart),
                  replay, tuple(replay_topics), rerun, rerun_serve, tuple(external), ready_timeout_s, tuple(faults),
-                 tuple(absent), live, launched, 0 if external else lead)
+                 tuple(absent), live, launched, 0 if external else lead, tuple(ros_args))
     domain = claim(int(os.environ.get("ROS_DOMAIN_ID", "0")))  # DomainInUse: another run is on this domain
     os.environ[HELD_ENV] = str(domain.domain)
     try:
@@ -338,6 +344,7 @@ class _Plan:
     live: tuple[str, ...]
     launched: tuple[str, ...]
     lead: int  # lockstep ticks announced ahead (0 with an external node: it follows the strict protocol)
+    ros_args: tuple[str, ...] = ()  # the user's ROS arguments for every node (after their parameter files)
 
 
 def _commands(plan: _Plan) -> dict[str, list[str]]:
@@ -362,7 +369,10 @@ def _commands(plan: _Plan) -> dict[str, list[str]]:
                             + ["--wait-for", ",".join(waits)])
     elif live_args:
         cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
-    cmds.update({n: [sys.executable, "-m", "tvsim.graph", n] + ros for n in plan.launched})  # cold: without the CLI
+    from tvsim.loaders import node_params_path
+
+    cmds.update({n: [sys.executable, "-m", "tvsim.graph", n] + ros + ["--params-file", str(node_params_path(n))]
+                 + (["--ros-args", *plan.ros_args] if plan.ros_args else []) for n in plan.launched})  # cold: without the CLI
     return cmds
 
 
@@ -529,8 +539,10 @@ def _run(plan: _Plan, progress) -> RunResult:
     def on_signal(signum, frame):  # noqa: ARG001
         stop_reason.append(f"stopped by {signal.Signals(signum).name}")
 
+    from tvsim.loaders import node_params_path
+
     node_argv = {n: node_ros_args(plan.scenario, plan.clock, plan.controller, plan.record is not None, ",".join(plan.absent),
-                                  ";".join(plan.faults)) for n in plan.launched}
+                                  ";".join(plan.faults), str(node_params_path(n)), plan.ros_args) for n in plan.launched}
     use_profile(plan.bus)  # before the first process that joins DDS starts (the fork server's nodes inherit it)
     forks = (ForkServer(plan.scenario, plan.controller, ";".join(plan.faults), os.environ.copy())
              if fork_nodes() and plan.launched else None)

@@ -59,6 +59,18 @@ qos_profiles:
     history: keep_last
     depth: 10
     liveliness: automatic
+  tf:                 # /tf as tf2_ros's TransformBroadcaster: reliable, volatile, depth 100
+    reliability: reliable
+    durability: volatile
+    history: keep_last
+    depth: 100
+    liveliness: automatic
+  tf_static:          # /tf_static as tf2_ros's StaticTransformBroadcaster: latched for late joiners
+    reliability: reliable
+    durability: transient_local
+    history: keep_last
+    depth: 1
+    liveliness: automatic
   clock:              # /clock as rclcpp::ClockQoS: best effort, depth 1
     reliability: best_effort
     durability: volatile
@@ -198,6 +210,27 @@ topics:
     rate_hz: 10
     qos: health
     description: heartbeat of every node
+  - name: /tf
+    type: tf2_msgs/msg/TFMessage
+    publisher: nozzle_kinematics
+    subscribers: [recorder]
+    rate_hz: 100
+    qos: tf
+    description: "the flap frames (convergent_*, divergent_*) in the nozzle frame, from the sensed strokes (graph/geometry.py)"
+  - name: /tf_static
+    type: tf2_msgs/msg/TFMessage
+    publisher: nozzle_kinematics
+    subscribers: [recorder]
+    rate_hz: null
+    qos: tf_static
+    description: "the fixed frames: engine -> nozzle"
+  - name: /nozzle/markers
+    type: visualization_msgs/msg/MarkerArray
+    publisher: nozzle_kinematics
+    subscribers: [recorder]
+    rate_hz: 100
+    qos: tf
+    description: "the flaps as line strips and their resultant loads as arrows, in the nozzle frame"
   - name: /diagnostics
     type: diagnostic_msgs/msg/DiagnosticArray
     publisher: all

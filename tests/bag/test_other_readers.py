@@ -48,6 +48,10 @@ def _same(a, b, path: str = "") -> str | None:
         if len(a) != len(b):
             return f"{path}: {len(a)} != {len(b)} elements"
         return next((d for i, (x, y) in enumerate(zip(a, b)) if (d := _same(x, y, f"{path}[{i}]"))), None)
+    if isinstance(a, bytes) and len(a) == 1:  # an octet: rclpy gives bytes, other readers an int
+        a = a[0]
+    if isinstance(b, bytes) and len(b) == 1:
+        b = b[0]
     if isinstance(a, float):
         return None if (a == float(b) or (math.isnan(a) and math.isnan(float(b)))) else f"{path}: {a!r} != {b!r}"
     return None if a == b else f"{path}: {a!r} != {b!r}"
@@ -114,9 +118,9 @@ def test_a_lockstep_bag_opens_in_every_reader_on_the_runs_wall_time(lockstep_bag
     info = _metadata(lockstep_bag)
     start = info["starting_time"]["nanoseconds_since_epoch"]
     assert time.time_ns() - 3600e9 < start < time.time_ns()  # this session's run, not 1970
-    from tvsim.bag.timing import header_stamp_ns
+    from tvsim.bag.timing import message_stamp_ns
 
-    offsets = {log - header_stamp_ns(d) for _t, _ty, log, pub, d in iter_raw(lockstep_bag) if log == pub}
+    offsets = {log - message_stamp_ns(ty, d) for _t, ty, log, pub, d in iter_raw(lockstep_bag) if log == pub}
     assert len(offsets) == 1 and abs(offsets.pop() - start) < 60e9  # log = publish = the run's epoch + simulated time
 
 
@@ -196,3 +200,47 @@ def _opened_by_table() -> str:
 def test_docs_carry_the_table_of_readers():
     table = _opened_by_table()
     assert table in (ROOT / "docs" / "BAGS.md").read_text(), "docs/BAGS.md: put this table under 'Opened by':\n" + table
+
+
+def test_a_lockstep_bag_records_tf_markers_and_diagnostics(lockstep_bag):
+    from tvsim.bag.reader import topic_counts
+
+    n = topic_counts(lockstep_bag)
+    assert n["/tf"] == n["/nozzle/markers"] == n["/nozzle/state"] > 100  # one per kinematics step
+    assert n["/tf_static"] == 1 and n["/diagnostics"] >= 6  # latched once; each node's status at t = 0 (and every second)
+
+
+def _rrd_transforms(rrd: Path, entity: str) -> dict[str, list[tuple[str, tuple]]]:
+    """child frame -> [(parent frame, quaternion)] of the Transform3D rows Rerun made of ``entity``."""
+    from rerun.chunk import RrdReader
+
+    out: dict[str, list] = {}
+    for chunk in RrdReader(str(rrd)).stream():
+        if chunk.entity_path != entity:
+            continue
+        rb = chunk.to_record_batch()
+        if "Transform3D:child_frame" not in rb.schema.names:
+            continue
+        rows = zip(rb.column("Transform3D:child_frame").to_pylist(), rb.column("Transform3D:parent_frame").to_pylist(),
+                   rb.column("Transform3D:quaternion").to_pylist(), rb.column("message_log_time").cast("int64").to_pylist())
+        for child, parent, q, t in rows:
+            out.setdefault(child[0], []).append((t, parent[0], tuple(q[0])))
+    return {k: [(p, q) for _t, p, q in sorted(v)] for k, v in out.items()}
+
+
+def test_rerun_shows_the_moving_nozzle_from_the_bag_alone(realtime_bag, tmp_path):
+    rrd = tmp_path / "bag.rrd"
+    proc = subprocess.run([str(Path(sys.executable).parent / "rerun"), "mcap", "convert", str(mcap_file(realtime_bag)), "-o",
+                           str(rrd)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and rrd.is_file(), proc.stderr[-2000:]
+    tf = _rrd_transforms(rrd, "/tf")
+    assert set(tf) == {"convergent_upper", "divergent_upper", "convergent_lower", "divergent_lower"}
+    assert {p for p, _q in tf["divergent_upper"]} == {"convergent_upper"} and {p for p, _q in tf["convergent_upper"]} == {"nozzle"}
+    assert _rrd_transforms(rrd, "/tf_static") == {"nozzle": [("engine", (0.0, 0.0, 0.0, 1.0))]}
+    ours = [m for topic, m in _rclpy_messages(realtime_bag) if topic == "/tf"]
+    assert len(tf["divergent_upper"]) == len(ours)
+    mine = [next((t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w)
+                 for t in m.transforms if t.child_frame_id == "divergent_upper") for m in ours]
+    assert np.allclose(np.array([q for _p, q in tf["divergent_upper"]]), np.array(mine), atol=1e-6)  # float32 in Rerun
+    ys = [q[1] for q in mine]
+    assert max(ys) - min(ys) > 0.01  # the flap moves: the 20 deg deflection at 1 s

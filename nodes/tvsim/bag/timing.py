@@ -34,6 +34,21 @@ def header_fields(cdr: bytes) -> tuple[int, int | None]:
     return header_stamp_ns(cdr), seq
 
 
+SEQUENCE_OF_STAMPED = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")  # no header; their elements have one
+
+
+def message_stamp_ns(type_name: str, cdr: bytes) -> int | None:
+    """The stamp of a message: its leading Header's (or Clock's), or for a sequence of stamped elements
+    (TFMessage, MarkerArray) the first element's; None for an empty sequence."""
+    if type_name in SEQUENCE_OF_STAMPED:
+        (n,) = struct.unpack_from("<I", cdr, 4)
+        if n == 0:
+            return None
+        sec, nsec = struct.unpack_from("<iI", cdr, 8)
+        return sec * 1_000_000_000 + nsec
+    return header_stamp_ns(cdr)
+
+
 def header_stamp_ns(cdr: bytes) -> int:
     """Stamp of the leading std_msgs/Header (or Clock) in CDR bytes: int32 sec, uint32 nanosec."""
     sec, nsec = struct.unpack_from("<iI", cdr, 4)
@@ -87,7 +102,9 @@ def topic_timing(bag: Path, configured_hz: dict[str, float | None] | None = None
     logs: dict[str, list[int]] = {}
     for topic, typ, log_t, pub_t, data in iter_raw(bag):
         try:
-            st, seq = header_fields(data) if typ.startswith("tvsim_msgs/") else (header_stamp_ns(data), None)  # others: no seq
+            st, seq = header_fields(data) if typ.startswith("tvsim_msgs/") else (message_stamp_ns(typ, data), None)  # others: no seq
+            if st is None:
+                continue
         except struct.error:
             continue
         stamps.setdefault(topic, []).append(st)

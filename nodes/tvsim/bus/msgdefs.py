@@ -32,7 +32,8 @@ __all__ = [
 PACKAGE = "tvsim_msgs"
 
 # Types from other packages that may appear in the topic table.
-EXTERNAL_TYPES: tuple[str, ...] = ("rosgraph_msgs/msg/Clock", "diagnostic_msgs/msg/DiagnosticArray")
+EXTERNAL_TYPES: tuple[str, ...] = ("rosgraph_msgs/msg/Clock", "diagnostic_msgs/msg/DiagnosticArray", "tf2_msgs/msg/TFMessage",
+                                    "visualization_msgs/msg/MarkerArray")
 
 
 @dataclass(frozen=True)

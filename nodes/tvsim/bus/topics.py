@@ -147,8 +147,9 @@ class BusConfig(StrictModel):
 
     def max_lead_ticks(self) -> int:
         """The largest lockstep lead: a producer may run that many samples ahead of a reader that is
-        busy stepping, so it must stay below the history depth of every topic a node steps out."""
-        depths = [self.qos_of(t).depth for t in self.topics if t.publisher in self.nodes and self.nodes[t.publisher].step_rate_hz]
+        busy stepping, so it must stay below the history depth of every data topic a node steps out (the keyed
+        ones, which nodes read in lockstep; /tf_static's depth 1 is no reader's)."""
+        depths = [self.qos_of(t).depth for t in self.topics if t.key is not None]
         return min(depths, default=1) - 1
 
     def qos_of(self, topic: TopicSpec) -> QosSpec:

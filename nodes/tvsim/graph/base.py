@@ -174,7 +174,8 @@ class BusNode(Node):
             if self.clock_mode == "lockstep":
                 qos.depth = max(qos.depth, WRITER_DEPTH)
             self._pubs[key] = self.create_publisher(message_class(self.bus.topic(topic).type), topic, qos)
-        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics"):
+        side = [t.name for t in self.bus.topics if t.publisher == self.get_name() and t.key is None]  # e.g. /tf: after_step
+        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics", *side):
             spec = self.bus.topic(topic)
             self._pubs[topic] = self.create_publisher(message_class(spec.type), topic, qos_profile(self.bus.qos_of(spec)))
         tick = self.bus.topic("/tvsim/tick")
@@ -291,6 +292,14 @@ class BusNode(Node):
     def compute(self, tick: int, t_s: float) -> dict[str, Any]:
         raise NotImplementedError
 
+    def after_step(self, stamp_ns: int) -> None:
+        """After a step's outputs: what else the node publishes on its topics without a key (e.g. /tf)."""
+
+    def publish_plain(self, topic: str, msg: Any) -> None:
+        """Publish a message of a type without a tvsim header (TFMessage, MarkerArray) on ``topic``."""
+        self.seq[topic] = self.seq.get(topic, 0) + 1
+        self._pubs[topic].publish(msg)
+
     def name_of_safe_action(self, key: str) -> str:
         """What this node does in safe mode for input ``key`` (subclasses say more)."""
         return "holding the last valid value"
@@ -317,6 +326,7 @@ class BusNode(Node):
         for key, obj in outs.items():
             if not self.injector.send(key, obj, stamp_ns, t_s):  # dropped: the sequence number shows the gap
                 self.seq[key] = self.seq.get(key, 0) + 1
+        self.after_step(stamp_ns)
         dt = time.perf_counter() - t0
         self.step_count += 1
         self.last_step_s, self.max_step_s = dt, max(self.max_step_s, dt)

@@ -51,7 +51,7 @@ def live_graph(window_s: float = 2.0, discovery_s: float = 3.0) -> dict:
             else:
                 qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
             counts[name] = []
-            node.create_subscription(cls, name, lambda m, n=name: counts[n].append(_stamp(m)), qos, raw=True)
+            node.create_subscription(cls, name, lambda m, n=name, ty=types[0]: counts[n].append(_stamp(ty, m)), qos, raw=True)
         t_end = time.monotonic() + window_s
         while time.monotonic() < t_end:
             rclpy.spin_once(node, timeout_sec=0.01)
@@ -81,14 +81,22 @@ def _discover(node, discovery_s: float) -> None:
             break
 
 
-def _stamp(cdr: bytes) -> int:
-    """The sender's header stamp (what the rate is measured on: receive times bunch up under load)."""
-    from tvsim.bag.timing import header_fields
+def _stamp(type_name: str, cdr: bytes) -> int:
+    """The sender's stamp (what the rate is measured on: receive times bunch up under load): its header's, a
+    TFMessage's or MarkerArray's first element's; the receive time for a type without one."""
+    from tvsim.bag.timing import message_stamp_ns
 
-    try:
-        return header_fields(cdr)[0]
-    except Exception:  # noqa: BLE001 - a message without a header: its receive time
+    if not (type_name.startswith("tvsim_msgs/") or type_name in KNOWN_STAMPED):
         return time.time_ns()
+    try:
+        st = message_stamp_ns(type_name, cdr)
+    except Exception:  # noqa: BLE001 - a malformed message: its receive time
+        return time.time_ns()
+    return time.time_ns() if st is None else st
+
+
+KNOWN_STAMPED = ("rosgraph_msgs/msg/Clock", "diagnostic_msgs/msg/DiagnosticArray", "tf2_msgs/msg/TFMessage",
+                 "visualization_msgs/msg/MarkerArray")
 
 
 def _domain() -> int:

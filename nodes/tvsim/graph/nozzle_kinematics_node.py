@@ -1,11 +1,18 @@
-"""nozzle_kinematics: inverse (demands -> four strokes) and forward (sensed strokes -> state)."""
+"""nozzle_kinematics: inverse (demands -> four strokes) and forward (sensed strokes -> state); and the nozzle's
+geometry for ROS tools: the flap frames on /tf, the fixed ones on /tf_static, flaps and loads on /nozzle/markers."""
 
 from __future__ import annotations
 
+import time
+from typing import Any
+
 from tvsim.graph._setup import stepper_for
 from tvsim.graph.base import BusNode, run_node
+from tvsim.graph.geometry import NOZZLE_FRAME, STATIC_FRAMES, Frame, flap_frames, flap_polylines, load_arrows
 
 __all__ = ["NozzleKinematicsNode", "main"]
+
+ARROW_M_PER_N = 0.25 / 1e5  # 100 kN draws as 0.25 m (as the Rerun view, viz/rrd.py)
 
 
 class NozzleKinematicsNode(BusNode):
@@ -14,11 +21,58 @@ class NozzleKinematicsNode(BusNode):
     def __init__(self) -> None:
         super().__init__("nozzle_kinematics")
         self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode, self.extra_faults)
+        self.h7_m = self.stepper.nozzle.kin.g.h7_m
         self.wire(ini.outputs)
+        self.publish_plain("/tf_static", self._tf(STATIC_FRAMES, 0 if self.clock_mode == "lockstep" else time.time_ns()))  # latched
 
     def compute(self, tick: int, t_s: float) -> dict:
         strokes, state = self.stepper.step(t_s, self.latest["nozzle_cmd"], self.latest["actuators"], self.latest["loads"])
         return {"strokes": strokes, "nozzle_state": state}
+
+    def after_step(self, stamp_ns: int) -> None:
+        pose = self.stepper.last_pose
+        if pose is None:
+            return
+        self.publish_plain("/tf", self._tf(flap_frames(pose, self.h7_m), stamp_ns))
+        self.publish_plain("/nozzle/markers", self._markers(pose, stamp_ns))
+
+    @staticmethod
+    def _tf(frames: tuple[Frame, ...], stamp_ns: int) -> Any:
+        from geometry_msgs.msg import TransformStamped
+        from tf2_msgs.msg import TFMessage
+
+        out = []
+        for f in frames:
+            t = TransformStamped(child_frame_id=f.child)
+            t.header.frame_id = f.parent
+            t.header.stamp.sec, t.header.stamp.nanosec = stamp_ns // 1_000_000_000, stamp_ns % 1_000_000_000
+            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = f.translation_m
+            r = t.transform.rotation
+            r.x, r.y, r.z, r.w = f.rotation
+            out.append(t)
+        return TFMessage(transforms=out)
+
+    def _markers(self, pose, stamp_ns: int) -> Any:
+        from geometry_msgs.msg import Point
+        from visualization_msgs.msg import Marker, MarkerArray
+
+        loads = self.latest["loads"]
+        forces = {"conv_upper": loads.conv_force_n[0], "conv_lower": loads.conv_force_n[1],
+                  "div_upper": loads.div_force_n[0], "div_lower": loads.div_force_n[1]}
+        lines = flap_polylines(pose, self.h7_m)
+        shapes = [(Marker.LINE_STRIP, "flaps", lines["upper"], (0.8, 0.3, 0.25)),
+                  (Marker.LINE_STRIP, "flaps", lines["lower"], (0.25, 0.5, 0.8))]
+        shapes += [(Marker.ARROW, "loads", list(a), (0.95, 0.65, 0.15)) for a in load_arrows(pose, self.h7_m, forces, ARROW_M_PER_N)]
+        out = []
+        for i, (kind, ns, pts, rgb) in enumerate(shapes):
+            m = Marker(ns=ns, id=i, type=kind, action=Marker.ADD, points=[Point(x=x, y=y, z=z) for x, y, z in pts])
+            m.header.frame_id = NOZZLE_FRAME
+            m.header.stamp.sec, m.header.stamp.nanosec = stamp_ns // 1_000_000_000, stamp_ns % 1_000_000_000
+            m.pose.orientation.w = 1.0
+            m.scale.x, m.scale.y, m.scale.z = (0.01, 0.0, 0.0) if kind == Marker.LINE_STRIP else (0.01, 0.02, 0.03)
+            m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+            out.append(m)
+        return MarkerArray(markers=out)
 
 
 def main(args=None) -> int:

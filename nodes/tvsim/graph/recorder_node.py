@@ -20,7 +20,7 @@ import rclpy
 from rclpy.node import Node
 
 from tvsim.bag.schema import schema_text, type_hash
-from tvsim.bag.timing import header_stamp_ns
+from tvsim.bag.timing import header_stamp_ns, message_stamp_ns
 from tvsim.bag.writer import BagWriter, TopicInfo, qos_yaml
 from tvsim.bus.ros import init_ros, message_class, qos_profile
 from tvsim.bus.topics import load_bus
@@ -71,12 +71,13 @@ class RecorderNode(Node):
                 self.bag.add_metadata("tvsim_manifest", facts)
             self.bag.add_metadata("tvsim_clock", {"clock_mode": clock, "epoch_ns": str(self.epoch_ns if self.lockstep else 0)})
         self.received = 0
+        self._last_stamp = 0
         self.wait_for = [x for x in str(self.get_parameter("wait_for").value).split(",") if x]
         self._subs: dict = {}
         for t in bus.topics:
             qos = qos_profile(bus.qos_of(t))
             qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
-            self._subs[t.name] = self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name), qos, raw=True)
+            self._subs[t.name] = self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name, t.type), qos, raw=True)
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
 
     def unmatched(self) -> list[str]:
@@ -88,10 +89,13 @@ class RecorderNode(Node):
         run starts) only once each of these readers has matched a publisher."""
         return [n for n in self.wait_for if n in self._subs and self._subs[n].get_publisher_count() < 1]
 
-    def _make_cb(self, topic: str):
+    def _make_cb(self, topic: str, type_name: str):
         def on_message(data: bytes) -> None:
             if self.bag is not None:
-                stamp = header_stamp_ns(data)
+                stamp = message_stamp_ns(type_name, data)
+                if stamp is None:  # an empty TFMessage or MarkerArray: the last stamp recorded
+                    stamp = self._last_stamp
+                self._last_stamp = stamp
                 # realtime: log time = when the events executor hands the message over (it runs the
                 # callback as the middleware signals it); lockstep: the simulated time on the run's epoch.
                 # (The Jazzy EventsExecutor cannot hand raw messages with their MessageInfo.)

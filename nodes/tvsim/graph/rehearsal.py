@@ -111,7 +111,8 @@ class _Harness:
 
         self.node, self.bus, self.cfg, self.name, self.stim = node, bus, cfg, name, stim
         self.inputs = [t for t in bus.subscribed_by(name) if t.name not in SERVICE_TOPICS and t.publisher != "all"]
-        self.outputs = [t for t in bus.published_by(name) if t.name not in SERVICE_TOPICS]
+        self.outputs = [t for t in bus.published_by(name) if t.name not in SERVICE_TOPICS  # the ICD's: tvsim_msgs types
+                        and t.type.startswith("tvsim_msgs/")]  # (/diagnostics, /tf, markers are for ROS tools)
         self.initial = initial
         self.pubs = {t.name: node.create_publisher(message_class(t.type), t.name, qos_profile(bus.qos_of(t)))
                      for t in self.inputs}

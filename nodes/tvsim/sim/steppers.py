@@ -101,6 +101,7 @@ class KinematicsStepper:
 
     def __init__(self, nozzle: Nozzle, sc: Scenario) -> None:
         self.nozzle, self.sc = nozzle, sc
+        self.last_pose = None  # the pose of the last state (the node shows it on /tf)
         self._test_ch = CHANNELS.index(sc.actuator_test.channel) if sc.actuator_test else -1
 
     def strokes(self, t: float, cmd: NozzleCmdOut) -> StrokesOut:
@@ -111,7 +112,7 @@ class KinematicsStepper:
         return StrokesOut(tuple(float(x) for x in s))
 
     def state(self, act: ActuatorOut, loads: LoadsOut) -> NozzleStateOut:
-        pose = self.nozzle.kin.forward(tuple(float(s) for s in act.sensor_m))
+        pose = self.last_pose = self.nozzle.kin.forward(tuple(float(s) for s in act.sensor_m))
         flags = 1 if self.nozzle.kin.stroke_flags(act.sensor_m) else 0
         return NozzleStateOut(pose.a8_m2, pose.a9_m2, pose.h8_m, pose.h9_m, pose.upper.eps, pose.lower.eps,
                               pose.upper.ups, pose.lower.ups, pose.throat_tilt_rad, math.degrees(pose.vector_geom_rad),

@@ -61,7 +61,7 @@ def test_realtime_rates_sequences_and_stamps(realtime_bag):
     frame0 = stamp_of(msgs["/tvsim/tick"][0][1])
     assert frame0 > 0
     for t in bus.topics:
-        if t.publisher not in ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine"):
+        if t.key is None:  # the data topics (the ICD's tvsim_msgs); /tf and the markers have no header of their own
             continue
         got = msgs[t.name]
         stamps = [stamp_of(m) for _, m in got]

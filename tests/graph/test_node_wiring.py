@@ -17,9 +17,9 @@ from tvsim.sim.runner import BusOutputs, data_topics
 def test_node_topics_are_the_tables_keyed_topics(name):
     bus = load_bus()
     subs = {t.name for t in bus.subscribed_by(name)} - {"/clock", "/tvsim/tick"}
-    pubs = {t.name for t in bus.published_by(name) if t.publisher == name}
+    pubs = {t.name for t in bus.published_by(name) if t.publisher == name and t.type.startswith("tvsim_msgs/")}
     assert set(bus.inputs_of(name).values()) == subs  # nothing subscribed that the node does not step on
-    assert set(bus.outputs_of(name).values()) == pubs
+    assert set(bus.outputs_of(name).values()) == pubs  # every data topic it publishes is keyed (/tf and markers are not data)
     assert bus.outputs_of(name), f"{name} publishes no data"
 
 

@@ -40,6 +40,8 @@ def nodes():
 
     rclpy.init(args=["--ros-args", "--disable-external-lib-logs", "-p", "clock:=realtime"])
     made = {n: _node_class(n)() for n in NODES}
+    for node in made.values():
+        node.trigger_configure()  # lifecycle: the model built, trimmed, wired and warmed
     yield made
     for node in made.values():
         node.destroy_node()

@@ -21,10 +21,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--absent", default="")
     ap.add_argument("--faults", default="")
     ap.add_argument("--params-file", default=None, help="the node's ROS parameter file (config/params/NAME.yaml)")
+    ap.add_argument("--managed", action="store_true", help="wait to be configured and activated (lifecycle services)")
     argv = sys.argv[1:] if argv is None else list(argv)
     cut = argv.index("--ros-args") if "--ros-args" in argv else len(argv)
     a = ap.parse_args(argv[:cut])
-    args = node_ros_args(a.scenario, a.clock, a.controller, a.recording, a.absent, a.faults, a.params_file, tuple(argv[cut + 1:]))
+    args = node_ros_args(a.scenario, a.clock, a.controller, a.recording, a.absent, a.faults, a.params_file, tuple(argv[cut + 1:]),
+                         not a.managed)
     return int(importlib.import_module(NODE_MODULES[a.name]).main(args) or 0)
 
 

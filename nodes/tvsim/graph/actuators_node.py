@@ -15,6 +15,8 @@ class ActuatorsNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("actuators")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("actuators", self.scenario_name, self.controller_mode, self.extra_faults)
         self._faulted: set[str] = set()
         self.applied_faults += [f for f in self.faults if f.kind in ACTUATOR_KINDS]  # act inside the hydraulics model

@@ -6,6 +6,12 @@ The parts are modules of their own: :mod:`tvsim.graph.inputs` (validation, hold,
 :mod:`tvsim.graph.injection` (the faults it injects) and :mod:`tvsim.graph.pacing` (lockstep ticks,
 realtime deadlines). The seam for tests: ``receive`` (a subscription callback), ``step`` (one step,
 published) and ``last_outputs``.
+
+Lifecycle (REP 2002, rclpy.lifecycle): a node starts unconfigured. ``configure`` builds its model as the
+in-process runner does, trims it, wires the topics and warms the compiled kernels (``setup`` of the
+subclass, then ``warm_up``); ``activate`` starts the steps. With ``autostart`` (the default for a node
+started by hand) it takes both transitions itself; ``./tvsim run`` starts them with ``autostart`` false
+and drives them through ``/NODE/change_state`` (graph/lifecycle.py).
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ import zlib
 from typing import Any
 
 import rclpy
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
 from tvsim.bus.convert import set_header, stamp_of, to_msg
 from tvsim.bus.ros import init_ros, message_class, qos_profile
@@ -39,7 +45,7 @@ FLUSH_TIMEOUT_S = 4.0  # at exit, wait this long for every reader's acknowledgem
 FLUSH_NOTE = "flush: not acknowledged by every reader within"  # the supervisor keeps lines starting so
 
 
-class BusNode(Node):
+class BusNode(LifecycleNode):
     """Base of the six simulation nodes (not instantiated alone)."""
 
     inputs: dict[str, str]  # wire key -> topic (the bus table's keyed topics this node subscribes to)
@@ -71,6 +77,33 @@ class BusNode(Node):
         self._last_outs: dict[str, Any] = {}  # held when a step's inputs lie outside the model's domain
         self._diag_due_ns = 0  # stamp of the next /diagnostics message
         self._diag_last: Counters | None = None
+        from tvsim.bus.ros import own_executor
+
+        self.spinner = own_executor(self)  # serves the lifecycle and parameter services from the start
+        self.active = False
+
+    # -- lifecycle ------------------------------------------------------------------------
+    def setup(self) -> None:
+        """Build the stepper and wire the topics (each node; called by ``configure``)."""
+        raise NotImplementedError
+
+    def on_configure(self, state) -> TransitionCallbackReturn:
+        try:
+            self.setup()
+            self.warm_up()
+        except Exception as exc:  # noqa: BLE001 - the transition fails with the reason on the node's output
+            print(f"node error: configure: {type(exc).__name__}: {exc}", flush=True)
+            return TransitionCallbackReturn.FAILURE
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state) -> TransitionCallbackReturn:
+        self.active = True
+        print(f"{self.get_name()} ready", flush=True)
+        return super().on_activate(state)
+
+    def on_deactivate(self, state) -> TransitionCallbackReturn:
+        self.active = False
+        return super().on_deactivate(state)
 
     def _declare_parameters(self) -> None:
         """The parameters of tvsim/graph/params.py with descriptors: launch ones read-only, tunables with their
@@ -157,9 +190,6 @@ class BusNode(Node):
     def wire(self, initial) -> None:
         """Create publishers and subscriptions from the bus table; ``initial`` (the trim's BusOutputs) holds
         every output at t < 0, of which the node takes its inputs'."""
-        from tvsim.bus.ros import own_executor
-
-        self.spinner = own_executor(self)
         self.guard = InputGuard.for_node(self.bus, self.get_name(), initial, self.clock_mode == "realtime", self._report)
         self.guard.safe_after_s = self.safe_after_s
         for key, topic in self.inputs.items():
@@ -358,8 +388,11 @@ def run_node(cls, args=None) -> int:
 
             for line in apply_rt_settings(node.bus.nodes[node.get_name()], node.get_name()):
                 print(f"{node.get_name()}: {line}", flush=True)
-        node.warm_up()
-        print(f"{node.get_name()} ready", flush=True)
+        if node.get_parameter("autostart").value:
+            node.trigger_configure()
+            node.trigger_activate()
+        while rclpy.ok() and not node.active:  # driven through the lifecycle services
+            node.spinner.spin_once(timeout_sec=0.05)
         spin = node.spin_lockstep if node.clock_mode == "lockstep" else node.spin_realtime
         prof_dir = os.environ.get("TVSIM_PROFILE_DIR")  # profile every node of a run: cProfile stats per node
         if prof_dir:

@@ -13,6 +13,8 @@ class ControllerNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("controller")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("controller", self.scenario_name, self.controller_mode, self.extra_faults)
         self.prev_cmd = ini.outputs.nozzle_cmd
         self.wire(ini.outputs)

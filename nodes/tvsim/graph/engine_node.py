@@ -13,6 +13,8 @@ class EngineNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("engine")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("engine", self.scenario_name, self.controller_mode, self.extra_faults)
         self.wire(ini.outputs)
 

@@ -15,6 +15,8 @@ class FlightConditionsNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("flight_conditions")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("flight_conditions", self.scenario_name, self.controller_mode, self.extra_faults)
         self.wire(ini.outputs)
 

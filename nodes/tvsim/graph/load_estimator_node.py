@@ -13,6 +13,8 @@ class LoadEstimatorNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("load_estimator")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("load_estimator", self.scenario_name, self.controller_mode, self.extra_faults)
         self.wire(ini.outputs)
 

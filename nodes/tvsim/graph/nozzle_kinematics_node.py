@@ -20,6 +20,8 @@ class NozzleKinematicsNode(BusNode):
 
     def __init__(self) -> None:
         super().__init__("nozzle_kinematics")
+
+    def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode, self.extra_faults)
         self.h7_m = self.stepper.nozzle.kin.g.h7_m
         self.wire(ini.outputs)

@@ -24,6 +24,7 @@ class NodeParams(StrictModel):
     clock: Literal["lockstep", "realtime"] = "lockstep"
     controller: Literal["", "baseline", "compensated"] = ""
     recording: bool = False
+    autostart: bool = True  # configure and activate itself (false: a lifecycle manager, the supervisor, drives it)
     absent: str = ""
     faults: str = ""
     safe_after_s: float = Field(default=0.0, ge=0.0, le=60.0)  # 0: the node's entry in config/bus.yaml
@@ -36,7 +37,7 @@ class ParamsFile(StrictModel):
     ros__parameters: NodeParams
 
 
-READ_ONLY = ("scenario", "clock", "controller", "recording", "absent", "faults")
+READ_ONLY = ("scenario", "clock", "controller", "recording", "absent", "faults", "autostart")
 TUNABLE = ("safe_after_s", "diagnostics_period_s")
 RANGES = {"safe_after_s": (0.0, 60.0), "diagnostics_period_s": (0.1, 60.0)}
 DESCRIPTIONS = {
@@ -46,6 +47,7 @@ DESCRIPTIONS = {
     "recording": "a recorder runs: its subscriptions count before the node reports ready",
     "absent": "comma list of nodes that do not run (replayed or external)",
     "faults": "';'-separated --fault specs to inject (docs/FAULTS.md)",
+    "autostart": "configure and activate at start (false: wait for /NODE/change_state, as ./tvsim run drives it)",
     "safe_after_s": "realtime: an input lost this long puts the node in its safe mode for it [s] "
                     "(above the input's QoS deadline; 0 at launch: the node's entry in config/bus.yaml)",
     "diagnostics_period_s": "period of this node's /diagnostics status [s]",

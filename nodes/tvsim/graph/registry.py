@@ -21,11 +21,12 @@ def ros_str_param(name: str, value) -> str:
 
 
 def node_ros_args(scenario: str, clock: str, controller: str | None = None, recording: bool = False,
-                  absent: str = "", faults: str = "", params_file: str | None = None, extra: tuple[str, ...] = ()) -> list[str]:
+                  absent: str = "", faults: str = "", params_file: str | None = None, extra: tuple[str, ...] = (),
+                  autostart: bool = True) -> list[str]:
     """The argv a node's ``main(args)`` gets (``rclpy.init(args=...)``): its parameter file (``config/params/NODE.yaml``),
     the run's parameters as ``-p`` overrides, then the user's own ROS arguments (``extra``, after ``--ros-args``)."""
     args = ["tvsim", "--ros-args"] + (["--params-file", params_file] if params_file else [])
-    args += ["-p", ros_str_param("scenario", scenario), "-p", f"clock:={clock}",
+    args += ["-p", ros_str_param("scenario", scenario), "-p", f"clock:={clock}", "-p", f"autostart:={'true' if autostart else 'false'}",
              "-p", f"recording:={'true' if recording else 'false'}", "-p", ros_str_param("absent", absent)]
     if faults:
         args += ["-p", ros_str_param("faults", faults)]

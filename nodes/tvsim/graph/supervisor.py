@@ -137,6 +137,11 @@ class _Graph:
         self.events: list[str] = []
         self.pumps: list[threading.Thread] = []
         self.notes: list[str] = []  # what the processes said about delivery at their exit (unacknowledged samples, the bag's count)
+        from tvsim.graph.lifecycle import LifecycleDriver
+
+        self.lifecycle = LifecycleDriver(node)  # configures and activates the nodes (graph/lifecycle.py)
+        for n in self.external:
+            self.lifecycle.start(n, external=True)  # if it is a lifecycle node; else watched through its topics
         node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
         from tvsim_msgs.msg import FaultEvent
 
@@ -170,6 +175,8 @@ class _Graph:
         # (a session per node put each in a scheduler group of its own: docs/REALTIME.md)
         self.procs[name] = p
         self.states.pop(name, None)
+        if name in GRAPH_NODES:
+            self.lifecycle.start(name)
         self.ready[name] = threading.Event()  # set when the process prints "NAME ready"
         pump = threading.Thread(target=_pump, args=(p, name, self.quiet, self.ready[name], self.notes), daemon=True)
         pump.start()
@@ -211,6 +218,12 @@ class _Graph:
         if stop_reason:
             raise _Stop(stop_reason[0])
         self._relaunch_due()
+        from tvsim.graph.lifecycle import LifecycleFailed
+
+        try:
+            self.lifecycle.poll()
+        except LifecycleFailed as exc:
+            raise _Stop(str(exc)) from None
         for name, p in list(self.procs.items()):
             rc = p.poll()
             if rc is not None:
@@ -371,7 +384,7 @@ def _commands(plan: _Plan) -> dict[str, list[str]]:
         cmds["recorder"] = base + ["record", "--clock", clock] + live_args  # no bag: the live view only
     from tvsim.loaders import node_params_path
 
-    cmds.update({n: [sys.executable, "-m", "tvsim.graph", n] + ros + ["--params-file", str(node_params_path(n))]
+    cmds.update({n: [sys.executable, "-m", "tvsim.graph", n] + ros + ["--managed", "--params-file", str(node_params_path(n))]
                  + (["--ros-args", *plan.ros_args] if plan.ros_args else []) for n in plan.launched})  # cold: without the CLI
     return cmds
 
@@ -542,7 +555,8 @@ def _run(plan: _Plan, progress) -> RunResult:
     from tvsim.loaders import node_params_path
 
     node_argv = {n: node_ros_args(plan.scenario, plan.clock, plan.controller, plan.record is not None, ",".join(plan.absent),
-                                  ";".join(plan.faults), str(node_params_path(n)), plan.ros_args) for n in plan.launched}
+                                  ";".join(plan.faults), str(node_params_path(n)), plan.ros_args, autostart=False)
+                 for n in plan.launched}
     use_profile(plan.bus)  # before the first process that joins DDS starts (the fork server's nodes inherit it)
     forks = (ForkServer(plan.scenario, plan.controller, ";".join(plan.faults), os.environ.copy())
              if fork_nodes() and plan.launched else None)

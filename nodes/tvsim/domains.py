@@ -35,9 +35,9 @@ class DomainClaim:
             self.fh = None
 
 
-def _try(domain: int) -> IO | None:
+def _try(domain: int, ns: str = "") -> IO | None:
     LOCK_DIR.mkdir(parents=True, exist_ok=True)
-    fh = open(LOCK_DIR / f"{domain}.lock", "w")
+    fh = open(LOCK_DIR / f"{domain}{'-' + ns if ns else ''}.lock", "w")
     try:
         fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
@@ -53,12 +53,15 @@ def held_here(domain: int) -> bool:
     return os.environ.get(HELD_ENV) == str(domain)
 
 
-def claim(domain: int) -> DomainClaim:
-    """Hold ``domain`` for this process (a no-op under a parent's claim); DomainInUse if another run has it."""
+def claim(domain: int, ns: str = "") -> DomainClaim:
+    """Hold ``domain`` (in graph namespace ``ns``: two namespaces share a domain apart) for this process (a
+    no-op under a parent's claim); DomainInUse if another run has it."""
     if held_here(domain):
         return DomainClaim(domain, None)
-    fh = _try(domain)
+    fh = _try(domain, ns)
     if fh is None:
+        if ns:
+            raise DomainInUse(f"ROS domain {domain} namespace /{ns} is in use by another tvsim run on this machine")
         free = claim_free(domain + 1)
         free.release()
         raise DomainInUse(f"ROS domain {domain} is in use by another tvsim run on this machine "

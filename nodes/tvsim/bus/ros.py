@@ -22,7 +22,10 @@ from rclpy.qos import (
 from tvsim.bus.topics import QosSpec
 from tvsim.errors import BusError
 
-__all__ = ["init_ros", "message_class", "qos_profile", "qos_problems", "own_executor", "Spinner", "SWEEP_PERIOD_S"]
+__all__ = ["init_ros", "message_class", "qos_profile", "qos_problems", "own_executor", "Spinner", "SWEEP_PERIOD_S", "namespace",
+           "ros_name", "NAMESPACE_ENV", "check_namespace"]
+
+from tvsim.bus.names import NAMESPACE_ENV, check_namespace, namespace, ros_name  # noqa: E402  (re-exported)
 
 def init_ros(args: list[str] | None = None, **kwargs: Any) -> None:
     """``rclpy.init`` with tvsim's Fast DDS profile in force (config/bus.yaml ``dds:``; a profile the

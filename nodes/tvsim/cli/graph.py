@@ -105,6 +105,20 @@ def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optiona
     return res
 
 
+def _set_namespace(ns: str) -> None:
+    """--namespace: every process of the run reads it (tvsim/bus/names.py)."""
+    import os
+
+    from tvsim.bus.names import NAMESPACE_ENV, check_namespace
+
+    try:
+        token = check_namespace(ns)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc), param_hint="--namespace") from None
+    if token:
+        os.environ[NAMESPACE_ENV] = token
+
+
 def _ros_args(ctx: typer.Context) -> tuple[str, ...]:
     """What follows ``--ros-args`` on the command line (typer leaves it in ``ctx.args``); BadParameter on other extras."""
     extra = list(ctx.args)
@@ -140,6 +154,8 @@ def run_cmd(
                                                         "stuck_spool:a8_upper@2."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, "
                                                       "docs/GRAPH.md)."),
+    namespace: str = typer.Option("", "--namespace", help="Run the graph under this ROS namespace (/NS/...): two graphs share "
+                                                        "a ROS domain apart; each records its own bag."),
     lockstep_lead: Optional[int] = typer.Option(None, "--lockstep-lead", min=0, max=10000, help="Lockstep: ticks announced ahead "
                                                                                                 "of the last completed one "
                                                                                                 "(default: config/bus.yaml "
@@ -157,10 +173,12 @@ def run_cmd(
     ./tvsim run cruise_vector_20 --clock realtime --external actuators  |
     ./tvsim run cruise_vector_20 --clock realtime --fault nan:/engine/state@3,field=nl_rpm,duration=1  |
     ./tvsim run cruise_vector_20 --lockstep-lead 0  |
-    ./tvsim run cruise_vector_20 --clock realtime --ros-args -p safe_after_s:=0.8 --log-level debug  (to every node)
+    ./tvsim run cruise_vector_20 --clock realtime --ros-args -p safe_after_s:=0.8 --log-level debug  (to every node)  |
+    ./tvsim run cruise_vector_20 --namespace rig_a  &  ./tvsim run cruise_vector_20 --namespace rig_b  (one domain)
     """
     held = _check_run_args(clock, controller, domain)  # noqa: F841 - a --domain auto claim, held until the run ends
     _set_peers(peer)
+    _set_namespace(namespace)
     if bool(replay) != bool(replay_topics):
         raise typer.BadParameter("--replay and --replay-topics go together", param_hint="--replay")
     if replay is not None and not replay.exists():
@@ -209,6 +227,7 @@ def node_cmd(
     faults: str = typer.Option("", "--faults", help="';'-separated --fault specs to inject (docs/FAULTS.md)."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, "
                                                       "docs/GRAPH.md)."),
+    namespace: str = typer.Option("", "--namespace", help="The graph's ROS namespace (as ./tvsim run --namespace)."),
 ) -> None:
     """Run one node of the graph (normally started by ./tvsim run).
 
@@ -222,6 +241,7 @@ def node_cmd(
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
     _set_peers(peer)
+    _set_namespace(namespace)
     if faults:
         from tvsim.sim.faults import parse_fault
 

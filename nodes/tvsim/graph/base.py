@@ -25,7 +25,7 @@ import rclpy
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
 from tvsim.bus.convert import set_header, stamp_of, to_msg
-from tvsim.bus.ros import init_ros, message_class, qos_profile
+from tvsim.bus.ros import init_ros, message_class, qos_profile, ros_name
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
 from tvsim.graph.diagnostics import Counters, assess
@@ -53,7 +53,9 @@ class BusNode(LifecycleNode):
     guard: InputGuard  # set by wire()
 
     def __init__(self, name: str) -> None:
-        super().__init__(name)
+        from tvsim.bus.ros import namespace
+
+        super().__init__(name, namespace=f"/{namespace()}" if namespace() else None)  # two rigs share a domain apart
         self.bus = load_bus()
         self.inputs, self.outputs = self.bus.inputs_of(name), self.bus.outputs_of(name)
         self._declare_parameters()
@@ -194,7 +196,7 @@ class BusNode(LifecycleNode):
         self.guard.safe_after_s = self.safe_after_s
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
-            self.create_subscription(message_class(spec.type), topic, self._receiver(key), qos_profile(self.bus.qos_of(spec)))
+            self.create_subscription(message_class(spec.type), ros_name(topic), self._receiver(key), qos_profile(self.bus.qos_of(spec)))
         for key, topic in self.outputs.items():
             qos = qos_profile(self.bus.qos_of(self.bus.topic(topic)))
             # A reliable keep-last writer drops its oldest unacknowledged sample when its history is full: in
@@ -203,13 +205,13 @@ class BusNode(LifecycleNode):
             # latest-value semantics, and no backlog bursts on a loaded machine.
             if self.clock_mode == "lockstep":
                 qos.depth = max(qos.depth, WRITER_DEPTH)
-            self._pubs[key] = self.create_publisher(message_class(self.bus.topic(topic).type), topic, qos)
+            self._pubs[key] = self.create_publisher(message_class(self.bus.topic(topic).type), ros_name(topic), qos)
         side = [t.name for t in self.bus.topics if t.publisher == self.get_name() and t.key is None]  # e.g. /tf: after_step
         for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics", *side):
             spec = self.bus.topic(topic)
-            self._pubs[topic] = self.create_publisher(message_class(spec.type), topic, qos_profile(self.bus.qos_of(spec)))
+            self._pubs[topic] = self.create_publisher(message_class(spec.type), ros_name(topic), qos_profile(self.bus.qos_of(spec)))
         tick = self.bus.topic("/tvsim/tick")
-        self.create_subscription(message_class(tick.type), "/tvsim/tick", self._on_tick, qos_profile(self.bus.qos_of(tick)))
+        self.create_subscription(message_class(tick.type), ros_name("/tvsim/tick"), self._on_tick, qos_profile(self.bus.qos_of(tick)))
         self.get_logger().info(f"{self.get_name()}: {self.clock_mode}, every {self.every} ticks ({1 / self.period_s:g} Hz), "
                                f"inputs {list(self.inputs.values())}, outputs {list(self.outputs.values())}")
 

@@ -53,8 +53,10 @@ class LifecycleDriver:
         if old is not None:
             self.node.destroy_client(old.change)
             self.node.destroy_client(old.get)
-        self.drives[name] = _Drive(name, self.node.create_client(ChangeState, f"/{name}/change_state"),
-                                   self.node.create_client(GetState, f"/{name}/get_state"))
+        from tvsim.bus.ros import ros_name
+
+        self.drives[name] = _Drive(name, self.node.create_client(ChangeState, ros_name(f"/{name}/change_state")),
+                                   self.node.create_client(GetState, ros_name(f"/{name}/get_state")))
         if external:
             self.external.add(name)
 

@@ -22,7 +22,7 @@ from rclpy.node import Node
 from tvsim.bag.schema import schema_text, type_hash
 from tvsim.bag.timing import header_stamp_ns, message_stamp_ns
 from tvsim.bag.writer import BagWriter, TopicInfo, qos_yaml
-from tvsim.bus.ros import init_ros, message_class, qos_profile
+from tvsim.bus.ros import init_ros, message_class, namespace, qos_profile, ros_name
 from tvsim.bus.topics import load_bus
 
 __all__ = ["RecorderNode", "main", "header_stamp_ns"]
@@ -37,7 +37,7 @@ class RecorderNode(Node):
     """Subscribes raw to every topic of the table and writes the bag."""
 
     def __init__(self) -> None:
-        super().__init__("recorder")
+        super().__init__("recorder", namespace=f"/{namespace()}" if namespace() else None)
         self.declare_parameter("out", "")
         self.declare_parameter("clock", "lockstep")
         self.declare_parameter("manifest", "")
@@ -69,7 +69,8 @@ class RecorderNode(Node):
         if self.bag is not None:
             if facts:
                 self.bag.add_metadata("tvsim_manifest", facts)
-            self.bag.add_metadata("tvsim_clock", {"clock_mode": clock, "epoch_ns": str(self.epoch_ns if self.lockstep else 0)})
+            self.bag.add_metadata("tvsim_clock", {"clock_mode": clock, "epoch_ns": str(self.epoch_ns if self.lockstep else 0),
+                                                  "namespace": namespace()})
         self.received = 0
         self._last_stamp = 0
         self.wait_for = [x for x in str(self.get_parameter("wait_for").value).split(",") if x]
@@ -77,7 +78,8 @@ class RecorderNode(Node):
         for t in bus.topics:
             qos = qos_profile(bus.qos_of(t))
             qos.depth = max(qos.depth, READER_DEPTH)  # a busy moment here must not drop what the writer sent
-            self._subs[t.name] = self.create_subscription(message_class(t.type), t.name, self._make_cb(t.name, t.type), qos, raw=True)
+            self._subs[t.name] = self.create_subscription(message_class(t.type), ros_name(t.name), self._make_cb(t.name, t.type), qos,
+                                                          raw=True)  # recorded under the table's name; the namespace in tvsim_clock
         self.get_logger().info(f"recorder: {len(topics)} topics -> {out_text or 'no bag'}" + (" + rerun" if self.live else ""))
 
     def unmatched(self) -> list[str]:

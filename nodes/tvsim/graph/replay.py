@@ -39,7 +39,7 @@ class Replay:
         from tvsim.bag.player import load_messages
         from tvsim.bag.reader import read_manifest
         from tvsim.bag.timing import header_fields
-        from tvsim.bus.ros import message_class, qos_profile
+        from tvsim.bus.ros import message_class, qos_profile, ros_name
 
         self.clock = clock
         channels, msgs = load_messages(bag, topics, 0.0, None)
@@ -54,7 +54,7 @@ class Replay:
         for t in topics:
             qos = qos_profile(bus.qos_of(bus.topic(t)))
             qos.depth = max(qos.depth, 1000)
-            self.pubs[t] = node.create_publisher(self.types[t], t, qos)
+            self.pubs[t] = node.create_publisher(self.types[t], ros_name(t), qos)
         # who must hear each replayed topic before tick 0: its subscribers in the table that run
         self.want = {t: bus.running_subscribers(t, absent, recording) for t in topics}
         self.by_stamp: dict[int, list] = {}

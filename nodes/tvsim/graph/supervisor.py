@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from tvsim.graph.forkserver import die_with_parent
+from tvsim.bus.names import ros_name
 from tvsim.sim.faults import KILL_EXIT_CODE
 
 __all__ = ["GRAPH_NODES", "RunResult", "run"]
@@ -99,7 +100,7 @@ def check_external(node, bus, name: str) -> None:
     for t in bus.topics:
         if t.publisher != name:
             continue
-        infos = [i for i in node.get_publishers_info_by_topic(t.name) if i.node_name != "supervisor"]
+        infos = [i for i in node.get_publishers_info_by_topic(ros_name(t.name)) if i.node_name != "supervisor"]
         if not infos:
             raise _Stop(f"external {name}: no publisher on {t.name}")
         for i in infos:
@@ -142,11 +143,12 @@ class _Graph:
         self.lifecycle = LifecycleDriver(node)  # configures and activates the nodes (graph/lifecycle.py)
         for n in self.external:
             self.lifecycle.start(n, external=True)  # if it is a lifecycle node; else watched through its topics
-        node.create_subscription(NodeHealth, "/tvsim/health", self._on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
+        node.create_subscription(NodeHealth, ros_name("/tvsim/health"), self._on_health,
+                                 qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
         from tvsim_msgs.msg import FaultEvent
 
         self._fault_event = FaultEvent
-        self.fault_pub = node.create_publisher(FaultEvent, "/tvsim/faults", qos_profile(bus.qos_of(bus.topic("/tvsim/faults"))))
+        self.fault_pub = node.create_publisher(FaultEvent, ros_name("/tvsim/faults"), qos_profile(bus.qos_of(bus.topic("/tvsim/faults"))))
         self._fault_seq = 0
 
     def fault(self, kind: str, detail: str, severity: int) -> None:
@@ -324,7 +326,9 @@ def run(scenario: str, clock: str = "lockstep", record: Path | None = None, dura
     plan = _Plan(scenario, sc, sc_path, bus, clock, record, duration or sc.duration_s, controller, quiet, tuple(restart),
                  replay, tuple(replay_topics), rerun, rerun_serve, tuple(external), ready_timeout_s, tuple(faults),
                  tuple(absent), live, launched, 0 if external else lead, tuple(ros_args))
-    domain = claim(int(os.environ.get("ROS_DOMAIN_ID", "0")))  # DomainInUse: another run is on this domain
+    from tvsim.bus.ros import namespace
+
+    domain = claim(int(os.environ.get("ROS_DOMAIN_ID", "0")), namespace())  # DomainInUse: another run is on this domain
     os.environ[HELD_ENV] = str(domain.domain)
     try:
         return _run(plan, progress)
@@ -394,7 +398,9 @@ def _supervisor_node(forks, old_handlers: dict):
     import rclpy
 
     try:
-        return rclpy.create_node("supervisor")
+        from tvsim.bus.ros import namespace
+
+        return rclpy.create_node("supervisor", namespace=f"/{namespace()}" if namespace() else None)
     except Exception as exc:  # noqa: BLE001 - no DDS participant: one line, not a traceback
         rclpy.try_shutdown()
         if forks is not None:
@@ -425,10 +431,10 @@ class _Session:
         self.n_ticks = int(round(plan.sim_s / rates.base_s))
         self.last_tick_ns = 0  # lockstep: the stamp of the last tick announced (the stop tick's stamp)
         self.last_progress = 0.0
-        self.tick_pub = node.create_publisher(LockstepTick, "/tvsim/tick", qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
-        self.clock_pub = node.create_publisher(Clock, "/clock", qos_profile(bus.qos_of(bus.topic("/clock"))))
+        self.tick_pub = node.create_publisher(LockstepTick, ros_name("/tvsim/tick"), qos_profile(bus.qos_of(bus.topic("/tvsim/tick"))))
+        self.clock_pub = node.create_publisher(Clock, ros_name("/clock"), qos_profile(bus.qos_of(bus.topic("/clock"))))
         self.answered: dict[str, int] = {}  # node -> the last tick it answered (it has stepped every due tick up to it)
-        node.create_subscription(LockstepTick, "/tvsim/tick_done", self._on_done,
+        node.create_subscription(LockstepTick, ros_name("/tvsim/tick_done"), self._on_done,
                                  qos_profile(bus.qos_of(bus.topic("/tvsim/tick_done"))))
 
     def _on_done(self, m) -> None:
@@ -450,7 +456,7 @@ class _Session:
             self.ex.spin_once(timeout_sec=0.05)
             g.check(self.stop_reason)
             missing = [n for n in launched if g.states.get(n) != NodeHealth.STATE_RUNNING]
-            unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(t.name) < 1]
+            unmatched = [t.name for t in bus.topics if t.publisher in GRAPH_NODES and node.count_publishers(ros_name(t.name)) < 1]
             unmatched += rp.unmatched() if rp is not None else []  # the replay's writers see their readers
             # in lockstep an external node steps on the ticks too: it must be subscribed before tick 0
             want_tick = len(launched) + (len(external) if plan.clock == "lockstep" else 0) + (1 if plan.record is not None else 0)

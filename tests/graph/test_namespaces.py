@@ -40,6 +40,8 @@ def test_two_namespaced_graphs_share_a_domain_apart(tmp_path, ros_env, run_cli):
     with open(mcap_file(bags["rig_a"]), "rb") as fh:
         clock = next(m for m in make_reader(fh).iter_metadata() if m.name == "tvsim_clock")
     assert clock.metadata["namespace"] == "rig_a"
+    rep = run_cli("analyze", str(bags["rig_b"]), "--json", "--out", str(tmp_path / "a"), timeout=240)
+    assert rep.returncode == 0 and '"nl_variation_pct"' in rep.stdout, rep.stderr[-2000:]  # analysed as any bag
 
 
 def test_a_bad_namespace_is_named(run_cli):

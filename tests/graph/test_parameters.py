@@ -88,3 +88,22 @@ def test_parameters_from_files_and_runtime_sets_through_the_services(tmp_path, r
     assert not ro_ok and "read-only" in ro_why  # a launch parameter needs a restart
     assert not low_ok and "above the longest input deadline" in low_why
     assert not high_ok and ok and out["end"] == 1.2
+
+
+def test_run_passes_ros_args_to_every_node(tmp_path, ros_env, run_cli):
+    bag = tmp_path / "fast_diag"
+    proc = run_cli("run", "cruise_vector_20", "--duration", "2", "--record", str(bag), "--quiet", "--ros-args", "-p",
+                   "diagnostics_period_s:=0.5", env=ros_env(), timeout=400)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    from collections import Counter
+
+    from tvsim.bag.reader import read_messages
+
+    per_node = Counter(st.name for _t, arr in read_messages(bag, ["/diagnostics"])["/diagnostics"] for st in arr.status)
+    assert set(per_node) == {f"tvsim/{n}" for n in NODES}
+    assert all(c >= 4 for c in per_node.values()), per_node  # every 0.5 s over 2 s (at 1 s: 2 or 3)
+
+
+def test_a_stray_argument_is_named(run_cli):
+    proc = run_cli("run", "cruise_vector_20", "--no-record", "--durration", "1")
+    assert proc.returncode == 2 and "--ros-args" in proc.stderr and "Traceback" not in proc.stderr

@@ -18,12 +18,13 @@ def _loader(path: Path):
     """The schema of a config file, by where it lives."""
     from tvsim.bus.topics import load_bus
     from tvsim.graph.rehearsal_spec import load_rehearsal
-    from tvsim.loaders import load_actuators, load_controller, load_engine, load_nozzle, load_scenario
+    from tvsim.loaders import load_actuators, load_controller, load_engine, load_node_params, load_nozzle, load_scenario
     from tvsim.sweep import SweepSpec
 
     rel = path.relative_to(config_dir()).as_posix()
     by_folder = {"actuator": load_actuators, "controller": load_controller, "engine": load_engine, "nozzle": load_nozzle,
-                 "scenarios": load_scenario, "sweeps": lambda p: load_model(p, SweepSpec)}
+                 "scenarios": load_scenario, "sweeps": lambda p: load_model(p, SweepSpec),
+                 "params": lambda p: load_node_params(p.stem, p)}
     by_name = {"bus.yaml": load_bus, "rehearsal.yaml": load_rehearsal}
     # a configuration folder (config/paper/): its files are named by their kind
     by_kind = {"actuator.yaml": load_actuators, "controller.yaml": load_controller, "engine.yaml": load_engine,

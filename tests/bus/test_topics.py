@@ -60,8 +60,8 @@ BAD = [
     ("unknown QoS word inline", _set(["topics", 2, "qos"], {"reliability": "reliable", "durability": "forever", "depth": 1}),
      r"topics\[2\] \(/fadec/nozzle_command\)\.qos\..*durability: Input should be 'volatile' or 'transient_local' \(got 'forever'\)"),
     ("unknown profile name", _set(["topics", 3, "qos"], "fast"),
-     r"topics\[3\] \(/nozzle/actuator_command\)\.qos: must be one of the qos_profiles \['clock', 'control', 'events', 'health', "
-     r"'lockstep'\]"),
+     r"topics\[3\] \(/nozzle/actuator_command\)\.qos: must be one of the qos_profiles \['clock', 'control', 'diagnostics', 'events', "
+     r"'health', 'lockstep', 'tf', 'tf_static'\]"),
     ("zero depth", _set(["qos_profiles", "health", "depth"], 0),
      r"qos_profiles\.health\.depth: Input should be greater than or equal to 1 \(got 0\)"),
     ("unknown publisher", _set(["topics", 4, "publisher"], "autopilot"),

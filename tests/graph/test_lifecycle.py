@@ -6,13 +6,10 @@ its topics (tests/graph/test_external.py)."""
 
 from __future__ import annotations
 
-import json
-import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from nodeproc import probe_a_node
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.ros
@@ -53,20 +50,7 @@ print(json.dumps(out), flush=True)
 
 
 def test_a_managed_node_waits_unconfigured_until_driven_through_its_services(ros_env):
-    env = ros_env()
-    node = subprocess.Popen([sys.executable, "-m", "tvsim", "node", "controller", "--clock", "realtime", "--ros-args", "-p",
-                             "autostart:=false"], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        probe = subprocess.run([sys.executable, "-c", MANAGER], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
-        assert probe.returncode == 0, probe.stderr[-2000:]
-        out = json.loads(probe.stdout.strip().splitlines()[-1])
-    finally:
-        node.send_signal(signal.SIGINT)
-        try:
-            log = node.communicate(timeout=60)[0]
-        except subprocess.TimeoutExpired:
-            node.kill()
-            log = node.communicate()[0]
+    out, log = probe_a_node(["node", "controller", "--clock", "realtime", "--ros-args", "-p", "autostart:=false"], MANAGER, ros_env())
     assert out["states"] == ["unconfigured", "inactive", "active"], log[-2000:]
     assert out["ok"] == [True, True]
     assert out["heard_before"] == 0 and out["heard_after"] > 5  # silent until active, then its 10 Hz heartbeat

@@ -5,13 +5,10 @@ value the node cannot take is refused with the reason, one it can take acts."""
 
 from __future__ import annotations
 
-import json
-import signal
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from nodeproc import probe_a_node
 import yaml
 
 from tvsim.loaders import load_node_params
@@ -67,21 +64,8 @@ def test_a_bad_parameter_file_is_named(tmp_path):
 def test_parameters_from_files_and_runtime_sets_through_the_services(tmp_path, ros_env):
     mine = tmp_path / "mine.yaml"
     mine.write_text(yaml.safe_dump({"controller": {"ros__parameters": {"safe_after_s": 0.8, "diagnostics_period_s": 2.0}}}))
-    env = ros_env()
-    node = subprocess.Popen([sys.executable, "-m", "tvsim", "node", "controller", "--clock", "realtime", "--ros-args",
-                             "--params-file", str(mine)], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True)
-    try:
-        probe = subprocess.run([sys.executable, "-c", CLIENT], cwd=ROOT, env=env, capture_output=True, text=True, timeout=240)
-        assert probe.returncode == 0, probe.stderr[-2000:]
-        out = json.loads(probe.stdout.strip().splitlines()[-1])
-    finally:
-        node.send_signal(signal.SIGINT)
-        try:
-            log = node.communicate(timeout=60)[0]
-        except subprocess.TimeoutExpired:
-            node.kill()
-            log = node.communicate()[0]
+    out, log = probe_a_node(["node", "controller", "--clock", "realtime", "--ros-args", "--params-file", str(mine)], CLIENT,
+                            ros_env())
     assert out["start"] == [0.8, 2.0, "cruise_vector_20"], log[-2000:]  # the user's file over config/params/controller.yaml
     assert out["read_only"] == [True, False] and out["range"] == [[0.0, 60.0]]
     (ro_ok, ro_why), (low_ok, low_why), (high_ok, _high_why), (ok, _) = out["sets"]

@@ -54,6 +54,12 @@ def _angle(a: tuple[float, float], b: tuple[float, float]) -> float:
     return math.atan2(b[1] - a[1], b[0] - a[0])
 
 
+def _sides(pose, h7_m: float):
+    """(side, E, D, P) of the upper and lower side, in the side section (x, y) [m]."""
+    yield "upper", (0.0, h7_m / 2), pose.d_upper, pose.p_upper
+    yield "lower", (0.0, -h7_m / 2), pose.d_lower, pose.p_lower
+
+
 def flap_frames(pose, h7_m: float) -> tuple[Frame, ...]:
     """The four flap frames of a pose (a :class:`~tvsim.models.nozzle.kinematics.NozzlePose`).
 
@@ -69,8 +75,7 @@ def flap_frames(pose, h7_m: float) -> tuple[Frame, ...]:
     tuple of Frame
     """
     out = []
-    for side, e, d, p in (("upper", (0.0, h7_m / 2), pose.d_upper, pose.p_upper),
-                          ("lower", (0.0, -h7_m / 2), pose.d_lower, pose.p_lower)):
+    for side, e, d, p in _sides(pose, h7_m):
         conv, div = _angle(e, d), _angle(d, p)
         out.append(Frame(NOZZLE_FRAME, f"convergent_{side}", (e[0], 0.0, e[1]), quaternion_about_y(conv)))
         out.append(Frame(f"convergent_{side}", f"divergent_{side}", (math.dist(e, d), 0.0, 0.0), quaternion_about_y(div - conv)))
@@ -92,9 +97,7 @@ def flap_polylines(pose, h7_m: float) -> dict[str, list[tuple[float, float, floa
     dict
         "upper" and "lower" -> three points.
     """
-    return {side: [(e[0], 0.0, e[1]), (d[0], 0.0, d[1]), (p[0], 0.0, p[1])]
-            for side, e, d, p in (("upper", (0.0, h7_m / 2), pose.d_upper, pose.p_upper),
-                                  ("lower", (0.0, -h7_m / 2), pose.d_lower, pose.p_lower))}
+    return {side: [(e[0], 0.0, e[1]), (d[0], 0.0, d[1]), (p[0], 0.0, p[1])] for side, e, d, p in _sides(pose, h7_m)}
 
 
 def load_arrows(pose, h7_m: float, flap_loads_n: dict[str, float], m_per_n: float) -> list[tuple[tuple, tuple]]:

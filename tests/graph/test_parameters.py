@@ -79,13 +79,16 @@ def test_run_passes_ros_args_to_every_node(tmp_path, ros_env, run_cli):
     proc = run_cli("run", "cruise_vector_20", "--duration", "2", "--record", str(bag), "--quiet", "--ros-args", "-p",
                    "diagnostics_period_s:=0.5", env=ros_env(), timeout=400)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    from collections import Counter
-
     from tvsim.bag.reader import read_messages
 
-    per_node = Counter(st.name for _t, arr in read_messages(bag, ["/diagnostics"])["/diagnostics"] for st in arr.status)
-    assert set(per_node) == {f"tvsim/{n}" for n in NODES}
-    assert all(c >= 4 for c in per_node.values()), per_node  # every 0.5 s over 2 s (at 1 s: 2 or 3)
+    stamps: dict[str, list[int]] = {}
+    for _t, arr in read_messages(bag, ["/diagnostics"])["/diagnostics"]:
+        for st in arr.status:
+            stamps.setdefault(st.name, []).append(arr.header.stamp.sec * 10**9 + arr.header.stamp.nanosec)
+    assert set(stamps) == {f"tvsim/{n}" for n in NODES}
+    for name, st in stamps.items():  # lockstep: simulated stamps, exact whatever the machine's load
+        gaps = {b - a for a, b in zip(sorted(st), sorted(st)[1:])}
+        assert len(st) >= 2 and gaps == {500_000_000}, (name, sorted(st))  # every 0.5 s (the default is 1 s)
 
 
 def test_a_stray_argument_is_named(run_cli):

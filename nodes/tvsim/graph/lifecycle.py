@@ -38,10 +38,13 @@ class LifecycleDriver:
         The supervisor's node (its executor spins the replies).
     plain_after_s : float
         An external node whose services have not appeared after this long is taken for a plain node.
+    retry_s : float
+        A request unanswered this long is given up and the node's state asked again (a node that is configuring
+        answers after it; a restarted node's old services linger in discovery and never answer).
     """
 
-    def __init__(self, node, plain_after_s: float = 5.0) -> None:
-        self.node, self.plain_after_s = node, plain_after_s
+    def __init__(self, node, plain_after_s: float = 5.0, retry_s: float = 2.0) -> None:
+        self.node, self.plain_after_s, self.retry_s = node, plain_after_s, retry_s
         self.drives: dict[str, _Drive] = {}
         self.external: set[str] = set()
 
@@ -94,11 +97,13 @@ class LifecycleDriver:
                 continue
             if d.step == "service":
                 if d.get.service_is_ready() and d.change.service_is_ready():
-                    d.future, d.step = d.get.call_async(GetState.Request()), "state"
+                    d.future, d.step, d.since = d.get.call_async(GetState.Request()), "state", time.monotonic()
                 elif d.name in self.external and time.monotonic() - d.since > self.plain_after_s:
                     d.step = "plain"
                 continue
             if d.future is None or not d.future.done():
+                if time.monotonic() - d.since > self.retry_s:  # no answer (a restarted node's old server, still in
+                    d.step, d.since, d.future = "service", time.monotonic(), None  # discovery): ask its state again
                 continue
             result = d.future.result()
             if d.step == "state":

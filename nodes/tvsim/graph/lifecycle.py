@@ -12,10 +12,12 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from tvsim.errors import BusError
+
 __all__ = ["LifecycleDriver", "LifecycleFailed"]
 
 
-class LifecycleFailed(RuntimeError):
+class LifecycleFailed(BusError):
     """A node refused or failed a transition."""
 
 

@@ -11,6 +11,8 @@ def _fake() -> dict:
     res = {"when_utc": "2026-12-14T00:00:00+00:00", "python": "3.11", "machine": "x86_64",
            "transient_step_p50_s": 0.0007, "transient_step_p99_s": 0.0017, "nozzle_load_eval_s": 0.00045,
            "actuator_bank_step_s": 0.000075, "runner_cruise_vector_20_baseline_real_time_factor": 5.0,
+           "runner_cruise_vector_20_compensated_real_time_factor": 60.0,
+           "sweep_scenario_seconds_per_wall_second_1_worker": 20.0, "sweep_scenario_seconds_per_wall_second": 36.0,
            "graph": {"lockstep_rtf": 0.6, "floor_loop": {"p99_ms": 6.0}, "floor_rclpy": {"p99_ms": 4.0},
                      "realtime": {"duration_s": 10.0, "jitter_p99_ms": 30.0, "deadline_miss_pct": 20.0,
                                   "deadline_miss_pct_beyond_floor": 0.05,
@@ -34,7 +36,8 @@ def test_report_has_the_issue_keys_and_judges_each_target(tmp_path):
         assert key in data, key
     text = md.read_text()
     assert "| engine_step_p50_ms | 0.7 | <= 1 ms | yes |" in text
-    assert "| inprocess_rtf | 5 | >= 20x | no |" in text
+    assert "| inprocess_rtf | 5 | >= 50x | no |" in text and "| inprocess_rtf_compensated | 60 | >= 50x | yes |" in text
+    assert "| sweep_scaling_2_workers | 1.8 | >= 1.5x the one-worker throughput (2 cores) | yes |" in text
     assert "| jitter_p99_ms | 30 | <= 1.5 x floor + 1 ms | no |" in text
     assert "| deadline_miss_pct | 20 | < 0.1 % | no |" in text
     assert "| deadline_miss_pct_beyond_floor | 0.05 | < 0.1 % (misses the bare loop beside did not share) | yes |" in text
@@ -48,4 +51,4 @@ def test_report_without_graph_figures_marks_them_unmeasured(tmp_path):
     del res["graph"]
     res.update(headline(res))
     _, md = write_results(res, tmp_path)
-    assert "| lockstep_rtf | None | >= 3x | - |" in md.read_text()
+    assert "| lockstep_rtf | None | >= 6x | - |" in md.read_text()

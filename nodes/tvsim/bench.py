@@ -40,22 +40,24 @@ def _within_floor(v: float, r: dict) -> bool:
     return v <= 1.5 * r["floor_jitter_p99_ms"] + 1.0
 
 
-# headline figure -> (target text, comparison) for the summary table (issue 10's targets)
+# headline figure -> (target text, comparison) for the summary table (issue 10's targets, raised by issue 27's)
 TARGETS = {
     "engine_step_p50_ms": ("<= 1 ms", lambda v, r: v <= 1.0),
     "engine_step_p99_ms": ("<= 3 ms", lambda v, r: v <= 3.0),
     "load_model_ms": ("<= 1 ms", lambda v, r: v <= 1.0),
     "actuator_period_ms": ("<= 0.5 ms per 5 ms period", lambda v, r: v <= 0.5),
-    "inprocess_rtf": (">= 20x", lambda v, r: v >= 20.0),
-    "lockstep_rtf": (">= 3x", lambda v, r: v >= 3.0),
+    "inprocess_rtf": (">= 50x", lambda v, r: v >= 50.0),
+    "inprocess_rtf_compensated": (">= 50x", lambda v, r: v >= 50.0),
+    "lockstep_rtf": (">= 6x", lambda v, r: v >= 6.0),
     "jitter_p99_ms": ("<= 1.5 x floor + 1 ms", _within_floor),
     "wakeup_lateness_p99_ms": ("<= 1.5 x floor + 1 ms", _within_floor),
     "deadline_miss_pct": ("< 0.1 %", lambda v, r: v < 0.1),
     "deadline_miss_pct_beyond_floor": ("< 0.1 % (misses the bare loop beside did not share)", lambda v, r: v < 0.1),
     "e2e_latency_p99_ms": ("<= floor + 5 ms", lambda v, r: v <= r["rclpy_floor_latency_p99_ms"] + 5.0),
-    "cpu_cores_total": ("< 1 core", lambda v, r: v < 1.0),
+    "cpu_cores_total": ("<= 0.6 core", lambda v, r: v <= 0.6),
     "parallel_graphs": (">= 2 within the limit, beyond the floor", lambda v, r: v >= 2),
     "parallel_graphs_raw": (">= 2 within the limit, all misses", lambda v, r: v >= 2),
+    "sweep_scaling_2_workers": (">= 1.5x the one-worker throughput (2 cores)", lambda v, r: v >= 1.5),
 }
 
 
@@ -66,7 +68,8 @@ def headline(out: dict) -> dict:
     return {
         "engine_step_p50_ms": out["transient_step_p50_s"] * 1e3, "engine_step_p99_ms": out["transient_step_p99_s"] * 1e3,
         "load_model_ms": out["nozzle_load_eval_s"] * 1e3, "actuator_period_ms": out["actuator_bank_step_s"] * 1e3,
-        "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"], "lockstep_rtf": g.get("lockstep_rtf"),
+        "inprocess_rtf": out["runner_cruise_vector_20_baseline_real_time_factor"],
+        "inprocess_rtf_compensated": out.get("runner_cruise_vector_20_compensated_real_time_factor"), "lockstep_rtf": g.get("lockstep_rtf"),
         "jitter_p99_ms": rt.get("jitter_p99_ms"), "wakeup_lateness_p99_ms": rt.get("wakeup_lateness_p99_ms"),
         "floor_jitter_p99_ms": g.get("floor_loop", {}).get("p99_ms"),
         "deadline_miss_pct": rt.get("deadline_miss_pct"),
@@ -75,7 +78,14 @@ def headline(out: dict) -> dict:
         "parallel_graphs": g.get("parallel", {}).get("graphs"),  # every graph's misses beyond the floor < 0.1 %
         "parallel_graphs_raw": g.get("parallel", {}).get("graphs_raw"),  # every graph's misses < 0.1 %
         "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
+        "sweep_scaling_2_workers": _scaling(out),
     }
+
+
+def _scaling(out: dict) -> float | None:
+    """The sweep's throughput with two workers over one (measured in the same run)."""
+    one, two = out.get("sweep_scenario_seconds_per_wall_second_1_worker"), out.get("sweep_scenario_seconds_per_wall_second")
+    return two / one if one and two else None
 
 
 def _engine_figures(out: dict, progress):
@@ -163,7 +173,7 @@ def _actuator_figures(out: dict, progress) -> None:
 
 
 def _runner_figures(out: dict, quick: bool, progress) -> None:
-    """The in-process runner on cruise_vector_20 in both controller modes, and a two-worker sweep."""
+    """The in-process runner on cruise_vector_20 in both controller modes, and the sweep with one and two workers."""
     import tempfile
 
     from tvsim.sim.assemble import build_runner
@@ -177,11 +187,12 @@ def _runner_figures(out: dict, quick: bool, progress) -> None:
         res = min((build_runner("cruise_vector_20", mode).run() for _ in range(2 if quick else 3)), key=lambda r: r.wall_s)
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
-    progress("batch sweep, 2 workers")
     spec = SweepSpec.model_validate({"name": "bench", "scenario": "cruise_vector_20",
                                      "matrix": {"controller": ["baseline", "compensated"], "duration_s": [3.0 if quick else 9.0]}})
-    with tempfile.TemporaryDirectory(prefix="tvsim-sweep-") as d:
-        out["sweep_scenario_seconds_per_wall_second"] = run_sweep(spec, Path(d), 2)["scenario_s_per_wall_s"]
+    for workers, key in ((1, "sweep_scenario_seconds_per_wall_second_1_worker"), (2, "sweep_scenario_seconds_per_wall_second")):
+        progress(f"batch sweep, {workers} worker{'s' if workers > 1 else ''}")
+        with tempfile.TemporaryDirectory(prefix="tvsim-sweep-") as d:
+            out[key] = run_sweep(spec, Path(d), workers)["scenario_s_per_wall_s"]
 
 
 def run_benchmarks(progress: Callable[[str], None] = lambda s: None, quick: bool = False, graph: bool = True) -> dict:

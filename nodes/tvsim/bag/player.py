@@ -126,8 +126,7 @@ class BagStream:
                 summary = make_reader(fh).get_summary()
         except Exception:  # noqa: BLE001 - no summary or footer: a cut file
             summary = None
-        self.indexed = summary is not None and summary.statistics is not None and bool(summary.chunk_indexes)
-        if self.indexed:
+        if summary is not None and summary.statistics is not None and summary.chunk_indexes:
             chans = {c.id: (c.topic, summary.schemas[c.schema_id].name if c.schema_id in summary.schemas else "", dict(c.metadata))
                      for c in summary.channels.values()}
             st = summary.statistics
@@ -136,21 +135,14 @@ class BagStream:
             chans, self.first_ns, self.last_ns = self._scan()
         self.channels = {t: (typ, recorded_qos(meta)) for t, typ, meta in chans.values()}
 
-    def _records(self):
-        from mcap.stream_reader import StreamReader
-
-        with open(self.path, "rb") as fh:
-            try:
-                yield from StreamReader(fh, skip_magic=False).records
-            except Exception:  # noqa: BLE001 - a cut file reads up to the cut
-                return
-
     def _scan(self) -> tuple[dict, int | None, int | None]:
         """Channels and the first and last log time of a cut file (one streaming pass)."""
         from mcap.records import Channel, Message, Schema
 
+        from tvsim.bag.reader import records
+
         schemas, chans, first, last = {}, {}, None, None
-        for rec in self._records():
+        for rec in records(self.path):
             if isinstance(rec, Schema):
                 schemas[rec.id] = rec.name
             elif isinstance(rec, Channel):
@@ -167,25 +159,11 @@ class BagStream:
 
     def messages(self, topics: set[str] | None, start_s: float = 0.0, end_s: float | None = None) -> Iterator[tuple[int, str, bytes]]:
         """(log time [ns], topic, CDR bytes) of ``topics`` (None: all) in the window, in log-time order."""
+        from tvsim.bag.reader import iter_raw
+
         lo, hi = self.window_ns(start_s, end_s)
-        if self.indexed:
-            from mcap.reader import make_reader
-
-            with open(self.path, "rb") as fh:
-                for _s, ch, m in make_reader(fh).iter_messages(topics=None if topics is None else list(topics), start_time=lo,
-                                                               end_time=None if hi is None else hi + 1, log_time_order=True):
-                    yield m.log_time, ch.topic, m.data
-            return
-        from mcap.records import Channel, Message
-
-        names: dict[int, str] = {}
-        for rec in self._records():
-            if isinstance(rec, Channel):
-                names[rec.id] = rec.topic
-            elif isinstance(rec, Message) and rec.log_time >= lo and (hi is None or rec.log_time <= hi):
-                topic = names.get(rec.channel_id)
-                if topic is not None and (topics is None or topic in topics):
-                    yield rec.log_time, topic, rec.data
+        for topic, _type, log_t, _pub, data in iter_raw(self.path, None if topics is None else sorted(topics), lo, hi):
+            yield log_t, topic, data
 
 
 def load_messages(bag: Path, topics: list[str] | None, start_s: float, end_s: float | None):
@@ -248,8 +226,10 @@ class _Pacer:
         from rosgraph_msgs.msg import Clock
 
         t = self.bag_time_ns(now)
+        from tvsim.bus.convert import set_time
+
         c = Clock()
-        c.clock.sec, c.clock.nanosec = t // _NS, t % _NS
+        set_time(c.clock, t)
         self.clock_pub.publish(c)
         self.ticks += 1
         self.next_clock += self.period

@@ -8,7 +8,7 @@ from typing import Iterator
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 
-__all__ = ["mcap_file", "iter_raw", "read_messages", "read_manifest", "topic_counts"]
+__all__ = ["mcap_file", "records", "iter_raw", "read_messages", "read_manifest", "topic_counts"]
 
 
 def mcap_file(bag: Path) -> Path:
@@ -22,36 +22,46 @@ def mcap_file(bag: Path) -> Path:
     return files[0]
 
 
-def iter_raw(bag: Path, topics: list[str] | None = None) -> Iterator[tuple[str, str, int, int, bytes]]:
-    """(topic, type, log_time_ns, publish_time_ns, cdr bytes) in log-time order.
+def records(bag: Path) -> Iterator:
+    """The MCAP records of a bag in file order (chunks opened), up to its last whole one: a cut file's
+    truncated tail ends them."""
+    with open(mcap_file(bag), "rb") as fh:
+        try:
+            yield from StreamReader(fh, skip_magic=False).records
+        except Exception:  # noqa: BLE001 - whatever the reader raises on a truncated record ends the readable part
+            return
 
-    A file without a summary (writer killed) is read record by record instead.
+
+def iter_raw(bag: Path, topics: list[str] | None = None, start_ns: int | None = None,
+             end_ns: int | None = None) -> Iterator[tuple[str, str, int, int, bytes]]:
+    """(topic, type, log_time_ns, publish_time_ns, cdr bytes) in log-time order, of ``topics`` (None: all)
+    with log times in [``start_ns``, ``end_ns``] (None: open).
+
+    A complete file is read through its chunk index; one without a summary (writer killed) record by record.
     """
     path = mcap_file(bag)
     with open(path, "rb") as fh:
         try:
             reader = make_reader(fh)
-            for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=True):
+            for schema, channel, message in reader.iter_messages(topics=topics, start_time=start_ns,
+                                                                 end_time=None if end_ns is None else end_ns + 1,
+                                                                 log_time_order=True):
                 yield channel.topic, schema.name, message.log_time, message.publish_time, message.data
             return
         except Exception:  # noqa: BLE001 - an unfinished file has no summary/footer: stream it
             pass
-    schemas, channels = {}, {}
     from mcap.records import Channel, Message, Schema
 
-    with open(path, "rb") as fh:
-        try:
-            for rec in StreamReader(fh, skip_magic=False).records:
-                if isinstance(rec, Schema):
-                    schemas[rec.id] = rec
-                elif isinstance(rec, Channel):
-                    channels[rec.id] = rec
-                elif isinstance(rec, Message):
-                    ch = channels[rec.channel_id]
-                    if topics is None or ch.topic in topics:
-                        yield ch.topic, schemas[ch.schema_id].name, rec.log_time, rec.publish_time, rec.data
-        except Exception:  # noqa: BLE001 - a truncated last record ends the readable part
-            return
+    schemas, channels = {}, {}
+    for rec in records(path):
+        if isinstance(rec, Schema):
+            schemas[rec.id] = rec
+        elif isinstance(rec, Channel):
+            channels[rec.id] = rec
+        elif isinstance(rec, Message) and (start_ns is None or rec.log_time >= start_ns) and (end_ns is None or rec.log_time <= end_ns):
+            ch = channels[rec.channel_id]
+            if topics is None or ch.topic in topics:
+                yield ch.topic, schemas[ch.schema_id].name, rec.log_time, rec.publish_time, rec.data
 
 
 def topic_counts(bag: Path) -> dict[str, int]:
@@ -86,14 +96,9 @@ def read_messages(bag: Path, topics: list[str] | None = None):
 
 def read_manifest(bag: Path) -> dict:
     """The run manifest (``tvsim_manifest`` metadata record) or {} when the bag has none."""
-    path = mcap_file(bag)
     from mcap.records import Metadata
 
-    with open(path, "rb") as fh:
-        try:
-            for rec in StreamReader(fh, skip_magic=False).records:
-                if isinstance(rec, Metadata) and rec.name == "tvsim_manifest":
-                    return dict(rec.metadata)
-        except Exception:  # noqa: BLE001 - a cut file: whatever was read before the cut
-            pass
+    for rec in records(bag):  # a cut file: whatever was read before the cut
+        if isinstance(rec, Metadata) and rec.name == "tvsim_manifest":
+            return dict(rec.metadata)
     return {}

@@ -17,11 +17,10 @@ import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from tvsim.bag.metadata import TopicRecord, bag_info, info_yaml, write_metadata
-from tvsim.bag.reader import mcap_file
+from tvsim.bag.reader import mcap_file, records
 from tvsim.errors import BadBag
 
 __all__ = ["ReindexReport", "reindex"]
@@ -43,15 +42,6 @@ def _has_summary(path: Path) -> bool:
             return make_reader(fh).get_summary() is not None
         except (McapError, ValueError, EOFError, OSError, KeyError, IndexError, AssertionError):
             return False
-
-
-def _records(path: Path):
-    """The records of an MCAP file up to its last whole one (chunks opened)."""
-    with open(path, "rb") as fh:
-        try:
-            yield from StreamReader(fh, skip_magic=False).records
-        except Exception:  # noqa: BLE001 - a cut tail: whatever the reader raises there ends the readable part
-            return
 
 
 def _topics_of(channels: dict[int, Channel], schemas: dict[int, Schema], counts: dict[int, int]) -> list[TopicRecord]:
@@ -87,7 +77,7 @@ def _rewrite(path: Path) -> ReindexReport:
     with open(tmp, "wb") as out:
         w = Writer(out, compression=CompressionType.ZSTD)
         w.start(profile="ros2", library="tvsim-reindex")
-        for rec in _records(path):
+        for rec in records(path):
             if isinstance(rec, Schema) and rec.id not in schemas:
                 schemas[rec.id] = rec
                 new_id["schema", rec.id] = w.register_schema(name=rec.name, encoding=rec.encoding, data=rec.data)

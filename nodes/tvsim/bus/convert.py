@@ -29,10 +29,15 @@ def _msgs():
     return m
 
 
+def set_time(t: Any, stamp_ns: int) -> Any:
+    """Fill a builtin_interfaces/Time (a header's stamp, a Clock's clock) from int ns."""
+    t.sec, t.nanosec = int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000)
+    return t
+
+
 def set_header(msg: Any, stamp_ns: int, seq: int, frame: str = "") -> Any:
     """Fill header.stamp (from int ns), header.frame_id and seq."""
-    msg.header.stamp.sec = int(stamp_ns // 1_000_000_000)
-    msg.header.stamp.nanosec = int(stamp_ns % 1_000_000_000)
+    set_time(msg.header.stamp, stamp_ns)
     msg.header.frame_id = frame
     msg.seq = int(seq)
     return msg

@@ -24,7 +24,7 @@ from typing import Any
 import rclpy
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
-from tvsim.bus.convert import set_header, stamp_of, to_msg
+from tvsim.bus.convert import set_header, set_time, stamp_of, to_msg
 from tvsim.bus.ros import init_ros, message_class, qos_profile, ros_name
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
@@ -316,9 +316,8 @@ class BusNode(LifecycleNode):
         self._diag_last, self._diag_due_ns = now, stamp_ns + int(self.diagnostics_period_s * 1e9)
         msg = DiagnosticArray(status=[DiagnosticStatus(level=bytes([a.level]), name=f"tvsim/{self.get_name()}", message=a.message,
                                                        hardware_id="tvsim", values=[KeyValue(key=k, value=v) for k, v in a.values])])
-        msg.header.stamp.sec, msg.header.stamp.nanosec = int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000)
-        self.seq["/diagnostics"] = self.seq.get("/diagnostics", 0) + 1
-        self._pubs["/diagnostics"].publish(msg)
+        set_time(msg.header.stamp, stamp_ns)
+        self.publish_plain("/diagnostics", msg)
 
     # -- the step -------------------------------------------------------------------------
     def compute(self, tick: int, t_s: float) -> dict[str, Any]:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from tvsim.bus.convert import set_time
 from tvsim.graph._setup import stepper_for
 from tvsim.graph.base import BusNode, run_node
 from tvsim.graph.geometry import NOZZLE_FRAME, STATIC_FRAMES, Frame, flap_frames, flap_polylines, load_arrows
@@ -47,7 +48,7 @@ class NozzleKinematicsNode(BusNode):
         for f in frames:
             t = TransformStamped(child_frame_id=f.child)
             t.header.frame_id = f.parent
-            t.header.stamp.sec, t.header.stamp.nanosec = stamp_ns // 1_000_000_000, stamp_ns % 1_000_000_000
+            set_time(t.header.stamp, stamp_ns)
             t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = f.translation_m
             r = t.transform.rotation
             r.x, r.y, r.z, r.w = f.rotation
@@ -69,7 +70,7 @@ class NozzleKinematicsNode(BusNode):
         for i, (kind, ns, pts, rgb) in enumerate(shapes):
             m = Marker(ns=ns, id=i, type=kind, action=Marker.ADD, points=[Point(x=x, y=y, z=z) for x, y, z in pts])
             m.header.frame_id = NOZZLE_FRAME
-            m.header.stamp.sec, m.header.stamp.nanosec = stamp_ns // 1_000_000_000, stamp_ns % 1_000_000_000
+            set_time(m.header.stamp, stamp_ns)
             m.pose.orientation.w = 1.0
             m.scale.x, m.scale.y, m.scale.z = (0.01, 0.0, 0.0) if kind == Marker.LINE_STRIP else (0.01, 0.02, 0.03)
             m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)

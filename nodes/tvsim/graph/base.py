@@ -192,8 +192,8 @@ class BusNode(LifecycleNode):
     def wire(self, initial) -> None:
         """Create publishers and subscriptions from the bus table; ``initial`` (the trim's BusOutputs) holds
         every output at t < 0, of which the node takes its inputs'."""
-        self.guard = InputGuard.for_node(self.bus, self.get_name(), initial, self.clock_mode == "realtime", self._report)
-        self.guard.safe_after_s = self.safe_after_s
+        self.guard = InputGuard.for_node(self.bus, self.get_name(), initial, self.clock_mode == "realtime", self._report,
+                                         self.safe_after_s)
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
             self.create_subscription(message_class(spec.type), ros_name(topic), self._receiver(key), qos_profile(self.bus.qos_of(spec)))

@@ -16,7 +16,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Frame", "STATIC_FRAMES", "flap_frames", "flap_polylines", "load_arrows", "quaternion_about_y"]
+__all__ = ["Frame", "STATIC_FRAMES", "flap_frames", "flap_polylines", "load_arrows", "quaternion_about_y", "ARROW_M_PER_N"]
+
+ARROW_M_PER_N = 0.25 / 1e5  # a flap's resultant drawn as an arrow: 100 kN as 0.25 m (the markers and the Rerun view)
 
 ROOT_FRAME, NOZZLE_FRAME = "engine", "nozzle"
 

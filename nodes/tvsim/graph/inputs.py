@@ -82,10 +82,11 @@ class InputGuard:
         self.history = {key: {} for key in self.topics}
 
     @classmethod
-    def for_node(cls, bus: BusConfig, node: str, initial: Any, realtime: bool, report: Report) -> InputGuard:
+    def for_node(cls, bus: BusConfig, node: str, initial: Any, realtime: bool, report: Report,
+                 safe_after_s: float | None = None) -> InputGuard:
         """The guard of ``node``'s keyed inputs in the bus table: each topic's checks and QoS deadline
-        (1 s if it has none), the node's ``safe_after_s``; ``initial`` (the trim's BusOutputs) holds the
-        value of every key at t < 0."""
+        (1 s if it has none), ``safe_after_s`` (None: the node's entry in the table); ``initial`` (the trim's
+        BusOutputs) holds the value of every key at t < 0."""
         defs = load_message_defs()
         topics = bus.inputs_of(node)
         checks, deadlines = {}, {}
@@ -95,7 +96,7 @@ class InputGuard:
             dl = bus.qos_of(spec).deadline_ms
             deadlines[key] = (dl if dl is not None else 1000.0) / 1000.0
         return cls(topics, checks, deadlines, {key: getattr(initial, key) for key in topics}, realtime,
-                   bus.nodes[node].safe_after_s, report)
+                   bus.nodes[node].safe_after_s if safe_after_s is None else safe_after_s, report)
 
     @property
     def stale(self) -> bool:

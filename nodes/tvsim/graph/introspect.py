@@ -86,17 +86,15 @@ def _stamp(type_name: str, cdr: bytes) -> int:
     TFMessage's or MarkerArray's first element's; the receive time for a type without one."""
     from tvsim.bag.timing import message_stamp_ns
 
-    if not (type_name.startswith("tvsim_msgs/") or type_name in KNOWN_STAMPED):
+    from tvsim.bus.msgdefs import EXTERNAL_TYPES
+
+    if not (type_name.startswith("tvsim_msgs/") or type_name in EXTERNAL_TYPES):  # the table's types: each has a stamp
         return time.time_ns()
     try:
         st = message_stamp_ns(type_name, cdr)
     except Exception:  # noqa: BLE001 - a malformed message: its receive time
         return time.time_ns()
     return time.time_ns() if st is None else st
-
-
-KNOWN_STAMPED = ("rosgraph_msgs/msg/Clock", "diagnostic_msgs/msg/DiagnosticArray", "tf2_msgs/msg/TFMessage",
-                 "visualization_msgs/msg/MarkerArray")
 
 
 def _domain() -> int:

@@ -26,6 +26,7 @@ from typing import Any
 
 from tvsim.graph.forkserver import die_with_parent
 from tvsim.bus.names import ros_name
+from tvsim.graph.lifecycle import LifecycleDriver, LifecycleFailed
 from tvsim.sim.faults import KILL_EXIT_CODE
 
 __all__ = ["GRAPH_NODES", "RunResult", "run"]
@@ -138,8 +139,6 @@ class _Graph:
         self.events: list[str] = []
         self.pumps: list[threading.Thread] = []
         self.notes: list[str] = []  # what the processes said about delivery at their exit (unacknowledged samples, the bag's count)
-        from tvsim.graph.lifecycle import LifecycleDriver
-
         self.lifecycle = LifecycleDriver(node)  # configures and activates the nodes (graph/lifecycle.py)
         for n in self.external:
             self.lifecycle.start(n, external=True)  # if it is a lifecycle node; else watched through its topics
@@ -220,8 +219,6 @@ class _Graph:
         if stop_reason:
             raise _Stop(stop_reason[0])
         self._relaunch_due()
-        from tvsim.graph.lifecycle import LifecycleFailed
-
         try:
             self.lifecycle.poll()
         except LifecycleFailed as exc:

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tvsim.graph.geometry import ARROW_M_PER_N
+
 __all__ = ["GROUPS", "VIEW_NAMES", "bag_to_rrd", "blueprint", "log_nozzle", "signals_to_rrd"]
 
 # view name -> (entity group, [signal keys])
@@ -31,7 +33,6 @@ GROUPS: dict[str, tuple[str, list[str]]] = {
 }
 NOZZLE_VIEW = "Nozzle side section"
 VIEW_NAMES = list(GROUPS) + [NOZZLE_VIEW]
-ARROW_M_PER_N = 0.25 / 1e5  # 100 kN draws as 0.25 m
 
 
 def blueprint():

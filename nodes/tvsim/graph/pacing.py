@@ -26,7 +26,7 @@ import rclpy
 if TYPE_CHECKING:
     from tvsim.graph.base import BusNode
 
-__all__ = ["TickClock", "run_lockstep", "run_realtime", "tick_stamp_ns", "expected_stamps",
+__all__ = ["TickClock", "run_lockstep", "run_realtime", "tick_stamp_ns", "expected_stamps", "publisher_periods",
            "HEALTH_PERIOD_S", "ANSWER_BLOCK_TICKS"]
 
 HEALTH_PERIOD_S = 0.1
@@ -61,14 +61,19 @@ def tick_stamp_ns(tick: int, base_s: float) -> int:
     return int(round(tick * base_s * 1e9))
 
 
-def expected_stamps(node: BusNode, tick: int) -> dict[str, int | None]:
+def publisher_periods(node: BusNode) -> dict[str, int]:
+    """Input key -> its publisher's period in ticks (what :func:`expected_stamps` needs, found once)."""
+    return {key: node.rates.every(node.bus.topic(topic).publisher) for key, topic in node.inputs.items()}
+
+
+def expected_stamps(periods: dict[str, int], tick: int, base_s: float) -> dict[str, int | None]:
     """Input key -> the stamp of the sample a lockstep step at ``tick`` takes: its publisher's last due
-    tick before ``tick`` (None before the publisher's first step: the trimmed start)."""
+    tick before ``tick`` (None before the publisher's first step: the trimmed start). ``periods``: from
+    :func:`publisher_periods`."""
     out: dict[str, int | None] = {}
-    for key, topic in node.inputs.items():
-        every = node.rates.every(node.bus.topic(topic).publisher)
+    for key, every in periods.items():
         j = ((tick - 1) // every) * every
-        out[key] = None if tick == 0 or j < 0 else tick_stamp_ns(j, node.rates.base_s)
+        out[key] = None if tick == 0 or j < 0 else tick_stamp_ns(j, base_s)
     return out
 
 
@@ -77,6 +82,7 @@ def run_lockstep(node: BusNode) -> None:
     from tvsim_msgs.msg import LockstepTick
 
     clock, base_s = node.clock, node.rates.base_s
+    periods = publisher_periods(node)
     health_every = max(1, int(round(HEALTH_PERIOD_S / base_s)))
     node.health(0)
     last_health = time.monotonic()
@@ -91,7 +97,7 @@ def run_lockstep(node: BusNode) -> None:
                 last_health = time.monotonic()
             continue
         done = None
-        while k <= clock.horizon and node.guard.ready(expected_stamps(node, k)):
+        while k <= clock.horizon and node.guard.ready(expected_stamps(periods, k, base_s)):
             stamp = tick_stamp_ns(k, base_s)
             node.step(k, k * base_s, stamp)
             done = (k, stamp)

@@ -205,17 +205,27 @@ def identify_laws(
 
 def sweep(
     spec: str = typer.Argument(..., help="Sweep name under config/sweeps/ or a path."),
-    jobs: int = typer.Option(2, "--jobs", min=1, max=64, help="Worker processes."),
+    jobs: int = typer.Option(2, "--jobs", min=1, max=64, help="Local worker processes (without --scheduler)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Output folder (default runs/sweep-NAME-DATE)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                            help="A Dask distributed scheduler (tcp://HOST:PORT) whose workers run the sweep "
+                                                 "(docs/SWEEPS.md); without it, the local process pool."),
+    resume: bool = typer.Option(False, "--resume", help="Skip the runs whose summary is in --out under the same key "
+                                                        "(scenario, configuration, config files, code)."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
 ) -> None:
-    """Run a matrix of scenarios (conditions x deflection angles x controller modes) in parallel.
+    """Run a matrix of scenarios (conditions x deflection angles x controller modes), or a Monte Carlo study, in parallel.
 
-    Examples: ./tvsim sweep control_comparison  |  ./tvsim sweep flight_envelope --jobs 2 --out out/env
+    The same sweep gives the same summary.csv on the local pool and on a Dask cluster. A run whose
+    worker dies is reported and retried once.
+
+    Examples: ./tvsim sweep control_comparison  |  ./tvsim sweep flight_envelope --jobs 2 --out out/env  |
+    ./tvsim sweep paper_monte_carlo --scheduler tcp://10.0.0.5:8786 --out out/mc --resume
     """
     import time as _time
 
-    from rich.progress import Progress
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
     from tvsim.configio import load_model
     from tvsim.loaders import named_path
@@ -223,10 +233,14 @@ def sweep(
     from tvsim.sweep import SweepSpec, expand, run_sweep
 
     sp = load_model(named_path("sweeps", spec), SweepSpec)
+    if resume and out is None:
+        raise typer.BadParameter("--resume needs --out: the folder of the earlier run", param_hint="--resume")
     dest = out or repo_root() / "runs" / f"sweep-{sp.name}-{_time.strftime('%Y%m%d-%H%M%S')}"
-    with Progress(disable=as_json) as prog:
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with Progress(*columns, console=Console(stderr=True), disable=as_json) as prog:
         task = prog.add_task(f"sweep {sp.name}", total=len(expand(sp)))
-        res = run_sweep(sp, dest, jobs, lambda done, total: prog.update(task, completed=done))
+        res = run_sweep(sp, dest, jobs, lambda done, total: prog.update(task, completed=done), scheduler=scheduler,
+                        resume=resume, report=lambda line: prog.console.print(line, style="yellow", highlight=False))
     typer.echo(dumps(res) if as_json else (dest / "summary.md").read_text())
     if res["failed"]:
         raise typer.Exit(1)

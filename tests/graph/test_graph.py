@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
+from listening import beyond, bound_sockets
 
 from tvsim.bag.reader import iter_raw, read_messages
 from tvsim.bus.convert import from_msg, stamp_of
@@ -147,6 +148,8 @@ def test_sigint_stops_everything_and_closes_the_bag(tmp_path, ros_env):
     sup = _start(["cruise_vector_20", "--clock", "lockstep", "--duration", "60", "--record", str(bag)], ros_env())
     kids = _wait_children(sup.pid, 8)  # the fork server, its six nodes and the recorder
     _wait_bag_growing(bag)
+    socks = bound_sockets(sup.pid)  # a plain run listens on loopback only (issue 28; test_listening.py: the other modes)
+    assert len({s.process for s in socks}) >= 8 and not beyond(socks, ["127.0.0.0/8"]), beyond(socks, ["127.0.0.0/8"])
     t0 = time.monotonic()
     sup.send_signal(signal.SIGINT)
     sup.communicate(timeout=20)

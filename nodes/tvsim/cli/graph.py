@@ -53,6 +53,28 @@ def _set_peers(peers: list[str]) -> None:
         os.environ["ROS_STATIC_PEERS"] = ";".join(peers)
 
 
+def _set_secure(keystore: Optional[Path]) -> None:
+    """``--secure KEYSTORE``: DDS-Security for every process of the run, or one line saying why it cannot be."""
+    if keystore is not None:
+        from tvsim.bus.security import enable_security
+
+        enable_security(keystore)
+
+
+def _rerun_bind(serve: bool, bind: Optional[str]) -> Optional[str]:
+    """The address the live Rerun stream is served on: --rerun-bind, else 127.0.0.1 with --rerun-serve, else None."""
+    import ipaddress
+
+    if bind is None:
+        return "127.0.0.1" if serve else None
+    try:
+        ipaddress.ip_address(bind)
+    except ValueError:
+        raise typer.BadParameter(f"{bind!r}: expected an IP address of this host, e.g. 127.0.0.1 or 0.0.0.0",
+                                 param_hint="--rerun-bind") from None
+    return bind
+
+
 def _set_domain(domain: Optional[str]):
     """``--domain N`` or ``--domain auto`` (the first free one, held for this process); the claim or None."""
     import os
@@ -85,7 +107,7 @@ def _check_run_args(clock: str, controller: Optional[str], domain: Optional[str]
 
 def _supervise(scenario: str, clock: str, bag: Optional[Path], duration: Optional[float], controller: Optional[str],
                quiet: bool, restart: tuple[str, ...] = (), show_progress: bool = False, replay: Optional[Path] = None,
-               replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: bool = False,
+               replay_topics: tuple[str, ...] = (), rerun: Optional[Path] = None, rerun_serve: Optional[str] = None,
                external: tuple[str, ...] = (), ready_timeout: float = 90.0, faults: tuple[str, ...] = (),
                lockstep_lead: Optional[int] = None, ros_args: tuple[str, ...] = ()):
     from tvsim.graph.supervisor import run
@@ -144,7 +166,11 @@ def run_cmd(
     replay_topics: list[str] = typer.Option([], "--replay-topics", help="Topics to take from --replay (repeatable), e.g. "
                                                                         "/fcc/flight_condition."),
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also write the run live into this Rerun .rrd file."),
-    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the run live to a Rerun viewer or a browser (prints the URL)."),
+    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the run live to a Rerun viewer or a browser, on 127.0.0.1 "
+                                                                  "(prints the URLs)."),
+    rerun_bind: Optional[str] = typer.Option(None, "--rerun-bind", metavar="ADDR",
+                                             help="Serve the live stream on this address instead (implies --rerun-serve; "
+                                                  "0.0.0.0: every interface, with a warning)."),
     external: list[str] = typer.Option([], "--external", help="A node provided by an outside process (a rig) on this domain: not "
                                                               "started, waited for, checked (repeatable)."),
     ready_timeout: float = typer.Option(90.0, "--ready-timeout", min=1.0, max=3600.0, help="Seconds to wait for every node (and "
@@ -154,6 +180,9 @@ def run_cmd(
                                                         "stuck_spool:a8_upper@2."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, "
                                                       "docs/GRAPH.md)."),
+    secure: Optional[Path] = typer.Option(None, "--secure", metavar="KEYSTORE",
+                                          help="DDS-Security with this SROS2 keystore (needs a Fast DDS built with its "
+                                               "security plugins, which the pip wheels are not: refused here with the reason)."),
     namespace: str = typer.Option("", "--namespace", help="Run the graph under this ROS namespace (/NS/...): two graphs share "
                                                         "a ROS domain apart; each records its own bag."),
     lockstep_lead: Optional[int] = typer.Option(None, "--lockstep-lead", min=0, max=10000, help="Lockstep: ticks announced ahead "
@@ -178,6 +207,7 @@ def run_cmd(
     """
     held = _check_run_args(clock, controller, domain)  # noqa: F841 - a --domain auto claim, held until the run ends
     _set_peers(peer)
+    _set_secure(secure)
     _set_namespace(namespace)
     if bool(replay) != bool(replay_topics):
         raise typer.BadParameter("--replay and --replay-topics go together", param_hint="--replay")
@@ -185,7 +215,8 @@ def run_cmd(
         raise typer.BadParameter(f"{replay}: no such bag", param_hint="--replay")
     bag = None if no_record else (record or _default_bag(scenario))
     res = _supervise(scenario, clock, bag, duration, controller, quiet, tuple(restart), replay=replay,
-                     replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=rerun_serve, external=tuple(external),
+                     replay_topics=tuple(replay_topics), rerun=rerun, rerun_serve=_rerun_bind(rerun_serve, rerun_bind),
+                     external=tuple(external),
                      ready_timeout=ready_timeout, faults=tuple(fault), lockstep_lead=lockstep_lead, ros_args=_ros_args(ctx))
     typer.echo(f"run complete: {res.sim_s:g} s simulated in {res.wall_s:.1f} s" + (f", bag {res.bag}" if res.bag else ""))
     if res.reason != "completed":
@@ -227,6 +258,9 @@ def node_cmd(
     faults: str = typer.Option("", "--faults", help="';'-separated --fault specs to inject (docs/FAULTS.md)."),
     peer: list[str] = typer.Option([], "--peer", help="A host of a rig network to discover (repeatable; sets ROS_STATIC_PEERS, "
                                                       "docs/GRAPH.md)."),
+    secure: Optional[Path] = typer.Option(None, "--secure", metavar="KEYSTORE",
+                                          help="DDS-Security with this SROS2 keystore (needs a Fast DDS built with its "
+                                               "security plugins, which the pip wheels are not: refused here with the reason)."),
     namespace: str = typer.Option("", "--namespace", help="The graph's ROS namespace (as ./tvsim run --namespace)."),
 ) -> None:
     """Run one node of the graph (normally started by ./tvsim run).
@@ -241,6 +275,7 @@ def node_cmd(
     if name not in NODE_MODULES:
         raise typer.BadParameter(f"must be one of {', '.join(NODE_MODULES)}", param_hint="NAME")
     _set_peers(peer)
+    _set_secure(secure)
     _set_namespace(namespace)
     if faults:
         from tvsim.sim.faults import parse_fault
@@ -266,7 +301,9 @@ def record_cmd(
     clock: str = typer.Option("lockstep", "--clock", help="lockstep (log time = header stamp) or realtime (receive time)."),
     manifest: Optional[Path] = typer.Option(None, "--manifest", help="JSON file with the run manifest to store in the MCAP."),
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="Also feed a live Rerun recording into this .rrd file."),
-    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the live Rerun stream (prints the URLs)."),
+    rerun_serve: bool = typer.Option(False, "--rerun-serve", help="Serve the live Rerun stream on 127.0.0.1 (prints the URLs)."),
+    rerun_bind: Optional[str] = typer.Option(None, "--rerun-bind", metavar="ADDR",
+                                             help="Serve it on this address instead (implies --rerun-serve)."),
     wait_for: str = typer.Option("", "--wait-for", help="Comma list of topics: print 'recorder ready' only once the "
                                  "recorder's reader of each has matched a publisher."),
 ) -> None:
@@ -276,10 +313,12 @@ def record_cmd(
     """
     from tvsim.graph.recorder_node import main
 
-    if out is None and rerun is None and not rerun_serve:
+    bind = _rerun_bind(rerun_serve, rerun_bind)
+    if out is None and rerun is None and bind is None:
         raise typer.BadParameter("give --out DIR, --rerun FILE or --rerun-serve", param_hint="--out")
     args = ["tvsim", "--ros-args", "-p", ros_str_param("out", out or ""), "-p", f"clock:={clock}",
-            "-p", ros_str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if rerun_serve else 'false'}"]
+            "-p", ros_str_param("rerun_out", rerun or ""), "-p", f"rerun_serve:={'true' if bind is not None else 'false'}",
+            "-p", ros_str_param("rerun_bind", bind or "127.0.0.1")]
     if manifest is not None:
         args += ["-p", ros_str_param("manifest", manifest)]
     if wait_for:

@@ -1,6 +1,6 @@
 """recorder: every topic of the bus table, raw (no deserialisation), into a rosbag2 bag.
 
-It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve``), so a live
+It also feeds the live Rerun stream when asked (``rerun_out``, ``rerun_serve`` on ``rerun_bind``), so a live
 view adds no subscriber to the bus; with ``out`` empty it writes no bag (``--no-record``).
 
 Times, in ns since the epoch: in realtime the log time is the receive wall time (rosbag2's
@@ -33,6 +33,15 @@ MATCH_TIMEOUT_S = 60.0  # the supervisor's own readiness timeout reports what is
 
 
 
+
+def _announce(server) -> None:
+    """The live stream's real addresses, and a warning line when it is open beyond this host."""
+    if server.bind != "127.0.0.1":
+        print(f"rerun live: WARNING: serving on {server.bind or '0.0.0.0'} (ports {server.grpc_port}, {server.web_port}): "
+              "anyone who reaches this host there can watch the run", flush=True)
+    print(f"rerun live: connect a viewer with  ./tvsim exec rerun --connect {server.url}", flush=True)
+    print(f"rerun live: or open the web viewer at {server.web_url}", flush=True)
+
 class RecorderNode(Node):
     """Subscribes raw to every topic of the table and writes the bag."""
 
@@ -43,6 +52,7 @@ class RecorderNode(Node):
         self.declare_parameter("manifest", "")
         self.declare_parameter("rerun_out", "")
         self.declare_parameter("rerun_serve", False)
+        self.declare_parameter("rerun_bind", "127.0.0.1")
         self.declare_parameter("wait_for", "")
         out_text = self.get_parameter("out").value
         self.lockstep = self.get_parameter("clock").value == "lockstep"
@@ -55,10 +65,10 @@ class RecorderNode(Node):
         if rerun_out or serve:
             from tvsim.viz.live import LiveRerun
 
-            self.live = LiveRerun(rerun_out, serve)
-            if self.live.url:
-                print(f"rerun live: connect a viewer with  ./tvsim exec rerun --connect {self.live.url}", flush=True)
-                print("rerun live: or open the web viewer at http://localhost:9090 (it connects itself)", flush=True)
+            bind = str(self.get_parameter("rerun_bind").value)
+            self.live = LiveRerun(rerun_out, serve, bind=bind)
+            if self.live.server is not None:
+                _announce(self.live.server)
         manifest = self.get_parameter("manifest").value
         facts = {}
         if manifest:

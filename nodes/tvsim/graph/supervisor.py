@@ -276,14 +276,15 @@ def _check_faults(sc, cli: tuple[str, ...], bus, launched: tuple[str, ...], cloc
 def run(scenario: str, clock: str = "lockstep", record: Path | None = None, duration: float | None = None,
         controller: str | None = None, quiet: bool = False, progress=None, restart: tuple[str, ...] = (),
         replay: Path | None = None, replay_topics: tuple[str, ...] = (), rerun: Path | None = None,
-        rerun_serve: bool = False, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S,
+        rerun_serve: str | None = None, external: tuple[str, ...] = (), ready_timeout_s: float = READY_TIMEOUT_S,
         faults: tuple[str, ...] = (), lockstep_lead: int | None = None, ros_args: tuple[str, ...] = ()) -> RunResult:
     """Run a scenario through the node graph.
 
     ``progress(sim_s, total_s, wall_s, states)`` is called a few times a second; ``restart``
     names nodes whose policy is restart whatever config/bus.yaml says; ``replay`` and
     ``replay_topics`` put a bag's messages in place of the nodes publishing those topics;
-    ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a served stream, or both);
+    ``rerun`` / ``rerun_serve`` add the live Rerun process (a file, a stream served on the address
+    ``rerun_serve`` names, or both);
     ``external`` names nodes provided by a process outside this run (a rig): not started, waited
     for, checked against the bus table (types, QoS) and watched. ``faults`` are --fault specs
     (tvsim/sim/faults.py), added to the scenario's own ``faults:``. ``lockstep_lead`` overrides
@@ -350,7 +351,7 @@ class _Plan:
     replay: Path | None
     replay_topics: tuple[str, ...]
     rerun: Path | None
-    rerun_serve: bool
+    rerun_serve: str | None  # the address the live stream is served on (None: not served)
     external: tuple[str, ...]
     ready_timeout_s: float
     faults: tuple[str, ...]
@@ -370,7 +371,8 @@ def _commands(plan: _Plan) -> dict[str, list[str]]:
            + (["--recording"] if record is not None else []) + (["--absent", ",".join(absent)] if absent else [])
            + (["--faults", ";".join(faults)] if faults else []))
     cmds = {}
-    live_args = (["--rerun", str(plan.rerun)] if plan.rerun is not None else []) + (["--rerun-serve"] if plan.rerun_serve else [])
+    live_args = ((["--rerun", str(plan.rerun)] if plan.rerun is not None else [])
+                 + (["--rerun-serve", "--rerun-bind", plan.rerun_serve] if plan.rerun_serve is not None else []))
     if record is not None:
         import tempfile
 

@@ -104,7 +104,8 @@ def run_sweep(spec: SweepSpec, out: Path, jobs: int, progress: Callable[[int, in
     try:
         where = backend.describe()
         if todo:
-            done.update(execute(backend, spec, todo, report, tick))
+            names = {i: f"run-{i:03d}-{keys_of[i][:12]}" for i, _ in todo}
+            done.update(execute(backend, spec, todo, report, tick, names))
     finally:
         backend.close()
     wall = time.perf_counter() - t0

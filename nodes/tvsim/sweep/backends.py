@@ -140,16 +140,19 @@ class DaskCluster:
 
 
 def execute(backend: Backend, spec, runs: Iterable[tuple[int, dict]], report: Report,
-            progress: Callable[[], None] = lambda: None) -> dict[int, tuple[dict, dict]]:
+            progress: Callable[[], None] = lambda: None, names: dict[int, str] | None = None) -> dict[int, tuple[dict, dict]]:
     """Run ``runs`` (index, overrides) on ``backend``; index -> (overrides, summary).
 
-    A run whose worker failed is reported and retried once; failing again, it is a row with the error.
+    ``names`` gives each run its task name (a Dask key: the same name is the same result, so it
+    carries the run's key, :func:`tvsim.sweep.keys.run_key`). A run whose worker failed is reported
+    and retried once; failing again, it is a row with the error.
     """
+    names = names or {}
     results: dict[int, tuple[dict, dict]] = {}
     todo = list(runs)
     for attempt in (0, 1):
         tag = "" if attempt == 0 else "-retry"
-        futs = {backend.submit(run_one, spec, ov, name=f"run-{i:03d}{tag}"): (i, ov) for i, ov in todo}
+        futs = {backend.submit(run_one, spec, ov, name=names.get(i, f"run-{i:03d}") + tag): (i, ov) for i, ov in todo}
         failed: list[tuple[int, dict, BaseException]] = []
         for fut in backend.completed(list(futs)):
             i, ov = futs[fut]

@@ -228,7 +228,7 @@ topics:
     type: visualization_msgs/msg/MarkerArray
     publisher: nozzle_kinematics
     subscribers: [recorder]
-    rate_hz: 100
+    rate_hz: 10         # every tenth kinematics step: a view (RViz, Foxglove), built in Python; 10 Hz moves smoothly
     qos: tf
     description: "the flaps as line strips and their resultant loads as arrows, in the nozzle frame"
   - name: /diagnostics

@@ -206,7 +206,8 @@ def test_a_lockstep_bag_records_tf_markers_and_diagnostics(lockstep_bag):
     from tvsim.bag.reader import topic_counts
 
     n = topic_counts(lockstep_bag)
-    assert n["/tf"] == n["/nozzle/markers"] == n["/nozzle/state"] > 100  # one per kinematics step
+    assert n["/tf"] == n["/nozzle/state"] > 100  # one per kinematics step
+    assert n["/nozzle/markers"] == -(-n["/tf"] // 10)  # every tenth, from the first (its rate in config/bus.yaml)
     assert n["/tf_static"] == 1 and n["/diagnostics"] >= 6  # latched once; each node's status at t = 0 (and every second)
 
 

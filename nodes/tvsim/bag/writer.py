@@ -24,7 +24,7 @@ from pathlib import Path
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from tvsim.bag.metadata import TopicRecord, bag_info, info_yaml, write_metadata
+from tvsim.bag.metadata import MetadataText, TopicRecord, bag_info, info_yaml, write_metadata, write_metadata_text
 
 __all__ = ["TopicInfo", "BagWriter", "qos_yaml"]
 
@@ -85,6 +85,7 @@ class BagWriter:
     _newest_pub: int = field(default=0, init=False)
     _last: dict = field(default_factory=dict, init=False)  # topic -> (log, publish) last written
     _next_refresh: float = field(default=0.0, init=False)
+    _meta_text: MetadataText | None = field(default=None, init=False)  # metadata.yaml's text, re-rendered at each refresh
 
     @property
     def mcap_path(self) -> Path:
@@ -145,7 +146,9 @@ class BagWriter:
         """Hand the finished chunks to the OS and rewrite metadata.yaml with the counts so far: a killed
         recorder leaves what it wrote until the last refresh, and a folder other tools recognise."""
         self._fh.flush()
-        write_metadata(self.directory, self.info())
+        if self._meta_text is None:
+            self._meta_text = MetadataText(self.mcap_path.name, [t.record() for t in self.topics])
+        write_metadata_text(self.directory, self._meta_text.render(self._t0, self._t1, [t.count for t in self.topics]))
         self._next_refresh = time.monotonic() + self.refresh_s
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:

@@ -24,6 +24,9 @@ class NozzleKinematicsNode(BusNode):
     def setup(self) -> None:
         self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode, self.extra_faults)
         self.h7_m = self.stepper.nozzle.kin.g.h7_m
+        # the markers at their own table rate (a view for RViz/Foxglove, not data): every n-th step, from the first
+        self.markers_every = max(1, round(self.bus.nodes["nozzle_kinematics"].step_rate_hz / self.bus.topic("/nozzle/markers").rate_hz))
+        self._n_after = 0
         self.wire(ini.outputs)
         self.publish_plain("/tf_static", self._tf(STATIC_FRAMES, 0 if self.clock_mode == "lockstep" else time.time_ns()))  # latched
 
@@ -36,7 +39,9 @@ class NozzleKinematicsNode(BusNode):
         if pose is None:
             return
         self.publish_plain("/tf", self._tf(flap_frames(pose, self.h7_m), stamp_ns))
-        self.publish_plain("/nozzle/markers", self._markers(pose, stamp_ns))
+        if self._n_after % self.markers_every == 0:
+            self.publish_plain("/nozzle/markers", self._markers(pose, stamp_ns))
+        self._n_after += 1
 
     @staticmethod
     def _tf(frames: tuple[Frame, ...], stamp_ns: int) -> Any:

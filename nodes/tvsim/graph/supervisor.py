@@ -642,8 +642,9 @@ SINKS = ("recorder",)  # processes that only listen: stopped last, so they see e
 
 def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: dict[str, int]) -> str:
     """The data topics whose recorded count in a lockstep bag falls short of what was published:
-    every periodic topic of a launched node once per due tick (tick 0 included), a replayed
-    topic its replayed count. '' when none."""
+    every periodic topic of a launched node once per due tick of its own rate (tick 0 included; a
+    topic slower than its node's step, as the markers, every n-th step), a replayed topic its
+    replayed count. '' when none."""
     from tvsim.bag.reader import topic_counts
 
     got = topic_counts(bag)
@@ -652,7 +653,7 @@ def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: 
         if t.name in replayed:
             want = replayed[t.name]
         elif t.publisher in launched and t.rate_hz:
-            every = rates.every(t.publisher)
+            every = max(rates.every(t.publisher), int(round(1.0 / (t.rate_hz * rates.base_s))))
             want = (n_ticks + every - 1) // every
         else:
             continue

@@ -14,6 +14,8 @@ def _fake() -> dict:
            "runner_cruise_vector_20_compensated_real_time_factor": 60.0,
            "sweep_scenario_seconds_per_wall_second_1_worker": 20.0, "sweep_scenario_seconds_per_wall_second": 36.0,
            "graph": {"lockstep_rtf": 0.6, "floor_loop": {"p99_ms": 6.0}, "floor_rclpy": {"p99_ms": 4.0},
+                     "message_costs": {"bytes": 600, "to_msg_us": 90.0, "publish_msg_us": 200.0, "publish_raw_us": 30.0,
+                                       "serialize_us": 150.0, "deserialize_us": 120.0, "from_msg_us": 40.0},
                      "realtime": {"duration_s": 10.0, "jitter_p99_ms": 30.0, "deadline_miss_pct": 20.0,
                                   "deadline_miss_pct_beyond_floor": 0.05,
                                   "e2e_latency_p99_ms": 40.0, "e2e_latency_p50_ms": 20.0, "e2e_latency_max_ms": 60.0,
@@ -38,6 +40,7 @@ def test_report_has_the_issue_keys_and_judges_each_target(tmp_path):
     assert "| engine_step_p50_ms | 0.7 | <= 1 ms | yes |" in text
     assert "| inprocess_rtf | 5 | >= 50x | no |" in text and "| inprocess_rtf_compensated | 60 | >= 50x | yes |" in text
     assert "| sweep_scaling_2_workers | 1.8 | >= 1.5x the one-worker throughput (2 cores) | yes |" in text
+    assert "One /engine/state message (600 bytes)" in text and "publish 200.0 (as serialized bytes: 30.0;" in text
     assert "| jitter_p99_ms | 30 | <= 1.5 x floor + 1 ms | no |" in text
     assert "| deadline_miss_pct | 20 | < 0.1 % | no |" in text
     assert "| deadline_miss_pct_beyond_floor | 0.05 | < 0.1 % (misses the bare loop beside did not share) | yes |" in text

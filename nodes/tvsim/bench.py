@@ -257,6 +257,12 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
                       "Wake-up lateness per node p50 / p99 / max [ms]: "
                       + ", ".join(f"{n} {v['p50']:.2f} / {v['p99']:.2f} / {v['max']:.2f}"
                                   for n, v in rt.get("wakeup_lateness_ms", {}).items()) + "."]
+    mc = res.get("graph", {}).get("message_costs")
+    if mc:
+        lines += ["", f"One /engine/state message ({mc['bytes']} bytes) on the Python side of a node, CPU per call [us]: "
+                  f"to_msg {mc['to_msg_us']:.1f}, publish {mc['publish_msg_us']:.1f} (as serialized bytes: "
+                  f"{mc['publish_raw_us']:.1f}; serialize_message alone {mc['serialize_us']:.1f}); reading it: "
+                  f"deserialize_message {mc['deserialize_us']:.1f}, from_msg {mc['from_msg_us']:.1f}."]
     par = res.get("graph", {}).get("parallel", {})
     for k, rows in (par.get("stalls_by_count") or {}).items():
         rows = [r for r in rows if r]

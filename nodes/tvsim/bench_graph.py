@@ -89,6 +89,57 @@ def rclpy_floor_latency(seconds: float = 5.0, rate_hz: float = 100.0) -> dict:
     return {"p50_ms": float(np.percentile(lat, 50)), "p99_ms": float(np.percentile(lat, 99)), "count": int(lat.size)}
 
 
+def _cpu_us_per_call(fn, n: int) -> float:
+    """CPU time of one call of ``fn`` [us], the best of three batches of ``n``."""
+    best = float("inf")
+    for _ in range(3):
+        t = time.process_time()
+        for _ in range(n):
+            fn()
+        best = min(best, (time.process_time() - t) / n * 1e6)
+    return best
+
+
+def message_costs(n: int = 2000) -> dict:
+    """What one message costs the Python side of a node, per call [us of CPU] (issue 27, item 2): building
+    the ROS message from the wire data (to_msg), rclpy's publish of it, the same message published as
+    serialized bytes (a raw publish), serialize_message alone, and on the reader's side deserialize_message
+    and from_msg. The engine state, the largest data message, with a reader matched in this process."""
+    import rclpy
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from tvsim.bus.convert import from_msg, to_msg
+    from tvsim.bus.ros import init_ros, message_class, qos_profile
+    from tvsim.bus.topics import load_bus
+    from tvsim.sim.assemble import build_runner
+
+    bus = load_bus()
+    topic = bus.topic("/engine/state")
+    cls = message_class(topic.type)
+    eng = build_runner("cruise_vector_20", None).initial().outputs.engine
+    msg = to_msg(eng, 1_000_000_000, 1)
+    raw = serialize_message(msg)
+    init_ros()
+    node = rclpy.create_node("tvsim_bench_msgcost")
+    try:
+        qos = qos_profile(bus.qos_of(topic))
+        pub = node.create_publisher(cls, "/tvsim_bench/engine_state", qos)
+        node.create_subscription(cls, "/tvsim_bench/engine_state", lambda m: None, qos, raw=True)
+        out = {
+            "to_msg_us": _cpu_us_per_call(lambda: to_msg(eng, 1_000_000_000, 1), n),
+            "publish_msg_us": _cpu_us_per_call(lambda: pub.publish(msg), n),
+            "publish_raw_us": _cpu_us_per_call(lambda: pub.publish(raw), n),
+            "serialize_us": _cpu_us_per_call(lambda: serialize_message(msg), n),
+            "deserialize_us": _cpu_us_per_call(lambda: deserialize_message(raw, cls), n),
+            "from_msg_us": _cpu_us_per_call(lambda: from_msg(msg), n),
+            "bytes": len(raw),
+        }
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return out
+
+
 def lockstep_rtf(sim_s: float = 2.0) -> float:
     """Real-time factor of the lockstep graph on cruise_vector_20, start-up excluded."""
     from tvsim.graph.supervisor import run
@@ -324,10 +375,13 @@ def graph_figures(quick: bool, progress=lambda s: None) -> dict:
     floor = bare_loop_lateness(200.0, 3.0 if quick else 10.0)
     progress("floor: bare rclpy pub/sub")
     rfloor = rclpy_floor_latency(3.0 if quick else 10.0)
+    progress("message costs")
+    costs = message_costs(500 if quick else 2000)
     progress("lockstep graph")
     ls = lockstep_rtf(1.5 if quick else 4.0)
     progress("realtime graph")
     rt = realtime_graph(10.0 if quick else 60.0)
     progress("parallel graphs")
     par = parallel_graphs(rt, 10.0 if quick else 30.0)
-    return {"floor_loop": floor, "floor_rclpy": rfloor, "lockstep_rtf": ls, "realtime": rt, "parallel": par}
+    return {"floor_loop": floor, "floor_rclpy": rfloor, "message_costs": costs, "lockstep_rtf": ls, "realtime": rt,
+            "parallel": par}

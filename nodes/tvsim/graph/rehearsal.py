@@ -38,6 +38,7 @@ __all__ = ["Check", "RehearsalReport", "rehearse", "render"]
 
 SERVICE_TOPICS = ("/tvsim/tick", "/tvsim/tick_done", "/clock")  # lockstep protocol: not part of a rehearsal
 PROBE = "rehearsal"  # the harness's node name
+DUE_POLL_S = 0.005  # the harness's longest wait between checks of what is due
 
 
 @dataclass
@@ -191,6 +192,10 @@ class _Harness:
             return s.out_of_range, 0
         return self.base_value, 0
 
+    def next_due(self) -> float:
+        """When the next input is due [s on the rehearsal's clock]."""
+        return min(self.next_pub.values(), default=float("inf"))
+
     def publish_due(self, tl: _Timeline, t: float) -> None:
         from tvsim.bus.convert import to_msg
 
@@ -250,6 +255,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
              progress=None) -> RehearsalReport:
     """Rehearse node ``name`` (see the module docstring); ``progress(t, total)`` is called as it goes."""
     import rclpy
+    from rclpy.executors import SingleThreadedExecutor
 
     from tvsim.bus.ros import init_ros
     from tvsim.bus.topics import load_bus
@@ -272,15 +278,17 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
     proc = None if external else _spawn(name, cfg.scenario, [n for n in GRAPH_NODES if n != name])
     init_ros(args=["--ros-args", "--disable-external-lib-logs"])
     node = rclpy.create_node(PROBE)
+    ex = SingleThreadedExecutor()  # one for the whole rehearsal (rclpy.spin_once adds and removes the node every call)
+    ex.add_node(node)
     try:
         h = _Harness(node, bus, cfg, name, stim, initial)
-        offered = _discover(node, h, cfg.limits.discovery_timeout_s, proc, rep)
+        offered = _discover(ex, node, h, cfg.limits.discovery_timeout_s, proc, rep)
         if offered is None:
             return rep
         h.listen(offered)
         t_settle = time.monotonic() + 1.0  # the subscriptions match
         while time.monotonic() < t_settle:
-            rclpy.spin_once(node, timeout_sec=0.02)
+            ex.spin_once(timeout_sec=0.02)
         h.tick()
         t0 = time.monotonic()
         marks = {}
@@ -289,12 +297,13 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
             for label, at in (("stale", tl.stale), ("recover", tl.recover)):
                 if label not in marks and t >= at:
                     marks[label] = time.monotonic()
-            rclpy.spin_once(node, timeout_sec=0.001)
+            # until the next input is due (or an output arrives): a 1 ms poll cost the harness most of a core
+            ex.spin_once(timeout_sec=min(max(h.next_due() - (time.monotonic() - t0), 0.0), DUE_POLL_S))
             if progress is not None:
                 progress(t, tl.end)
         end = time.monotonic()
         for _ in range(50):  # what is still queued
-            rclpy.spin_once(node, timeout_sec=0.01)
+            ex.spin_once(timeout_sec=0.01)
         alive = proc is None or proc.poll() is None
         h.tick(stop=True)
         _judge(rep, h, tl, t0, end, marks, alive, proc)
@@ -307,15 +316,14 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
     return rep
 
 
-def _discover(node, h: _Harness, timeout_s: float, proc, rep: RehearsalReport) -> dict | None:
+def _discover(ex, node, h: _Harness, timeout_s: float, proc, rep: RehearsalReport) -> dict | None:
     """Wait for the node and every output; type and QoS checks. The offered QoS per topic, or None."""
-    import rclpy
 
     from tvsim.bus.ros import qos_problems
 
     t0 = time.monotonic()
     while True:
-        rclpy.spin_once(node, timeout_sec=0.05)
+        ex.spin_once(timeout_sec=0.05)
         found = {t.name: [i for i in node.get_publishers_info_by_topic(t.name) if i.node_name == h.name] for t in h.outputs}
         subs = {t.name: [i for i in node.get_subscriptions_info_by_topic(t.name) if i.node_name == h.name] for t in h.inputs}
         if all(found.values()) and all(subs.values()):

@@ -290,17 +290,7 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
         while time.monotonic() < t_settle:
             ex.spin_once(timeout_sec=0.02)
         h.tick()
-        t0 = time.monotonic()
-        marks = {}
-        while (t := time.monotonic() - t0) < tl.end:
-            h.publish_due(tl, t)
-            for label, at in (("stale", tl.stale), ("recover", tl.recover)):
-                if label not in marks and t >= at:
-                    marks[label] = time.monotonic()
-            # until the next input is due (or an output arrives): a 1 ms poll cost the harness most of a core
-            ex.spin_once(timeout_sec=min(max(h.next_due() - (time.monotonic() - t0), 0.0), DUE_POLL_S))
-            if progress is not None:
-                progress(t, tl.end)
+        t0, marks = _drive_inputs(ex, h, tl, progress)
         end = time.monotonic()
         for _ in range(50):  # what is still queued
             ex.spin_once(timeout_sec=0.01)
@@ -314,6 +304,22 @@ def rehearse(name: str, duration_s: float = 12.0, external: bool = False, cfg: R
         if log and not rep.passed:
             rep.checks.append(Check("node output (last lines)", None, " | ".join(log.strip().splitlines()[-3:])[:300], ""))
     return rep
+
+
+def _drive_inputs(ex, h: _Harness, tl: _Timeline, progress) -> tuple[float, dict[str, float]]:
+    """Publish the inputs as they fall due until the timeline's end; (its start, when the stale and recover phases began)."""
+    t0 = time.monotonic()
+    marks: dict[str, float] = {}
+    while (t := time.monotonic() - t0) < tl.end:
+        h.publish_due(tl, t)
+        for label, at in (("stale", tl.stale), ("recover", tl.recover)):
+            if label not in marks and t >= at:
+                marks[label] = time.monotonic()
+        # until the next input is due (or an output arrives): a 1 ms poll cost the harness most of a core
+        ex.spin_once(timeout_sec=min(max(h.next_due() - (time.monotonic() - t0), 0.0), DUE_POLL_S))
+        if progress is not None:
+            progress(t, tl.end)
+    return t0, marks
 
 
 def _discover(ex, node, h: _Harness, timeout_s: float, proc, rep: RehearsalReport) -> dict | None:

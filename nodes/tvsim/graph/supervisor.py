@@ -11,6 +11,7 @@ node that stops answering, or SIGINT/SIGTERM ends the run; everything started is
 
 from __future__ import annotations
 
+import faulthandler
 import json
 import math
 import os
@@ -34,6 +35,7 @@ __all__ = ["GRAPH_NODES", "RunResult", "run"]
 GRAPH_NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 READY_TIMEOUT_S = 90.0
 ANSWER_TIMEOUT_S = 20.0
+TEARDOWN_LIMIT_S = 30.0  # the fork server's close (5 s, then SIGKILL) and the middleware's teardown (normally well under 1 s)
 
 
 @dataclass
@@ -582,12 +584,18 @@ def _run(plan: _Plan, progress) -> RunResult:
         # the whole flush window where every sample must arrive; a run that injects faults or lost a
         # node (its readers may be gone without a goodbye, which a writer would wait for) gets 1 s
         _stop_all(g.procs, own_exit_s=1.0 if plan.faults or plan.sc.faults or g.events or code != 0 else None)
-        if forks is not None:
-            forks.close()
-        for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read
-            pump.join(timeout=1.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
+        # never a hang: a teardown stuck in the middleware prints every thread's stack and exits 1 (seen once under
+        # load after a recorder's SIGKILL, not reproduced in five runs since; every wait before this one is bounded)
+        faulthandler.dump_traceback_later(TEARDOWN_LIMIT_S, exit=True)
+        try:
+            if forks is not None:
+                forks.close()
+            for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read
+                pump.join(timeout=1.0)
+            node.destroy_node()
+            rclpy.try_shutdown()
+        finally:
+            faulthandler.cancel_dump_traceback_later()
         for s, h in old.items():
             signal.signal(s, h)
     return _verdict(plan, session, rp, code, reason, t_wall0)

@@ -35,7 +35,7 @@ __all__ = ["GRAPH_NODES", "RunResult", "run"]
 GRAPH_NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 READY_TIMEOUT_S = 90.0
 ANSWER_TIMEOUT_S = 20.0
-TEARDOWN_LIMIT_S = 30.0  # the fork server's close (5 s, then SIGKILL) and the middleware's teardown (normally well under 1 s)
+TEARDOWN_LIMIT_S = 45.0  # a run's end: the nodes' stop (at most ~15 s with SIGKILL), the fork server's close (5 s), the teardown
 
 
 @dataclass
@@ -580,14 +580,15 @@ def _run(plan: _Plan, progress) -> RunResult:
     try:
         code, reason, rp = _drive(plan, session, cmds)
     finally:
-        session.send_stop(code)
-        # the whole flush window where every sample must arrive; a run that injects faults or lost a
-        # node (its readers may be gone without a goodbye, which a writer would wait for) gets 1 s
-        _stop_all(g.procs, own_exit_s=1.0 if plan.faults or plan.sc.faults or g.events or code != 0 else None)
-        # never a hang: a teardown stuck in the middleware prints every thread's stack and exits 1 (seen once under
-        # load after a recorder's SIGKILL, not reproduced in five runs since; every wait before this one is bounded)
+        # never a hang: an end stuck in the middleware prints every thread's stack and exits 1. Seen once under load
+        # after a recorder's SIGKILL (not reproduced in five runs since); every wait here is bounded, so the suspect
+        # is a write into the shared-memory port of the killed process (a lock it may have held), not yet confirmed
         faulthandler.dump_traceback_later(TEARDOWN_LIMIT_S, exit=True)
         try:
+            session.send_stop(code)
+            # the whole flush window where every sample must arrive; a run that injects faults or lost a
+            # node (its readers may be gone without a goodbye, which a writer would wait for) gets 1 s
+            _stop_all(g.procs, own_exit_s=1.0 if plan.faults or plan.sc.faults or g.events or code != 0 else None)
             if forks is not None:
                 forks.close()
             for pump in g.pumps:  # the processes have exited: their last lines (g.notes) are read

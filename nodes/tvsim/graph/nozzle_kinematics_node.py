@@ -25,7 +25,7 @@ class NozzleKinematicsNode(BusNode):
         self.stepper, ini, _ = stepper_for("nozzle_kinematics", self.scenario_name, self.controller_mode, self.extra_faults)
         self.h7_m = self.stepper.nozzle.kin.g.h7_m
         # the markers at their own table rate (a view for RViz/Foxglove, not data): every n-th step, from the first
-        self.markers_every = max(1, round(self.bus.nodes["nozzle_kinematics"].step_rate_hz / self.bus.topic("/nozzle/markers").rate_hz))
+        self.markers_every = self.rates.topic_every(self.bus.topic("/nozzle/markers")) // self.every
         self._n_after = 0
         self.wire(ini.outputs)
         self.publish_plain("/tf_static", self._tf(STATIC_FRAMES, 0 if self.clock_mode == "lockstep" else time.time_ns()))  # latched

@@ -662,7 +662,7 @@ def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: 
         if t.name in replayed:
             want = replayed[t.name]
         elif t.publisher in launched and t.rate_hz:
-            every = max(rates.every(t.publisher), int(round(1.0 / (t.rate_hz * rates.base_s))))
+            every = rates.topic_every(t)
             want = (n_ticks + every - 1) // every
         else:
             continue

@@ -57,6 +57,11 @@ class Rates:
         """Node period in base ticks."""
         return int(round(self.periods[node] / self.base_s))
 
+    def topic_every(self, topic) -> int:
+        """A periodic topic's period in base ticks (a :class:`~tvsim.bus.topics.TopicSpec`): its publisher's,
+        or longer for a topic slower than its publisher's step (the markers)."""
+        return max(self.every(topic.publisher), int(round(1.0 / (topic.rate_hz * self.base_s))))
+
     def command_rate_period(self, mode: str) -> float | None:
         """The stroke-command period the actuators take the command rate from (their feed-forward
         is on in the compensated mode only, docs/CONTROL.md); None: off."""

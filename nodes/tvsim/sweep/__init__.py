@@ -110,4 +110,4 @@ def run_sweep(spec: SweepSpec, out: Path, jobs: int, progress: Callable[[int, in
         backend.close()
     wall = time.perf_counter() - t0
     rows = [(i, runs[i], done[i][1]) for i in range(total)]
-    return write_tables(out, spec, runs, rows, keys_of, wall, where, set(done) - {i for i, _ in todo})
+    return write_tables(out, spec, rows, keys_of, wall, where, set(done) - {i for i, _ in todo})

@@ -52,10 +52,10 @@ def statistics(rows: list[tuple[int, dict, dict]], columns: list[str], sampled: 
     return out
 
 
-def write_tables(out: Path, spec, runs: list[dict], rows: list[tuple[int, dict, dict]], keys_of: dict[int, str],
+def write_tables(out: Path, spec, rows: list[tuple[int, dict, dict]], keys_of: dict[int, str],
                  wall_s: float, where: str, reused: set[int]) -> dict:
-    """Write the files of the module docstring; return what ``sweep.json`` holds."""
-    keys = list(dict.fromkeys(k for ov in runs for k in ov))
+    """Write the files of the module docstring for ``rows`` (index, overrides, summary); return what ``sweep.json`` holds."""
+    keys = list(dict.fromkeys(k for _, ov, _ in rows for k in ov))
     columns = spec.table_columns
     for i, ov, summ in rows:
         d = out / "runs" / f"{i:03d}"
@@ -72,7 +72,8 @@ def write_tables(out: Path, spec, runs: list[dict], rows: list[tuple[int, dict, 
         cells = [_fmt(ov.get(k)) for k in keys] + ([_fmt(summ.get(c)) for c in columns] if "error" not in summ
                                                     else [summ["error"]] + [""] * (len(columns) - 1))
         lines.append(f"| {i} | " + " | ".join(cells) + " |")
-    stats = statistics(rows, columns, spec.sampled_axes()) if spec.sampled_axes() else []
+    sampled = spec.sampled_axes()
+    stats = statistics(rows, columns, sampled) if sampled else []
     if stats:
         _write_statistics(out, lines, stats, columns)
     sim_s = sum(float(s.get("duration_s", 0.0)) for i, _, s in rows if "error" not in s and i not in reused)

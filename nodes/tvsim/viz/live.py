@@ -30,6 +30,11 @@ GRPC_PORT, WEB_PORT = 9876, 9090  # Rerun's own defaults, taken when free
 WILDCARDS = ("0.0.0.0", "::", "")
 
 
+def _reachable(bind: str) -> str:
+    """The address a client on this host reaches a server bound to ``bind`` at (loopback for a wildcard)."""
+    return "127.0.0.1" if bind in WILDCARDS else bind
+
+
 def _free_port(addr: str, preferred: int) -> int:
     """``preferred`` if it can be bound on ``addr`` now, else a free one the system picks."""
     fam = socket.AF_INET6 if ":" in addr else socket.AF_INET
@@ -56,7 +61,7 @@ class RerunServer:
     @classmethod
     def start(cls, bind: str = "127.0.0.1", wait_s: float = 20.0) -> "RerunServer":
         """Start the server and wait until its gRPC port answers."""
-        host = "127.0.0.1" if bind in WILDCARDS else bind
+        host = _reachable(bind)
         grpc, web = _free_port(host, GRPC_PORT), _free_port(host, WEB_PORT)
         exe = Path(sys.executable).with_name("rerun")
         cmd = [str(exe), "--serve-web", "--bind", bind or "0.0.0.0", "--port", str(grpc), "--web-viewer-port", str(web),
@@ -82,7 +87,7 @@ class RerunServer:
     @property
     def local_url(self) -> str:
         """The gRPC proxy URL over loopback (what the recorder streams to)."""
-        return f"rerun+http://{'127.0.0.1' if self.bind in WILDCARDS else self.bind}:{self.grpc_port}/proxy"
+        return f"rerun+http://{_reachable(self.bind)}:{self.grpc_port}/proxy"
 
     @property
     def url(self) -> str:

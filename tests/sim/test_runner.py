@@ -94,3 +94,17 @@ def test_bad_scenario_is_a_config_error(tmp_path):
     p.write_text("name: x\ndescription: y\nduration_s: 1\naltitude_m: 0\nmach: 0\npla_deg: [[1, 70], [0, 60]]\nvector_deg: [[0, 0]]\n")
     with pytest.raises(ConfigError, match=r"pla_deg: times must start at >= 0 and increase"):
         load_scenario(p)
+
+
+def test_an_actuator_rate_off_the_substep_grid_is_a_config_error():
+    """300 Hz is 3.333 ms, not a whole number of 100 us substeps: refused naming both keys, never run at 3.3 ms."""
+    from tvsim.bus.topics import load_bus
+    from tvsim.loaders import load_actuators, load_engine, load_nozzle
+    from tvsim.models.engine.cycle import CycleModel
+    from tvsim.sim.runner import Rates, Runner
+
+    rates = Rates.from_bus(load_bus())
+    off = Rates({**rates.periods, "actuators": 1.0 / 300.0}, rates.base_s)
+    with pytest.raises(ConfigError, match=r"nodes\.actuators\.step_rate_hz \(300 Hz.*integration\.substep_s \(0\.0001 s\)"):
+        Runner(CycleModel(*load_engine()), load_nozzle(), load_actuators(), load_controller(), off,
+               load_scenario("cruise_vector_20"))

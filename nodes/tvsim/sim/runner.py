@@ -19,6 +19,7 @@ from typing import Callable
 
 import numpy as np
 
+from tvsim.errors import ConfigError
 from tvsim.models.engine.cycle import CycleModel
 from tvsim.models.engine.transient import Engine
 from tvsim.models.fadec.control_law import Fadec
@@ -104,6 +105,7 @@ class Runner:
         self.sc = scenario
         self.mode = controller or scenario.controller
         self.engine = Engine(engine_model, dt_s=rates.periods["engine"])
+        _check_whole_substeps(rates.periods["actuators"], act_cfg.integration.substep_s)
         self.bank = ActuatorBank(installed(act_cfg, nozzle))
         self.fadec = Fadec(ctl_cfg, self.mode, c_a8e_of=c_a8e_function(nozzle))
 
@@ -174,6 +176,15 @@ class Runner:
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
         res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r, logged_is_run=True)
         return res
+
+
+def _check_whole_substeps(period_s: float, substep_s: float) -> None:
+    """The actuators' bus period must be a whole number of their substeps (else a step would advance another time)."""
+    n = round(period_s / substep_s)
+    if n < 1 or abs(n * substep_s - period_s) > 1e-9 * period_s:
+        raise ConfigError(f"config/bus.yaml nodes.actuators.step_rate_hz ({1.0 / period_s:g} Hz, period {period_s:g} s) "
+                          f"must make the period a whole number of the actuator file's integration.substep_s "
+                          f"({substep_s:g} s): e.g. {1.0 / (max(n, 1) * substep_s):g} Hz")
 
 
 def installed(act_cfg: ActuatorConfig, noz: Nozzle) -> ActuatorConfig:

@@ -41,6 +41,15 @@ def test_stiffness_and_step_choice(cfg):
     assert s["lambda_h"] < s["rk4_limit"] / 1.5  # the substep keeps RK4 well inside stability
 
 
+def test_a_step_off_the_substep_grid_is_refused(cfg):
+    """250 us is 2.5 substeps of 100 us: a DomainError, not 2 substeps that the caller would take for 250 us."""
+    bank = ActuatorBank(cfg)
+    st = bank.initial_state()
+    with pytest.raises(DomainError, match=r"dt 0\.00025 s is not a whole number of substeps of 0\.0001 s"):
+        bank.step(st, 2.5e-4, np.zeros(4), np.zeros(4))
+    assert bank.step(st, 3e-4, np.zeros(4), np.zeros(4)).t_s == pytest.approx(3e-4, rel=1e-12)
+
+
 def test_substep_is_accurate_against_a_fine_reference(cfg):
     """The configured substep against 10 us: steps, a 3 Hz sine and an 80 kN load step, 2 s."""
     def positions(h: float) -> np.ndarray:

@@ -1,7 +1,7 @@
 """All four actuators stepped together: a compiled fixed-step RK4 kernel with substeps.
 
 ``ActuatorBank.step(state, dt, commands, loads, faults)`` advances ``dt`` (the bus period,
-e.g. 5 ms) in substeps of the configured size (50 us by default; see :func:`stiffness` for
+e.g. 5 ms) in substeps of the configured size (100 us by default; see :func:`stiffness` for
 why); ``run`` does n periods, one row of inputs each, in one compiled call. Per substep:
 sensor reading -> PID (zero-order hold over the substep) -> RK4 of [x, v, Pa, Pb, spool,
 spool rate, sensor filter] -> end stops and spool limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
@@ -419,6 +419,9 @@ class ActuatorBank:
             raise DomainError(f"actuator bank run: commands {cmd.shape} and loads {load.shape} must both be ({n_steps}, {n})")
         self._check_loads(load, "actuator bank step: load")
         n_sub = max(1, int(round(dt_s / self.h)))
+        if abs(n_sub * self.h - dt_s) > 1e-9 * dt_s:  # else the state would advance another time than asked
+            raise DomainError(f"actuator bank step: dt {dt_s!r} s is not a whole number of substeps of {self.h!r} s "
+                              "(integration.substep_s)")
         y = state.y.copy()
         integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
         cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()

@@ -125,7 +125,8 @@ def frequency_response(bank: ActuatorBank, ch: int, freqs_hz, amplitude_m: float
         periods_settle, periods_meas = 2, 4
         t_end = (periods_settle + periods_meas) / f
         cmd = lambda t, f=f: np.full(len(bank.channels), amplitude_m * math.sin(2 * math.pi * f * t))  # noqa: E731
-        rec = run_profile(bank, t_end, min(dt_s, 1.0 / (40 * f)), cmd, lambda t: np.zeros(len(bank.channels)))
+        step = max(1, math.floor(min(dt_s, 1.0 / (40 * f)) / bank.h + 1e-9)) * bank.h  # whole substeps, >= 40 a period
+        rec = run_profile(bank, t_end, step, cmd, lambda t: np.zeros(len(bank.channels)))
         t = rec["t_s"]
         m = t > periods_settle / f
         ref = np.exp(-2j * math.pi * f * t[m])

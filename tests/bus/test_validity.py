@@ -63,3 +63,54 @@ def test_a_bad_rehearsal_file_is_named(tmp_path):
     bad.write_text((config_dir() / "rehearsal.yaml").read_text().replace("field: pla_deg", "field: 'pla deg'"))
     with pytest.raises(ConfigError, match=r"rehearsal\.yaml: stimuli\.controller\.field: .*field path"):
         load_rehearsal(bad)
+
+
+SPECIAL = [0.0, -0.0, 1e-300, 1e308, -1e308, math.nan, math.inf, -math.inf, 0.5, -4.0, 2.0e8]
+
+
+def _topic_cases():
+    from tvsim.bus.convert import to_msg
+    from tvsim.bus.msgdefs import load_message_defs
+    from tvsim.bus.validity import field_paths
+    from tvsim.graph.rehearsal import _initial_messages
+
+    bus, defs = load_bus(), load_message_defs()
+    out = []
+    for name, obj in _initial_messages(bus, "cruise_vector_20").items():
+        t = bus.topic(name)
+        msg = to_msg(obj, 0, 0)
+        for path, typ in field_paths(defs, t.type).items():
+            if typ.startswith("float"):  # one element of an array, a field of the second nested message
+                one = path if "." in path or isinstance(getattr(msg, path), float) else f"{path}[1]"
+                out.append((name, one.replace(".", "[1].", 1), msg))
+    return bus, defs, out
+
+
+def test_the_one_pass_checks_name_what_the_field_by_field_checks_name():
+    """MessageCheck's flat pass (one sum, one map over the bounds) against its field-by-field search, for
+    every float field of every data topic at the trimmed start holding each of the special values (and two
+    fields at once): the same verdict, the same culprit named."""
+    import copy
+    import random
+
+    from tvsim.bus.validity import MessageCheck, float_paths
+
+    bus, defs, cases = _topic_cases()
+    rnd = random.Random(7)
+    checked = 0
+    for name, path, msg0 in cases:
+        t = bus.topic(name)
+        check = MessageCheck(float_paths(defs, t.type), t.valid)
+        assert check.nonfinite(msg0) is None and check.out_of_range(msg0) is None, name
+        for v in SPECIAL:
+            msg = copy.deepcopy(msg0)
+            set_path(msg, path, v)
+            other = rnd.choice([p for n, p, _ in cases if n == name])
+            if rnd.random() < 0.5:
+                set_path(msg, other, rnd.choice(SPECIAL))
+            fresh = MessageCheck(float_paths(defs, t.type), t.valid)  # its plan made from this message
+            for c in (check, fresh):
+                assert c.nonfinite(msg) == c._first_nonfinite(msg), (name, path, v)
+                assert c.out_of_range(msg) == c._first_out_of_range(msg), (name, path, v)
+            checked += 1
+    assert checked > 400

@@ -7,6 +7,7 @@ equal to the in-process runner.
 
 from __future__ import annotations
 
+from operator import attrgetter
 from typing import Any
 
 from tvsim.models.fadec.control_law import FadecOutput
@@ -21,6 +22,10 @@ MESSAGE_OF = {
     NozzleCmdOut: "NozzleCommand", StrokesOut: "ActuatorCommand", ActuatorOut: "ActuatorState",
     NozzleStateOut: "NozzleState", LoadsOut: "ActuatorLoads",
 }
+
+
+_CHANNEL_FIELDS = attrgetter("channel", "position_m", "velocity_m_s", "p_a_pa", "p_b_pa", "spool_m", "sensor_m",
+                             "load_force_n", "command_m", "current_a", "status")  # an ActuatorChannel, as ActuatorOut's fields
 
 
 def _msgs():
@@ -134,10 +139,8 @@ def from_msg(msg: Any) -> Any:
     if name == "ActuatorCommand":
         return StrokesOut((msg.a8_upper_m, msg.a8_lower_m, msg.a9_upper_m, msg.a9_lower_m))
     if name == "ActuatorState":
-        c = msg.channels
-        return ActuatorOut(tuple(int(x.channel) for x in c), *(tuple(getattr(x, f) for x in c) for f in (
-            "position_m", "velocity_m_s", "p_a_pa", "p_b_pa", "spool_m", "sensor_m", "load_force_n", "command_m",
-            "current_a")), tuple(int(x.status) for x in c))
+        cols = tuple(zip(*map(_CHANNEL_FIELDS, msg.channels))) or ((),) * 11  # one tuple per field, channels in order
+        return ActuatorOut(tuple(map(int, cols[0])), *cols[1:10], tuple(map(int, cols[10])))
     if name == "NozzleState":
         return NozzleStateOut(msg.a8_m2, msg.a9_m2, msg.h8_m, msg.h9_m, msg.conv_angle_upper_rad, msg.conv_angle_lower_rad,
                               msg.div_angle_upper_rad, msg.div_angle_lower_rad, msg.throat_tilt_rad, msg.vector_geom_deg,

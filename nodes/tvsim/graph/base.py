@@ -399,7 +399,7 @@ def run_node(cls, args=None) -> int:
         if prof_dir:
             import cProfile
 
-            prof = cProfile.Profile()
+            prof = cProfile.Profile(time.thread_time)  # the loop's own CPU: a wait costs nothing, a callback what it burns
             try:
                 prof.runcall(spin)
             finally:

@@ -27,6 +27,7 @@ class NozzleKinematicsNode(BusNode):
         # the markers at their own table rate (a view for RViz/Foxglove, not data): every n-th step, from the first
         self.markers_every = self.rates.topic_every(self.bus.topic("/nozzle/markers")) // self.every
         self._n_after = 0
+        self._tf_msg: Any = None  # the /tf message, built once and refilled each step (publish serializes it at once)
         self.wire(ini.outputs)
         self.publish_plain("/tf_static", self._tf(STATIC_FRAMES, 0 if self.clock_mode == "lockstep" else time.time_ns()))  # latched
 
@@ -38,10 +39,25 @@ class NozzleKinematicsNode(BusNode):
         pose = self.stepper.last_pose
         if pose is None:
             return
-        self.publish_plain("/tf", self._tf(flap_frames(pose, self.h7_m), stamp_ns))
+        self.publish_plain("/tf", self._flap_tf(flap_frames(pose, self.h7_m), stamp_ns))
         if self._n_after % self.markers_every == 0:
             self.publish_plain("/nozzle/markers", self._markers(pose, stamp_ns))
         self._n_after += 1
+
+    def _flap_tf(self, frames: tuple[Frame, ...], stamp_ns: int) -> Any:
+        """The flap frames' TFMessage: the one of the first step, its stamps, translations and rotations set anew
+        (the same frames, parents and children every step; building 4 TransformStamped with their 5 sub-messages
+        each was a third of this node's step)."""
+        if self._tf_msg is None:
+            self._tf_msg = self._tf(frames, stamp_ns)
+            return self._tf_msg
+        for t, f in zip(self._tf_msg.transforms, frames):
+            set_time(t.header.stamp, stamp_ns)
+            v = t.transform.translation
+            v.x, v.y, v.z = f.translation_m
+            r = t.transform.rotation
+            r.x, r.y, r.z, r.w = f.rotation
+        return self._tf_msg
 
     @staticmethod
     def _tf(frames: tuple[Frame, ...], stamp_ns: int) -> Any:

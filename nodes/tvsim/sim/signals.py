@@ -1,69 +1,75 @@
 """The signals of a run, by name: what the bus carries at one time, as one row (SI units in the names).
 
 Each signal is a name and how it is read from the latest outputs of every node (a
-:class:`tvsim.sim.runner.BusOutputs`); :data:`SIGNALS` is their order, :func:`record` appends one row.
+:class:`tvsim.sim.runner.BusOutputs`); :data:`SIGNALS` is their order (the time first), :func:`record` appends one row.
 The in-process runner logs its rows with it, and ``bag_signals`` the rows of a bag.
 """
 
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 from typing import Callable
 
 from tvsim.models.hydraulics.params import CHANNELS
+from tvsim.sim.wire import STATIONS
 
-__all__ = ["SIGNAL_READERS", "SIGNALS", "record"]
+__all__ = ["SIGNAL_FIELDS", "SIGNALS", "record"]
 
 _SIDES = ("upper", "lower")
 
-SIGNAL_READERS: dict[str, Callable] = {  # name -> reader(t [s], bus)
-    "t_s": lambda t, b: t,
-    "pla_deg": lambda t, b: b.flight.pla_deg,
-    "vector_demand_deg": lambda t, b: b.flight.vector_cmd_deg,
-    "vector_cmd_deg": lambda t, b: b.fadec.vector_cmd_deg,
-    "vector_geom_deg": lambda t, b: b.nozzle_state.vector_geom_deg,
-    "vector_eff_deg": lambda t, b: math.degrees(b.loads.vector_eff_rad),
-    "nl_rpm": lambda t, b: b.engine.nl_rpm,
-    "nh_rpm": lambda t, b: b.engine.nh_rpm,
-    "nl_rel": lambda t, b: b.engine.nl_rel,
-    "nh_rel": lambda t, b: b.engine.nh_rel,
-    "nl_demand_rpm": lambda t, b: b.fadec.nl_demand_rpm,
-    "nh_demand_rpm": lambda t, b: b.fadec.nh_demand_rpm,
-    "wf_kg_s": lambda t, b: b.fadec.wf_kg_s,
-    "wf_ab_kg_s": lambda t, b: b.fadec.wf_ab_kg_s,
-    "a8_cmd_m2": lambda t, b: b.fadec.a8_cmd_m2,
-    "a8_m2": lambda t, b: b.nozzle_state.a8_m2,
-    "a9_m2": lambda t, b: b.nozzle_state.a9_m2,
-    "c_a8e": lambda t, b: b.nozzle_state.c_a8e,
-    "a8_eff_m2": lambda t, b: b.nozzle_state.a8_m2 * b.nozzle_state.c_a8e,
-    "c_thr": lambda t, b: b.loads.c_thr,
-    "t41_k": lambda t, b: b.engine.t41_k,
-    "sm_hpc_pct": lambda t, b: b.engine.sm_hpc_pct,
-    "sm_fan_pct": lambda t, b: b.engine.sm_fan_pct,
-    "thrust_net_n": lambda t, b: b.engine.thrust_net_n,
-    "thrust_axial_n": lambda t, b: b.engine.thrust_axial_n,
-    "thrust_normal_n": lambda t, b: b.engine.thrust_normal_n,
-    "airflow_kg_s": lambda t, b: b.engine.airflow_kg_s,
-    "p3_pa": lambda t, b: b.engine.station("3")[1],
-    "engine_converged": lambda t, b: float(b.engine.solver_converged),
-    "limit_flags": lambda t, b: float(b.fadec.flags),
-    "in_control": lambda t, b: b.fadec.in_control,
+# name -> (field path on the bus, element index or None, conversion or None): each signal is one field of one topic
+SIGNAL_FIELDS: dict[str, tuple[str, int | None, Callable | None]] = {
+    "pla_deg": ("flight.pla_deg", None, None),
+    "vector_demand_deg": ("flight.vector_cmd_deg", None, None),
+    "vector_cmd_deg": ("fadec.vector_cmd_deg", None, None),
+    "vector_geom_deg": ("nozzle_state.vector_geom_deg", None, None),
+    "vector_eff_deg": ("loads.vector_eff_rad", None, math.degrees),
+    "nl_rpm": ("engine.nl_rpm", None, None),
+    "nh_rpm": ("engine.nh_rpm", None, None),
+    "nl_rel": ("engine.nl_rel", None, None),
+    "nh_rel": ("engine.nh_rel", None, None),
+    "nl_demand_rpm": ("fadec.nl_demand_rpm", None, None),
+    "nh_demand_rpm": ("fadec.nh_demand_rpm", None, None),
+    "wf_kg_s": ("fadec.wf_kg_s", None, None),
+    "wf_ab_kg_s": ("fadec.wf_ab_kg_s", None, None),
+    "a8_cmd_m2": ("fadec.a8_cmd_m2", None, None),
+    "a8_m2": ("nozzle_state.a8_m2", None, None),
+    "a9_m2": ("nozzle_state.a9_m2", None, None),
+    "c_a8e": ("nozzle_state.c_a8e", None, None),
+    "a8_eff_m2": ("nozzle_state", None, lambda ns: ns.a8_m2 * ns.c_a8e),
+    "c_thr": ("loads.c_thr", None, None),
+    "t41_k": ("engine.t41_k", None, None),
+    "sm_hpc_pct": ("engine.sm_hpc_pct", None, None),
+    "sm_fan_pct": ("engine.sm_fan_pct", None, None),
+    "thrust_net_n": ("engine.thrust_net_n", None, None),
+    "thrust_axial_n": ("engine.thrust_axial_n", None, None),
+    "thrust_normal_n": ("engine.thrust_normal_n", None, None),
+    "airflow_kg_s": ("engine.airflow_kg_s", None, None),
+    "p3_pa": ("engine.pt_pa", STATIONS.index("3"), None),
+    "engine_converged": ("engine.solver_converged", None, float),
+    "limit_flags": ("fadec.flags", None, float),
+    "in_control": ("fadec.in_control", None, None),
 }
 for _i, _c in enumerate(CHANNELS):  # per actuator channel: command, position, load, chamber pressures
-    SIGNAL_READERS.update({
-        f"stroke_cmd_{_c}_m": lambda t, b, i=_i: b.strokes.strokes_m[i],
-        f"stroke_{_c}_m": lambda t, b, i=_i: b.actuators.position_m[i],
-        f"load_{_c}_n": lambda t, b, i=_i: b.loads.actuator_force_n[i],
-        f"p_a_{_c}_pa": lambda t, b, i=_i: b.actuators.p_a_pa[i],
-        f"p_b_{_c}_pa": lambda t, b, i=_i: b.actuators.p_b_pa[i],
+    SIGNAL_FIELDS.update({
+        f"stroke_cmd_{_c}_m": ("strokes.strokes_m", _i, None),
+        f"stroke_{_c}_m": ("actuators.position_m", _i, None),
+        f"load_{_c}_n": ("loads.actuator_force_n", _i, None),
+        f"p_a_{_c}_pa": ("actuators.p_a_pa", _i, None),
+        f"p_b_{_c}_pa": ("actuators.p_b_pa", _i, None),
     })
 for _j, _s in enumerate(_SIDES):  # per side: the convergent and divergent flap forces
-    SIGNAL_READERS.update({
-        f"flap_conv_{_s}_n": lambda t, b, j=_j: b.loads.conv_force_n[j],
-        f"flap_div_{_s}_n": lambda t, b, j=_j: b.loads.div_force_n[j],
+    SIGNAL_FIELDS.update({
+        f"flap_conv_{_s}_n": ("loads.conv_force_n", _j, None),
+        f"flap_div_{_s}_n": ("loads.div_force_n", _j, None),
     })
 
-SIGNALS = tuple(SIGNAL_READERS)
+_PATHS = tuple(dict.fromkeys(path for path, _, _ in SIGNAL_FIELDS.values()))
+_READ_ALL = attrgetter(*_PATHS)  # every field a row needs, in one call
+_PLAN = tuple((name, _PATHS.index(path), index, conv) for name, (path, index, conv) in SIGNAL_FIELDS.items())
+
+SIGNALS = ("t_s",) + tuple(SIGNAL_FIELDS)
 """The signal names of a run, in row order."""
 
 
@@ -71,5 +77,8 @@ def record(log: dict, t: float, bus) -> None:
     """Append one row of signals (what ``bus`` carries at time ``t``) to ``log`` (keys :data:`SIGNALS`)."""
     if not log:
         log.update((key, []) for key in SIGNALS)
-    for key, read in SIGNAL_READERS.items():
-        log[key].append(read(t, bus))
+    log["t_s"].append(t)
+    vals = _READ_ALL(bus)
+    for key, k, index, conv in _PLAN:
+        v = vals[k] if index is None else vals[k][index]
+        log[key].append(v if conv is None else conv(v))

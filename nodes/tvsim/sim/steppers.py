@@ -36,12 +36,11 @@ __all__ = ["FlightStepper", "ControllerStepper", "KinematicsStepper", "ActuatorS
 def engine_out(state: EngineState, model: CycleModel) -> EngineOut:
     """The wire view of an engine state."""
     p: CyclePoint = state.point
-    st = [p.stations[s] for s in STATIONS]
+    w, tt, pt, far, _ = zip(*map(p.stations.__getitem__, STATIONS))  # one tuple per FlowStation field, stations in order
     sz = model.sizing
     return EngineOut(
         nl_rpm=p.nl_rpm, nh_rpm=p.nh_rpm, nl_rel=p.nl_rpm / sz.nl_des_rpm, nh_rel=p.nh_rpm / sz.nh_des_rpm,
-        wf_main_kg_s=p.wf_kg_s, wf_ab_kg_s=p.wf_ab_kg_s, tt_k=tuple(f.tt for f in st), pt_pa=tuple(f.pt for f in st),
-        w_kg_s=tuple(f.w for f in st), far=tuple(f.far for f in st), airflow_kg_s=p.airflow_kg_s,
+        wf_main_kg_s=p.wf_kg_s, wf_ab_kg_s=p.wf_ab_kg_s, tt_k=tt, pt_pa=pt, w_kg_s=w, far=far, airflow_kg_s=p.airflow_kg_s,
         bypass_ratio=p.bypass_ratio, thrust_gross_n=p.thrust_gross_n, thrust_net_n=p.thrust_net_n,
         thrust_axial_n=p.thrust_axial_n, thrust_normal_n=p.thrust_normal_n,
         tsfc_kg_n_s=p.tsfc_kg_n_s if math.isfinite(p.tsfc_kg_n_s) else 0.0, sm_fan_pct=p.sm_fan_pct,

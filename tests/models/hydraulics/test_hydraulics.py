@@ -166,10 +166,12 @@ def test_deterministic_with_seeded_noise(cfg):
     assert np.array_equal(runs[0], runs[1])
 
 
-def test_run_is_the_same_bits_as_stepping(cfg):
-    """``run`` (n periods in one compiled call) against n ``step`` calls: seeded sensor noise, a fault
-    that starts part-way, a moving command, varying loads and the command-rate feed-forward."""
-    noisy = cfg.model_copy(update={"sensor": cfg.sensor.model_copy(update={"noise_std_m": 1e-5})})
+@pytest.mark.parametrize("noise_m", [1e-5, 0.0], ids=["noise", "no-noise (step's one-row path)"])
+def test_run_is_the_same_bits_as_stepping(cfg, noise_m):
+    """``run`` (n periods in one compiled call) against n ``step`` calls: with and without seeded sensor
+    noise (without, ``step`` calls the one-row kernel itself), a fault that starts part-way, a moving
+    command, varying loads and the command-rate feed-forward."""
+    noisy = cfg.model_copy(update={"sensor": cfg.sensor.model_copy(update={"noise_std_m": noise_m})})
     n = 60
     k = np.arange(n)[:, None]
     cmd = 0.03 + 0.02 * np.sin(0.1 * k + np.arange(4))

@@ -228,6 +228,15 @@ def _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, c
 
 
 @njit(cache=True)
+def _inputs_within(cmd, load, lo, hi) -> bool:
+    """Every command and load finite and every load inside [lo, hi] of its channel (one row)."""
+    for c in range(cmd.shape[0]):
+        if not (math.isfinite(cmd[c]) and lo[c] <= load[c] <= hi[c]):
+            return False
+    return True
+
+
+@njit(cache=True)
 def _all_finite(a, b) -> bool:
     """Every element of both arrays finite (cheaper than two numpy reductions for a few values)."""
     for x in a.flat:
@@ -469,6 +478,23 @@ class ActuatorBank:
         -------
         BankState
         """
-        rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
-        return self.run(state, dt_s, np.asarray(commands_m, dtype=float)[None], np.asarray(loads_n, dtype=float)[None],
-                        faults, rates)[0]
+        cmd, load = np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float)
+        n = len(self.channels)
+        n_sub = max(1, int(round(dt_s / self.h)))
+        if (cmd.shape != (n,) or load.shape != (n,) or self._noise_std > 0 or not isinstance(faults, Faults)
+                or not math.isfinite(dt_s) or dt_s <= 0.0
+                or abs(n_sub * self.h - dt_s) > 1e-9 * dt_s
+                or not _inputs_within(cmd, load, self.load_range_n[:, 0], self.load_range_n[:, 1])):
+            rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
+            return self.run(state, dt_s, cmd[None], load[None], faults, rates)[0]  # run() names what is wrong
+        # one period, valid inputs, no noise: the kernel of one row directly (the same bits as run())
+        y = state.y.copy()
+        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
+        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
+        stops = state.stop_substeps.copy()
+        if self._zero_noise is None or self._zero_noise.shape != (1, n_sub, n):
+            self._zero_noise = np.zeros((1, n_sub, n))
+        rate = np.zeros(n) if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)
+        _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params, cmd, load, n_sub, self.h,
+                *self._fault_arrays(faults), self._zero_noise[0], rate)
+        return BankState(state.t_s + n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops, state.steps + 1)

@@ -248,6 +248,12 @@ def _all_finite(a, b) -> bool:
     return True
 
 
+def _working_copy(state: BankState) -> tuple[np.ndarray, ...]:
+    """Copies of the state's arrays the kernel advances in place, in its argument order (and BankState's)."""
+    return (state.y.copy(), state.integ.copy(), state.dfilt.copy(), state.held.copy(), state.current_a.copy(),
+            state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy(), state.stop_substeps.copy())
+
+
 def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
     """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK4 margin.
 
@@ -431,10 +437,7 @@ class ActuatorBank:
         if abs(n_sub * self.h - dt_s) > 1e-9 * dt_s:  # else the state would advance another time than asked
             raise DomainError(f"actuator bank step: dt {dt_s!r} s is not a whole number of substeps of {self.h!r} s "
                               "(integration.substep_s)")
-        y = state.y.copy()
-        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
-        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
-        stops = state.stop_substeps.copy()
+        work = _working_copy(state)
         if self._noise_std > 0:
             noise = self._rng.normal(0.0, self._noise_std, (n_steps, n_sub, n))  # the stream n steps draw in turn
         else:
@@ -448,10 +451,8 @@ class ActuatorBank:
         else:
             rates = np.asarray(command_rates_m_s, dtype=float).reshape(n_steps, n)
         x_out = np.empty((n_steps, n))
-        _kernel_run(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params, cmd, load, n_sub, self.h,
-                    *self._faults_per_step(faults, n_steps), noise, rates, x_out)
-        return (BankState(state.t_s + n_steps * n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops,
-                          state.steps + n_steps), x_out)
+        _kernel_run(*work, self.params, cmd, load, n_sub, self.h, *self._faults_per_step(faults, n_steps), noise, rates, x_out)
+        return BankState(state.t_s + n_steps * n_sub * self.h, *work, state.steps + n_steps), x_out
 
     def step(self, state: BankState, dt_s: float, commands_m, loads_n, faults: Faults = NO_FAULTS,
              command_rates_m_s=None) -> BankState:
@@ -488,13 +489,9 @@ class ActuatorBank:
             rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
             return self.run(state, dt_s, cmd[None], load[None], faults, rates)[0]  # run() names what is wrong
         # one period, valid inputs, no noise: the kernel of one row directly (the same bits as run())
-        y = state.y.copy()
-        integ, dfilt, held = state.integ.copy(), state.dfilt.copy(), state.held.copy()
-        cur, sens, status, pmax = state.current_a.copy(), state.sensor_m.copy(), state.status.copy(), state.max_pressure_pa.copy()
-        stops = state.stop_substeps.copy()
+        work = _working_copy(state)
         if self._zero_noise is None or self._zero_noise.shape != (1, n_sub, n):
             self._zero_noise = np.zeros((1, n_sub, n))
         rate = np.zeros(n) if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)
-        _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, self.params, cmd, load, n_sub, self.h,
-                *self._fault_arrays(faults), self._zero_noise[0], rate)
-        return BankState(state.t_s + n_sub * self.h, y, integ, dfilt, held, cur, sens, status, pmax, stops, state.steps + 1)
+        _kernel(*work, self.params, cmd, load, n_sub, self.h, *self._fault_arrays(faults), self._zero_noise[0], rate)
+        return BankState(state.t_s + n_sub * self.h, *work, state.steps + 1)

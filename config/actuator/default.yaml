@@ -22,11 +22,12 @@ relief:
   full_flow_pa: 34.5e6
   rated_flow_m3_s: 3.0e-3
 integration:
-  # fixed RK4 substep, also the servo controller's sample period (10 kHz, as digital servo
-  # amplifiers run); ./tvsim actuator bode and docs/ACTUATORS.md show the eigenvalues: the
-  # stiffest (the orifice pressure-flow pole at the laminar transition, 14400 rad/s) times the
-  # step is 1.44, inside RK4's stability limit of 2.78 by 1.9x; against a 10 us reference the
-  # closed-loop response is within 0.12 dB and 1.4 deg up to 100 Hz
+  # fixed substep of the RK3 kernel, also the servo controller's sample period (10 kHz, as
+  # digital servo amplifiers run); ./tvsim actuator bode and docs/ACTUATORS.md show the
+  # eigenvalues: the stiffest real pole (the orifice pressure-flow pole at the laminar
+  # transition, 14400 rad/s) times the step is 1.44, inside RK3's limit of 2.51 by 1.7x, the
+  # hydraulic resonance 0.47 against sqrt(3); against a 10 us reference the closed-loop
+  # response is within 0.12 dB and 1.4 deg up to 100 Hz
   substep_s: 1.0e-4
 sensor:
   bandwidth_hz: 500.0              # LVDT + demodulator, first order

@@ -38,7 +38,8 @@ def test_paper_step_fast_no_overshoot(cfg):
 
 def test_stiffness_and_step_choice(cfg):
     s = stiffness(cfg)
-    assert s["lambda_h"] < s["rk4_limit"] / 1.5  # the substep keeps RK4 well inside stability
+    # the substep keeps RK3 inside stability by 1.5x on both axes: the real poles and the oscillatory modes
+    assert s["lambda_h_real"] < s["rk3_real_limit"] / 1.5 and s["lambda_h_oscillatory"] < s["rk3_imaginary_limit"] / 1.5
 
 
 def test_a_step_off_the_substep_grid_is_refused(cfg):

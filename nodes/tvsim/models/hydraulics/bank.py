@@ -1,9 +1,9 @@
-"""All four actuators stepped together: a compiled fixed-step RK4 kernel with substeps.
+"""All four actuators stepped together: a compiled fixed-step RK3 kernel with substeps.
 
 ``ActuatorBank.step(state, dt, commands, loads, faults)`` advances ``dt`` (the bus period,
 e.g. 5 ms) in substeps of the configured size (100 us by default; see :func:`stiffness` for
 why); ``run`` does n periods, one row of inputs each, in one compiled call. Per substep:
-sensor reading -> PID (zero-order hold over the substep) -> RK4 of [x, v, Pa, Pb, spool,
+sensor reading -> PID (zero-order hold over the substep) -> RK3 (Kutta's) of [x, v, Pa, Pb, spool,
 spool rate, sensor filter] -> end stops and spool limits. Deterministic: the only randomness is the sensor noise, drawn from a generator
 seeded by the config and advanced once per period.
 
@@ -100,7 +100,7 @@ def _rates(y, i, f_load, prm, ps, stuck, out):
     dpa, dpb = chamber_rates(x, v, pa, pb, qa, qb, prm[AA], prm[AB], prm[XMIN], prm[XMAX],
                              prm[V0], prm[LEAK], prm[BETA])
     out[0] = v
-    # on a stop, a net force into it is taken by the stop (in every RK4 stage, not only after the step)
+    # on a stop, a net force into it is taken by the stop (in every RK stage, not only after the step)
     out[1] = stop_reaction(x, v, piston_accel(v, pa, pb, f_load, prm[AA], prm[AB], prm[MASS], prm[VISC], prm[COUL]),
                            prm[SLO], prm[SHI])
     out[2] = dpa
@@ -163,7 +163,6 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
     k1 = np.empty(NX)
     k2 = np.empty(NX)
     k3 = np.empty(NX)
-    k4 = np.empty(NX)
     tmp = np.empty(NX)
     for ch in range(y.shape[0]):
         prm = params[ch]
@@ -179,18 +178,17 @@ def _kernel(y, integ, dfilt, held, cur, sens, status, pmax, stops, params, cmd, 
             i, integ[ch], dfilt[ch], sat = pid(cmd[ch], meas, integ[ch], dfilt[ch], h, prm[KP], prm[KI],
                                                prm[KD], prm[WD], prm[IBAND], prm[IR], i_ff)
             sat_any = sat_any or sat
+            # Kutta's third-order rule: the PID's hold over the substep is first order, so a fourth stage buys
+            # no accuracy (docs/ACTUATORS.md: the same error against a 10 us reference as RK4's)
             _rates(yc, i, load[ch], prm, ps, stuck[ch], k1)
             for j in range(NX):
                 tmp[j] = yc[j] + 0.5 * h * k1[j]
             _rates(tmp, i, load[ch], prm, ps, stuck[ch], k2)
             for j in range(NX):
-                tmp[j] = yc[j] + 0.5 * h * k2[j]
+                tmp[j] = yc[j] - h * k1[j] + 2.0 * h * k2[j]
             _rates(tmp, i, load[ch], prm, ps, stuck[ch], k3)
             for j in range(NX):
-                tmp[j] = yc[j] + h * k3[j]
-            _rates(tmp, i, load[ch], prm, ps, stuck[ch], k4)
-            for j in range(NX):
-                yc[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                yc[j] += h / 6.0 * (k1[j] + 4.0 * k2[j] + k3[j])
             yc[0], yc[1], at_stop = end_stop(yc[0], yc[1], prm[SLO], prm[SHI])
             stop_any = stop_any or at_stop
             if at_stop:
@@ -255,12 +253,13 @@ def _working_copy(state: BankState) -> tuple[np.ndarray, ...]:
 
 
 def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
-    """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK4 margin.
+    """Eigenvalue magnitudes that bound the explicit step [rad/s], and the RK3 margins.
 
-    Hydraulic resonance at the stiffest position (smallest chamber at the stop):
-    w_h = sqrt(beta (Aa^2/Va + Ab^2/Vb) / m); valve poles |w_v|; the orifice pressure-flow
-    pole beta K_c / V at full opening near the laminar transition (its largest slope).
-    RK4 is stable for |lambda h| < 2.78 on the imaginary axis.
+    Oscillatory: the hydraulic resonance at the stiffest position (smallest chamber at the stop),
+    w_h = sqrt(beta (Aa^2/Va + Ab^2/Vb) / m), and the valve's poles |w_v|. Real: the orifice
+    pressure-flow pole beta K_c / V at full opening near the laminar transition (its largest
+    slope), the open relief valve's, the sensor's. A three-stage third-order Runge-Kutta rule is
+    stable for |lambda h| < 2.51 on the negative real axis and < sqrt(3) on the imaginary axis.
 
     Parameters
     ----------
@@ -270,11 +269,12 @@ def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        Eigenvalue magnitudes [rad/s] and the RK4 margin [-].
+        Eigenvalue magnitudes [rad/s], the largest |lambda h| of each kind and RK3's limits [-].
     """
     h = cfg.integration.substep_s
     out: dict[str, float] = {"substep_s": h}
-    worst = 0.0
+    worst = osc = real = 0.0
+    ws = 2 * math.pi * cfg.sensor.bandwidth_hz
     for ch, name in ((0, "a8"), (2, "a9")):
         t = cfg.of(ch)
         aa, ab = cfg.areas_m2(ch)
@@ -292,10 +292,14 @@ def stiffness(cfg: ActuatorConfig) -> dict[str, float]:
         out[f"{name}_orifice_pole_rad_s"] = wp
         out[f"{name}_valve_rad_s"] = wv
         out[f"{name}_relief_pole_rad_s"] = wr
-        worst = max(worst, wh, wp, wv, wr)
+        worst, osc, real = max(worst, wh, wp, wv, wr, ws), max(osc, wh, wv), max(real, wp, wr, ws)
+    out["sensor_pole_rad_s"] = ws
     out["max_abs_eigenvalue_rad_s"] = worst
     out["lambda_h"] = worst * h
-    out["rk4_limit"] = 2.78
+    out["lambda_h_oscillatory"] = osc * h
+    out["lambda_h_real"] = real * h
+    out["rk3_real_limit"] = 2.51
+    out["rk3_imaginary_limit"] = math.sqrt(3.0)
     return out
 
 

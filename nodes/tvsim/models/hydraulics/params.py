@@ -53,7 +53,7 @@ class Relief(StrictModel):
 
 
 class Integration(StrictModel):
-    """The fixed substep of the explicit RK4 integration [s]."""
+    """The fixed substep of the explicit RK3 integration [s]."""
 
     substep_s: float = Field(gt=1e-7, le=1e-3)
 

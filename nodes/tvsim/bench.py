@@ -184,7 +184,8 @@ def _runner_figures(out: dict, quick: bool, progress) -> None:
         warm = build_runner("cruise_vector_20", mode)  # first calls: table caches, numba dispatch; not the rate
         warm.sc = warm.sc.model_copy(update={"duration_s": 1.0})
         warm.run()
-        res = min((build_runner("cruise_vector_20", mode).run() for _ in range(2 if quick else 3)), key=lambda r: r.wall_s)
+        # the best of several runs, as timeit takes it (the shared VM's speed moves 3x within an hour here)
+        res = min((build_runner("cruise_vector_20", mode).run() for _ in range(3 if quick else 5)), key=lambda r: r.wall_s)
         out[f"runner_cruise_vector_20_{mode}_wall_s"] = res.wall_s
         out[f"runner_cruise_vector_20_{mode}_real_time_factor"] = res.summary["real_time_factor"]
     spec = SweepSpec.model_validate({"name": "bench", "scenario": "cruise_vector_20",

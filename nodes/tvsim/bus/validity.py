@@ -121,10 +121,11 @@ class MessageCheck:
     """
 
     def __init__(self, float_fields: Iterable[str], valid: Mapping[str, tuple[float, float]]) -> None:
+        float_fields = list(float_fields)
         self.floats = [tuple(p.split(".")) for p in float_fields]
         self.valid = [(p, tuple(p.split(".")), lo, hi) for p, (lo, hi) in valid.items()]
-        self._floats = FlatReader(".".join(p) for p in self.floats)
-        self._valid = FlatReader(valid, {p: (lo, hi) for p, (lo, hi) in valid.items()})
+        self._floats = FlatReader(float_fields)
+        self._valid = FlatReader(valid, valid)
 
     def nonfinite(self, msg: Any) -> str | None:
         """The first float field holding a NaN or an infinity, or None."""

@@ -51,16 +51,11 @@ class NozzleKinematicsNode(BusNode):
         if self._tf_msg is None:
             self._tf_msg = self._tf(frames, stamp_ns)
             return self._tf_msg
-        for t, f in zip(self._tf_msg.transforms, frames):
-            set_time(t.header.stamp, stamp_ns)
-            v = t.transform.translation
-            v.x, v.y, v.z = f.translation_m
-            r = t.transform.rotation
-            r.x, r.y, r.z, r.w = f.rotation
-        return self._tf_msg
+        return self._fill_tf(self._tf_msg, frames, stamp_ns)
 
-    @staticmethod
-    def _tf(frames: tuple[Frame, ...], stamp_ns: int) -> Any:
+    @classmethod
+    def _tf(cls, frames: tuple[Frame, ...], stamp_ns: int) -> Any:
+        """A TFMessage of ``frames`` (their parents and children), stamped ``stamp_ns``."""
         from geometry_msgs.msg import TransformStamped
         from tf2_msgs.msg import TFMessage
 
@@ -68,12 +63,19 @@ class NozzleKinematicsNode(BusNode):
         for f in frames:
             t = TransformStamped(child_frame_id=f.child)
             t.header.frame_id = f.parent
+            out.append(t)
+        return cls._fill_tf(TFMessage(transforms=out), frames, stamp_ns)
+
+    @staticmethod
+    def _fill_tf(msg: Any, frames: tuple[Frame, ...], stamp_ns: int) -> Any:
+        """Set each transform's stamp, translation and rotation from ``frames`` (in order) and return ``msg``."""
+        for t, f in zip(msg.transforms, frames):
             set_time(t.header.stamp, stamp_ns)
-            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = f.translation_m
+            v = t.transform.translation
+            v.x, v.y, v.z = f.translation_m
             r = t.transform.rotation
             r.x, r.y, r.z, r.w = f.rotation
-            out.append(t)
-        return TFMessage(transforms=out)
+        return msg
 
     def _markers(self, pose, stamp_ns: int) -> Any:
         from geometry_msgs.msg import Point

@@ -24,7 +24,7 @@ from tvsim.models.engine.cycle import CycleModel
 from tvsim.models.engine.transient import Engine
 from tvsim.models.fadec.control_law import Fadec
 from tvsim.models.fadec.params import ControllerConfig
-from tvsim.models.hydraulics.bank import ActuatorBank
+from tvsim.models.hydraulics.bank import ActuatorBank, whole_substeps
 from tvsim.models.hydraulics.params import ActuatorConfig
 from tvsim.models.nozzle.estimator import Nozzle, c_a8e_function
 from tvsim.sim.disturbance import load_induced_deviation
@@ -180,8 +180,8 @@ class Runner:
 
 def _check_whole_substeps(period_s: float, substep_s: float) -> None:
     """The actuators' bus period must be a whole number of their substeps (else a step would advance another time)."""
-    n = round(period_s / substep_s)
-    if n < 1 or abs(n * substep_s - period_s) > 1e-9 * period_s:
+    if whole_substeps(period_s, substep_s) is None:
+        n = round(period_s / substep_s)
         raise ConfigError(f"config/bus.yaml nodes.actuators.step_rate_hz ({1.0 / period_s:g} Hz, period {period_s:g} s) "
                           f"must make the period a whole number of the actuator file's integration.substep_s "
                           f"({substep_s:g} s): e.g. {1.0 / (max(n, 1) * substep_s):g} Hz")

@@ -49,6 +49,9 @@ def test_a_step_off_the_substep_grid_is_refused(cfg):
     with pytest.raises(DomainError, match=r"dt 0\.00025 s is not a whole number of substeps of 0\.0001 s"):
         bank.step(st, 2.5e-4, np.zeros(4), np.zeros(4))
     assert bank.step(st, 3e-4, np.zeros(4), np.zeros(4)).t_s == pytest.approx(3e-4, rel=1e-12)
+    for dt in (float("nan"), float("inf"), 0.0):  # through step()'s one-row path as through run()
+        with pytest.raises(DomainError, match=r"must be finite \(dt > 0\)"):
+            bank.step(st, dt, np.zeros(4), np.zeros(4))
 
 
 def test_substep_is_accurate_against_a_fine_reference(cfg):

@@ -33,7 +33,7 @@ from tvsim.models.hydraulics.params import (
 from tvsim.models.hydraulics.sensor import reading, sensor_rate
 from tvsim.models.hydraulics.valve import spool_accel, spool_flows
 
-__all__ = ["Faults", "BankState", "ActuatorBank", "STATUS", "stiffness"]
+__all__ = ["Faults", "BankState", "ActuatorBank", "STATUS", "stiffness", "whole_substeps"]
 
 STATUS = {"ok": 0, "end_stop": 1, "saturated": 2, "stale_input": 3, "fault": 4}  # = ActuatorChannel.STATUS_*
 NX = 7  # x, v, pa, pb, s, sdot, sensor filter
@@ -246,6 +246,27 @@ def _all_finite(a, b) -> bool:
     return True
 
 
+def whole_substeps(dt_s: float, substep_s: float) -> int | None:
+    """How many substeps make ``dt_s``, or None when ``dt_s`` is not a finite, positive whole number of them.
+
+    Parameters
+    ----------
+    dt_s : float
+        The step asked for [s].
+    substep_s : float
+        The integration substep [s].
+
+    Returns
+    -------
+    int or None
+        The number of substeps (at least 1), or None.
+    """
+    if not (math.isfinite(dt_s) and dt_s > 0.0):
+        return None
+    n = round(dt_s / substep_s)
+    return n if n >= 1 and abs(n * substep_s - dt_s) <= 1e-9 * dt_s else None
+
+
 def _working_copy(state: BankState) -> tuple[np.ndarray, ...]:
     """Copies of the state's arrays the kernel advances in place, in its argument order (and BankState's)."""
     return (state.y.copy(), state.integ.copy(), state.dfilt.copy(), state.held.copy(), state.current_a.copy(),
@@ -327,6 +348,7 @@ class ActuatorBank:
         self._zero_noise: np.ndarray | None = None
         self._no_fault_rows: dict[int, tuple] = {}
         self._zero_rates = np.zeros((0, 0))  # command-rate feed-forward off (the kernel only reads it)
+        self._zero_rate_row = np.zeros(len(self.channels))  # the same for step()'s one row
 
     def initial_state(self, positions_m=None, loads_n=None) -> BankState:
         """At rest at ``positions_m`` with chamber pressures holding ``loads_n``.
@@ -437,8 +459,8 @@ class ActuatorBank:
         if cmd.shape != (n_steps, n) or load.shape != (n_steps, n):
             raise DomainError(f"actuator bank run: commands {cmd.shape} and loads {load.shape} must both be ({n_steps}, {n})")
         self._check_loads(load, "actuator bank step: load")
-        n_sub = max(1, int(round(dt_s / self.h)))
-        if abs(n_sub * self.h - dt_s) > 1e-9 * dt_s:  # else the state would advance another time than asked
+        n_sub = whole_substeps(dt_s, self.h)
+        if n_sub is None:  # else the state would advance another time than asked
             raise DomainError(f"actuator bank step: dt {dt_s!r} s is not a whole number of substeps of {self.h!r} s "
                               "(integration.substep_s)")
         work = _working_copy(state)
@@ -485,10 +507,8 @@ class ActuatorBank:
         """
         cmd, load = np.asarray(commands_m, dtype=float), np.asarray(loads_n, dtype=float)
         n = len(self.channels)
-        n_sub = max(1, int(round(dt_s / self.h)))
-        if (cmd.shape != (n,) or load.shape != (n,) or self._noise_std > 0 or not isinstance(faults, Faults)
-                or not math.isfinite(dt_s) or dt_s <= 0.0
-                or abs(n_sub * self.h - dt_s) > 1e-9 * dt_s
+        n_sub = whole_substeps(dt_s, self.h)
+        if (n_sub is None or cmd.shape != (n,) or load.shape != (n,) or self._noise_std > 0 or not isinstance(faults, Faults)
                 or not _inputs_within(cmd, load, self.load_range_n[:, 0], self.load_range_n[:, 1])):
             rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
             return self.run(state, dt_s, cmd[None], load[None], faults, rates)[0]  # run() names what is wrong
@@ -496,6 +516,6 @@ class ActuatorBank:
         work = _working_copy(state)
         if self._zero_noise is None or self._zero_noise.shape != (1, n_sub, n):
             self._zero_noise = np.zeros((1, n_sub, n))
-        rate = np.zeros(n) if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)
+        rate = self._zero_rate_row if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)
         _kernel(*work, self.params, cmd, load, n_sub, self.h, *self._fault_arrays(faults), self._zero_noise[0], rate)
         return BankState(state.t_s + n_sub * self.h, *work, state.steps + 1)

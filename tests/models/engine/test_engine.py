@@ -8,6 +8,7 @@ import pytest
 from tvsim.errors import ConfigError
 from tvsim.loaders import load_engine
 from tvsim.models.engine.cycle import CycleModel, OperatingInputs
+from tvsim.models.engine.solver import pairwise_sum
 from tvsim.models.engine.steady import PowerSetting, solve_pla, solve_steady
 from tvsim.models.engine.transient import Engine, EngineInputs
 
@@ -106,6 +107,28 @@ def test_transient_settles_on_the_steady_solution(model, integrator):
     assert state.point.nl_rpm == pytest.approx(ss.nl_rpm, rel=1e-3)
     assert state.point.nh_rpm == pytest.approx(ss.nh_rpm, rel=1e-3)
     assert state.point.thrust_net_n == pytest.approx(ss.thrust_net_n, rel=1e-3)
+
+
+def test_a_steps_point_is_the_evaluation_at_its_solution(model):
+    """The compiled solve hands back the kernel outputs of the evaluation at the solution it returns."""
+    eng = Engine(model)
+    op = _op(model)
+    state = eng.initial_state(EngineInputs(0.9, op))
+    for wf in (1.3, 1.3, 0.7):
+        new = eng.step(state, EngineInputs(wf, op))
+        again = model.evaluate(state.nl_rpm / model.sizing.nl_des_rpm, state.nh_rpm / model.sizing.nh_des_rpm,
+                               new.z, wf, op, full=True)
+        assert new.converged and new.point == again
+        state = new
+
+
+def test_pairwise_sum_is_numpys_sum_bit_for_bit():
+    """The Broyden update's sums keep numpy's order, so the compiled solve repeats the Python one's bits."""
+    rng = np.random.default_rng(7)
+    for n in range(1, 40):
+        for _ in range(50):
+            a = rng.normal(size=n) * 10.0 ** rng.integers(-8, 8, size=n)
+            assert pairwise_sum(a) == np.sum(a)
 
 
 def test_failed_step_keeps_last_good_state(model):

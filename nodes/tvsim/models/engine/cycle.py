@@ -36,7 +36,7 @@ from tvsim.models.engine.turbine import expand
 from tvsim.models.gas import GAS, area_ratio, pt_over_ps
 from tvsim.errors import TvsimError
 
-__all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "RawEvaluation", "DesignError"]
+__all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "RawEvaluation", "DesignError", "k_offdesign"]
 
 
 class DesignError(TvsimError, ValueError):
@@ -256,15 +256,28 @@ def _thrusts(fg: float, ram_drag_n: float, vec_rad: float):
 
 
 @njit(cache=True)
-def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booster: bool,
+def k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booster: bool,
                  nl_rel: float, nh_rel: float, z: np.ndarray, wf: float, fs2_tt: tuple, p_amb: float, v0: float,
                  a8_m2: float, a9_m2: float, c_a8e: float, c_thr: float, vec_rad: float, t7_k: float, wf_ab: float,
                  w_ext: float, full: bool):
     """One off-design evaluation (eq 24-31, 35, 37), compiled: see :meth:`CycleModel.evaluate`.
 
-    Returns (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order as FlowStation
-    fields, scalars in _SCALARS order, nozzle tuple of k_nozzle_thrust, clamped lookups per map (fan,
-    booster, HPC, HPT, LPT), clamped surge-margin lookups (fan, HPC)). Constants and inlet as tuples.
+    Parameters
+    ----------
+    k_t, d_t, fan, booster, hpc, hpt, lpt, has_booster : tuple or bool
+        :attr:`CycleModel.kernel_model`: constants, each map's ``kernel_args``, booster or not.
+    nl_rel, nh_rel, z, wf : float or ndarray
+        Spool speeds over design [-], map coefficients (Zf, [Zb], ZcH, ZtL, ZtH) [-], main fuel [kg/s].
+    fs2_tt, p_amb, v0, a8_m2, a9_m2, c_a8e, c_thr, vec_rad, t7_k, wf_ab, w_ext : tuple or float
+        :meth:`CycleModel.kernel_condition` (SI units, NaN for an input not given).
+    full : bool
+        Also thrust and surge margins.
+
+    Returns
+    -------
+    tuple
+        (residuals e1..e6 and e_b, stations (14, 5) in OFFDESIGN_STATIONS order, scalars in _SCALARS
+        order, k_nozzle_thrust's tuple, clamped lookups per map, clamped surge-margin lookups).
     """
     k, d, fs2_t = ElementConstants(*k_t), DesignConstants(*d_t), FlowStation(*fs2_tt)
     zf = z[0]
@@ -279,17 +292,8 @@ def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booste
     w2 = wc_f * (fs2_t.pt / P_STD) / math.sqrt(fs2_t.tt / T_STD)
     fs2 = split(fs2_t, w2)
     fs21f, _ = compress(fs2, pr_f, eff_f)
-    # core and booster
-    fs_c = duct(fs21f, k.core_duct)
-    p_boost = 0.0
+    fs25_t, p_boost, off[1] = _core_and_booster(has_booster, k, d, booster, fs21f, nl_rel, zb)
     e_b = 0.0
-    fs25_t = fs_c
-    if has_booster:
-        n_b = nl_rel / math.sqrt(fs_c.tt / d.tt21_des_k)
-        wc_b, pr_b, eff_b, off[1] = k_compressor_lookup(booster, n_b, zb)
-        w_core = wc_b * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
-        fs22, p_boost = compress(split(fs_c, w_core), pr_b, eff_b)
-        fs25_t = duct(fs22, k.booster_duct)
     n_c = nh_rel / math.sqrt(fs25_t.tt / d.tt25_des_k)
     wc_c, pr_c, eff_c, off[2] = k_compressor_lookup(hpc, n_c, zc)
     w25 = wc_c * (fs25_t.pt / P_STD) / math.sqrt(fs25_t.tt / T_STD)
@@ -325,17 +329,41 @@ def _k_offdesign(k_t: tuple, d_t: tuple, fan, booster, hpc, hpt, lpt, has_booste
     res = np.array((e1, e2, e3, e4, e5, e6, e_b))
     stations = _station_table((fs2, fs21, fs13, fs25, fs3, fs4, fs41, fs44, fs45, fs5, fs6, fs16, fs64, fs7))
     a9 = a8_m2 * d.a9_m2 / d.a8_m2 if math.isnan(a9_m2) else a9_m2
+    noz, fg, fn, fax, fnorm, sm_f, sm_c, sm_off = _performance(full, k, fan, hpc, fs7, a8_eff, a9, p_amb, c_thr,
+                                                               w2 * v0, vec_rad, (n_f, wc_f, pr_f), (n_c, wc_c, pr_c))
+    scalars = np.array((w2, p_fan, p_boost, p_hpc, p_hpt, p_lpt, pr_h, pr_l, pr_f, pr_c, sm_f, sm_c, fg, fn, fax,
+                        fnorm, w2 * v0, a8_eff, a9, wfab))
+    return res, stations, scalars, noz, off, sm_off
+
+
+@njit(cache=True)
+def _core_and_booster(has_booster: bool, k, d, booster, fs21f, nl_rel: float, zb: float):
+    """The core duct and, with a booster, its map lookup at (NL corrected, Zb), compression and duct:
+    (HPC inlet state at the booster's flow, booster power [W], booster lookup clamped)."""
+    fs_c = duct(fs21f, k.core_duct)
+    if not has_booster:
+        return fs_c, 0.0, False
+    n_b = nl_rel / math.sqrt(fs_c.tt / d.tt21_des_k)
+    wc_b, pr_b, eff_b, off_b = k_compressor_lookup(booster, n_b, zb)
+    w_core = wc_b * (fs_c.pt / P_STD) / math.sqrt(fs_c.tt / T_STD)
+    fs22, p_boost = compress(split(fs_c, w_core), pr_b, eff_b)
+    return duct(fs22, k.booster_duct), p_boost, off_b
+
+
+@njit(cache=True)
+def _performance(full: bool, k, fan, hpc, fs7, a8_eff: float, a9: float, p_amb: float, c_thr: float, ram: float,
+                 vec_rad: float, fan_point: tuple, hpc_point: tuple):
+    """Nozzle thrust, gross/net/axial/normal thrust (eq 37) and the fan and HPC surge margins at their
+    (corrected speed, corrected flow, PR); zeros unless ``full``. Returns them and the margins' clamps."""
     noz = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, False)
     fg = fn = fax = fnorm = sm_f = sm_c = 0.0
     sm_off = np.zeros(2, dtype=np.bool_)
     if full:
         noz = k_nozzle_thrust(fs7, a8_eff, a9, p_amb, k.cfg, c_thr)
-        fg, fn, fax, fnorm = _thrusts(noz[0], w2 * v0, vec_rad)
-        sm_f, sm_off[0] = k_surge_margin(fan, n_f, wc_f, pr_f)
-        sm_c, sm_off[1] = k_surge_margin(hpc, n_c, wc_c, pr_c)
-    scalars = np.array((w2, p_fan, p_boost, p_hpc, p_hpt, p_lpt, pr_h, pr_l, pr_f, pr_c, sm_f, sm_c, fg, fn, fax,
-                        fnorm, w2 * v0, a8_eff, a9, wfab))
-    return res, stations, scalars, noz, off, sm_off
+        fg, fn, fax, fnorm = _thrusts(noz[0], ram, vec_rad)
+        sm_f, sm_off[0] = k_surge_margin(fan, *fan_point)
+        sm_c, sm_off[1] = k_surge_margin(hpc, *hpc_point)
+    return noz, fg, fn, fax, fnorm, sm_f, sm_c, sm_off
 
 
 def _isentropic_mach(pt_over_ps: float, g: float) -> float:
@@ -363,10 +391,49 @@ class CycleModel:
         self.d = DesignConstants(*(float(v) for v in (z.a6_m2, z.a16_m2, z.a8_m2, z.a9_m2, z.tt2_des_k, z.tt21_des_k,
                                                       z.tt25_des_k, z.tt41_des_k, z.tt45_des_k)))
         self._maps = (z.fan, z.booster or z.fan, z.hpc, z.hpt, z.lpt)  # the booster slot unused without one
-        self._map_args = tuple(m.kernel_args for m in self._maps)
-        self._const_args = (tuple(self.k), tuple(self.d))
+        self._kernel_model = (tuple(self.k), tuple(self.d), *(m.kernel_args for m in self._maps), z.booster is not None)
         self._inlet_key: tuple | None = None  # the flight condition of the last evaluation ...
         self._inlet_val: tuple = ()  # ... and its (ambient, inlet state per kg/s, flight speed)
+
+    @property
+    def kernel_model(self) -> tuple:
+        """The engine's arguments of :func:`k_offdesign` (constants, maps, booster or not)."""
+        return self._kernel_model
+
+    def kernel_condition(self, op: OperatingInputs) -> tuple:
+        """The flight condition and nozzle arguments of :func:`k_offdesign`.
+
+        Parameters
+        ----------
+        op : OperatingInputs
+            Flight condition and nozzle.
+
+        Returns
+        -------
+        tuple
+            (engine face per kg/s, p_amb, flight speed, A8, A9, C_A8e, C_thR, vector angle, T7,
+            afterburner fuel, extraction), NaN for None.
+        """
+        amb, fs2_t, v0 = self._freestream(op)
+        nan = math.nan
+        return (tuple(fs2_t), amb.p_pa, v0, float(op.a8_m2), nan if op.a9_m2 is None else float(op.a9_m2),
+                float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad), nan if op.t7_k is None else float(op.t7_k),
+                nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s), float(op.w_ext_w))
+
+    def count_clamped(self, maps, surge_margins) -> None:
+        """Add clamped lookups to the maps' off-map counters.
+
+        Parameters
+        ----------
+        maps : sequence of int or bool
+            Clamped lookups per map (fan, booster slot, HPC, HPT, LPT).
+        surge_margins : sequence of int or bool
+            Clamped surge-margin lookups (fan, HPC), counted on those maps.
+        """
+        for m, c in zip(self._maps, maps):  # the booster slot is never clamped without one
+            m.off_map.count += int(c)
+        self.sizing.fan.off_map.count += int(surge_margins[0])
+        self.sizing.hpc.off_map.count += int(surge_margins[1])
 
     def _freestream(self, op: OperatingInputs):
         """(ambient, engine-face state for 1 kg/s, flight speed) at the flight condition; the same
@@ -548,24 +615,15 @@ class CycleModel:
         -------
         RawEvaluation
         """
-        amb, fs2_t, v0 = self._freestream(op)
-        nan = math.nan
-        res, stations, scalars, noz, off, sm_off = _k_offdesign(
-            *self._const_args, *self._map_args, self.sizing.booster is not None, float(nl_rel), float(nh_rel),
-            np.asarray(z, dtype=float), float(wf), tuple(fs2_t), amb.p_pa, v0, float(op.a8_m2),
-            nan if op.a9_m2 is None else float(op.a9_m2), float(op.c_a8e), float(op.c_thr), float(op.vector_eff_rad),
-            nan if op.t7_k is None else float(op.t7_k), nan if op.wf_ab_kg_s is None else float(op.wf_ab_kg_s),
-            float(op.w_ext_w), full)
+        cond = self.kernel_condition(op)
+        res, stations, scalars, noz, off, sm_off = k_offdesign(
+            *self.kernel_model, float(nl_rel), float(nh_rel), np.asarray(z, dtype=float), float(wf), *cond, full)
         any_off = bool(off.any())
-        if any_off:
-            for m, o in zip(self._maps, off):  # the off-map counters (the booster slot is never clamped without one)
-                m.count(o)
-        if full and (sm_off[0] or sm_off[1]):
-            self.sizing.fan.count(sm_off[0])
-            self.sizing.hpc.count(sm_off[1])
+        if any_off or (full and (sm_off[0] or sm_off[1])):
+            self.count_clamped(off, sm_off if full else (0, 0))
         if self.sizing.booster is None:
             res = res[:6]
-        return RawEvaluation(res, stations, scalars, noz, any_off, float(nl_rel), float(nh_rel), float(wf), amb.p_pa, full)
+        return RawEvaluation(res, stations, scalars, noz, any_off, float(nl_rel), float(nh_rel), float(wf), cond[1], full)
 
     def evaluate(
         self, nl_rel: float, nh_rel: float, z: tuple[float, ...], wf: float, op: OperatingInputs, full: bool = True
@@ -575,7 +633,7 @@ class CycleModel:
         Returns the point with ``residuals`` = (e1, e2, e3, e4, e5, e6[, e_b]); e1 and e2
         are the LP and HP power imbalances (eq 26-27), the others the flow and pressure
         matches (eq 28-31). With ``full`` False, thrust and margins are not computed. The
-        arithmetic is one compiled call (:func:`_k_offdesign`).
+        arithmetic is one compiled call (:func:`k_offdesign`).
 
         Parameters
         ----------

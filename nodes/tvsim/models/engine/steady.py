@@ -15,9 +15,10 @@ import numpy as np
 
 from tvsim.models.atmosphere import isa
 from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
+from tvsim.models.engine.cycle_newton import solve, steady_problem
 from tvsim.models.engine.flowstation import T_STD
 from tvsim.models.engine.inlet import freestream
-from tvsim.models.engine.solver import SolveResult, newton
+from tvsim.models.engine.solver import SolveResult
 
 __all__ = ["PowerSetting", "SteadyResult", "solve_steady", "pla_setting"]
 
@@ -45,28 +46,6 @@ class SteadyResult:
     continuation_steps: int
 
 
-def _residual(model: CycleModel, setting: PowerSetting, op: OperatingInputs, hold_nl_rpm: float | None = None):
-    sz = model.sizing
-    nz = model.n_z
-
-    def fun(u: np.ndarray) -> np.ndarray:
-        op_u = op if hold_nl_rpm is None else replace(op, a8_m2=u[3 + nz] * sz.a8_m2)
-        p = model.evaluate(u[0], u[1], tuple(u[2:2 + nz]), u[2 + nz] * sz.wf_des_kg_s, op_u, full=False)
-        if setting.kind == "wf":
-            e = u[2 + nz] - setting.value / sz.wf_des_kg_s
-        elif setting.kind == "nh":
-            e = u[1] - setting.value / sz.nh_des_rpm
-        elif setting.kind == "nl":
-            e = u[0] - setting.value / sz.nl_des_rpm
-        else:
-            e = (p.t41_k - setting.value) / setting.value
-        if hold_nl_rpm is None:
-            return np.array(p.residuals + (e,))
-        return np.array(p.residuals + (e, u[0] - hold_nl_rpm / sz.nl_des_rpm))
-
-    return fun
-
-
 def design_unknowns(model: CycleModel) -> np.ndarray:
     """The unknowns at the design point.
 
@@ -87,7 +66,7 @@ def _solve(model: CycleModel, setting: PowerSetting, op: OperatingInputs, u0: np
            hold_nl_rpm: float | None = None) -> SolveResult:
     if hold_nl_rpm is not None and u0.size == 3 + model.n_z:
         u0 = np.append(u0, op.a8_m2 / model.sizing.a8_m2)
-    return newton(_residual(model, setting, op, hold_nl_rpm), u0, tol=tol, max_iter=60)
+    return solve(model, steady_problem(model, setting.kind, setting.value, hold_nl_rpm), u0, op, tol, 60, full=False)[0]
 
 
 def solve_steady(

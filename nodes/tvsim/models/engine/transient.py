@@ -20,7 +20,7 @@ import numpy as np
 from tvsim.errors import DomainError
 from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
 from tvsim.models.engine.shaft import spool_acceleration_rpm_s
-from tvsim.models.engine.solver import newton
+from tvsim.models.engine.cycle_newton import solve, transient_problem
 from tvsim.models.engine.steady import PowerSetting, solve_steady
 
 __all__ = ["EngineInputs", "EngineState", "Engine"]
@@ -99,25 +99,12 @@ class Engine:
 
     def _solve_at(self, nl_rpm: float, nh_rpm: float, z0, jac, inputs: EngineInputs):
         m, sz = self.model, self.model.sizing
-        nl, nh = nl_rpm / sz.nl_des_rpm, nh_rpm / sz.nh_des_rpm
-
-        seen: dict[bytes, object] = {}  # the full evaluations of this solve: the point is the last one's
-
-        def fun(z: np.ndarray) -> np.ndarray:
-            raw = m.evaluate_raw(nl, nh, z, inputs.wf_kg_s, inputs.op, full=True)
-            if len(seen) > 16:
-                seen.clear()
-            seen[z.tobytes()] = raw
-            return raw.residuals[2:]
-
-        res = newton(fun, np.array(z0), tol=self.tol, max_iter=30, jacobian=jac, max_step=0.05)
+        prob = transient_problem(m, nl_rpm / sz.nl_des_rpm, nh_rpm / sz.nh_des_rpm, inputs.wf_kg_s)
+        res, raw = solve(m, prob, z0, inputs.op, self.tol, 30, jacobian=jac, max_step=0.05)
         if not res.success:  # a cold retry: fresh Jacobian, more iterations
-            res = newton(fun, np.array(z0), tol=self.tol, max_iter=80, jacobian=None, max_step=0.1)
+            res, raw = solve(m, prob, z0, inputs.op, self.tol, 80, jacobian=None, max_step=0.1)
         if not res.success:
             return res, None
-        raw = seen.get(np.asarray(res.x, dtype=float).tobytes())
-        if raw is None:  # the solution was not among the evaluations kept
-            raw = m.evaluate_raw(nl, nh, tuple(res.x), inputs.wf_kg_s, inputs.op, full=True)
         return res, m.point_of(raw)
 
     def _derivatives(self, p: CyclePoint, inputs: EngineInputs) -> tuple[float, float]:

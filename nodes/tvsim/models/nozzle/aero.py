@@ -60,10 +60,9 @@ from functools import lru_cache
 import numpy as np
 
 from tvsim.errors import DomainError
-from tvsim.models.gas.flow import pt_over_ps
-from tvsim.models.nozzle.aero_kernels import (SEPARATION_SCHMUCKER, SEPARATION_SUMMERFIELD, area_mach_table, k_channel,
-                                              k_exit_thrust, k_min_section, k_moc_walls, k_pressures, k_resultants,
-                                              k_start_flow, k_subsonic_pressures, k_wall_thrust, pm_table)
+from tvsim.models.nozzle.aero_flow import k_c_a8e, k_flow
+from tvsim.models.nozzle.aero_kernels import (SEPARATION_SCHMUCKER, SEPARATION_SUMMERFIELD, area_mach_table,
+                                              k_exit_thrust, k_min_section, k_start_flow, pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 
@@ -165,15 +164,10 @@ class StartFlow:
     v_m_s: float
 
 
-@dataclass(frozen=True)
-class _Pocket:
-    """Compression pocket: hinge pressures (upper, lower) [Pa] and spans (fraction of the flap) on
-    the divergent and the convergent flaps; none by default."""
-
-    div_pa: tuple[float, float] = (0.0, 0.0)
-    div_span: float = 1.0
-    conv_pa: tuple[float, float] = (0.0, 0.0)
-    conv_span: float = 1.0
+def _points(pose: NozzlePose) -> tuple[float, ...]:
+    """D upper, D lower, P upper, P lower of a pose as eight floats (x, y each) [m]."""
+    (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
+    return float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx), float(ply)
 
 
 @lru_cache(maxsize=64)
@@ -193,6 +187,10 @@ class NozzleAero:
         self._fe = np.linspace(0.0, 1.0, a.points_exit)
         self._s_c = self._fc * geom.l_ed_m  # stations along the convergent and divergent flaps [m]
         self._s_d = self._fd * geom.l_dp_m
+        self._geo = np.array([geom.h7_m / 2, geom.width_m, geom.h7_m, geom.l_dp_m, geom.l_ed_m, a.turning_discharge_k,
+                              a.fan_rays_per_rad, a.sonic_start_mach, a.compression_pocket_throat_heights,
+                              a.separation_pressure_ratio], dtype=float)  # aero_flow.GEO_FIELDS
+        self._modes = (int(a.characteristics), SEPARATION_MODES[a.separation_criterion])
 
     def min_section_ratio(self, pose: NozzlePose) -> float:
         """Minimum channel height / geometric throat height (geometric part of eq 34).
@@ -207,10 +205,7 @@ class NozzleAero:
         float
             [-].
         """
-        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        h = k_min_section(float(dux), float(duy), float(dlx), float(dly), float(pux), float(puy), float(plx), float(ply),
-                          self._fd)
-        return min(h, pose.h8_m) / pose.h8_m
+        return min(k_min_section(*_points(pose), self._fd), pose.h8_m) / pose.h8_m
 
     def c_a8e(self, pose: NozzlePose) -> float:
         """Effective throat-area coefficient (eq 34).
@@ -225,49 +220,18 @@ class NozzleAero:
         float
             C_A8e [-].
         """
-        k = self.g.aero.turning_discharge_k
-        return self.min_section_ratio(pose) * (1.0 - k * math.sin(pose.vector_geom_rad) ** 2)
+        return k_c_a8e(*_points(pose), float(pose.h8_m), float(pose.vector_geom_rad), self._geo[5], self._fd)
 
-    def _wall(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None):
-        """(c_a8e, npr, choked, wall pressures conv upper/conv lower/div upper/div lower, separated upper/lower);
-        ``c_a8e`` that of ``pose`` when the caller has it."""
-        g, gm, a = self.g, float(inlet.gamma), self.g.aero
+    def _flow(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None) -> tuple:
+        """:func:`~tvsim.models.nozzle.aero_flow.k_flow` at a pose (``c_a8e`` that of ``pose`` when the caller
+        has it): (C_A8e, NPR, choked, wall pressures conv upper/lower, div upper/lower, separated upper/lower,
+        resultants, F_x, F_z)."""
         check_inlet(inlet)
-        w = g.width_m
-        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        dux, duy, dlx, dly, pux, puy, plx, ply = (float(v) for v in (dux, duy, dlx, dly, pux, puy, plx, ply))
-        h_conv, h_div = k_channel(dux, duy, dlx, dly, pux, puy, plx, ply, g.h7_m / 2, self._fc, self._fd)
-        ff_star = math.sqrt(gm / inlet.r_j_kg_k) * (2 / (gm + 1)) ** ((gm + 1) / (2 * (gm - 1)))
-        c_a8e = self.c_a8e(pose) if c_a8e is None else c_a8e
-        a_eff = pose.a8_m2 * c_a8e
-        a_star_flow = inlet.w_kg_s * math.sqrt(inlet.tt_k) / (inlet.pt_pa * ff_star)
-        npr = inlet.pt_pa / inlet.p_amb_pa
-        choked = bool(npr >= pt_over_ps(1.0, gm))
-        a_star = a_eff if choked else min(a_star_flow, a_eff)
-        tables = _tables(round(gm, 4))
-        p_conv = k_subsonic_pressures(h_conv, w, float(a_star), float(inlet.pt_pa), gm, tables[0], tables[1])
-        nu_u = nu_l = self._fd  # not read unless choked
-        pocket = _Pocket()
-        if choked:
-            start = self.start_flow(pose, inlet, p_conv, c_a8e)
-            # symmetric and diverging: march the upper half, from the axis point (a wall at the start flow's angle)
-            half = dux == dlx and duy == -dly and pux == plx and puy == -ply and puy >= duy
-            lx, ly, ex, ey = (dux, 0.0, pux, 0.0) if half else (dlx, dly, plx, ply)
-            nu_u, nu_l, _ = k_moc_walls(lx, ly, dux, duy, ex, ey, pux, puy, gm, start.th_rad, start.mach,
-                                        a.characteristics // 2 + 1 if half else a.characteristics, a.fan_rays_per_rad,
-                                        self._fd, tables[4])
-            nu_l = nu_u if half else nu_l
-            pocket = self._pocket(pose, inlet, start)
-        p_u, p_l, sep_u, sep_l = k_pressures(
-            h_div, self._fd, w, float(a_star), float(inlet.pt_pa), gm, choked, nu_u, nu_l, pocket.div_pa[0],
-            pocket.div_pa[1], pocket.div_span, SEPARATION_MODES[a.separation_criterion],
-            a.separation_pressure_ratio * float(inlet.p_amb_pa), float(inlet.p_amb_pa),
-            tables[0], tables[1], tables[5])
-        p_cu = p_cl = p_conv
-        if pocket.conv_pa != (0.0, 0.0):  # the pocket's share on the convergent flap
-            ramp = np.maximum(0.0, 1.0 - (1.0 - self._fc) / pocket.conv_span)
-            p_cu, p_cl = p_conv + pocket.conv_pa[0] * ramp, p_conv + pocket.conv_pa[1] * ramp
-        return c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l
+        gm = float(inlet.gamma)
+        return k_flow(np.array(_points(pose)), float(pose.h8_m), float(pose.a8_m2), float(pose.vector_geom_rad),
+                      self._geo, *self._modes, self._fc, self._fd, self._s_c, self._s_d, float(inlet.pt_pa),
+                      float(inlet.tt_k), gm, float(inlet.r_j_kg_k), float(inlet.w_kg_s), float(inlet.p_amb_pa),
+                      math.nan if c_a8e is None else float(c_a8e), *_tables(round(gm, 4)))
 
     def start_flow(self, pose: NozzlePose, inlet: NozzleInlet, p_conv: np.ndarray, c_a8e: float) -> StartFlow:
         """The march's start flow on the throat line (assumption 3, ``k_start_flow``).
@@ -301,57 +265,6 @@ class NozzleAero:
                                        float(inlet.w_kg_s), float(inlet.p_amb_pa), float(c_a8e), g.aero.sonic_start_mach,
                                        t[2], t[3]))
 
-    def _pocket(self, pose: NozzlePose, inlet: NozzleInlet, start: StartFlow) -> "_Pocket":
-        """The compression pocket that turns the throat flow from the convergent section's direction
-        to the start direction (assumption 3).
-
-        Turning the momentum flux W V0 from th_c to th0 takes the force
-        W V0 (cos th0 - cos th_c, sin th0 - sin th_c) from the walls. The subsonic pocket at the
-        hinge of the side it turns towards gives it: its pressure acts on the end of that side's
-        convergent flap and the start of its divergent flap, the two normal forces solved so that
-        their sum is that force (where it lies outside the two normals, the divergent flap takes its
-        projection and the convergent flap none). Each part falls linearly from the hinge over the
-        configured span, longer where the hinge pressure would pass Pt (a subsonic pocket cannot
-        exceed stagnation), at most the flap.
-        """
-        th0, th_c, m0 = start.th_rad, start.th_conv_rad, start.mach
-        if th0 == th_c:
-            return _Pocket()
-        a, g = self.g.aero, self.g
-        span = a.compression_pocket_throat_heights * pose.h8_m
-        wv = inlet.w_kg_s * start.v_m_s
-        fx, fz = wv * (math.cos(th0) - math.cos(th_c)), wv * (math.sin(th0) - math.sin(th_c))
-        upper = th0 < th_c  # pushed down by the upper walls
-        sgn = 1.0 if upper else -1.0
-        (dx, dy), (px, py) = (pose.d_upper, pose.p_upper) if upper else (pose.d_lower, pose.p_lower)
-        e = sgn * g.h7_m / 2
-        # normals into the channel: the upper walls' point down, the lower walls' up
-        tc, td = math.atan2(float(dy) - e, float(dx)), math.atan2(float(py) - float(dy), float(px) - float(dx))
-        nc, nd = (sgn * math.sin(tc), -sgn * math.cos(tc)), (sgn * math.sin(td), -sgn * math.cos(td))
-        det = nd[0] * nc[1] - nd[1] * nc[0]
-        f_d, f_c = (fx * nc[1] - fz * nc[0]) / det, (nd[0] * fz - nd[1] * fx) / det
-        if f_d < 0 or f_c < 0:  # outside the cone of the two normals: the divergent flap, turning the flow, takes its
-            # projection (where the flaps are near collinear too: the 2D Euler solution's pocket is there, docs/NOZZLE.md)
-            f_d, f_c = max(fx * nd[0] + fz * nd[1], 0.0), 0.0
-        head = inlet.pt_pa * (1 - 1 / pt_over_ps(m0, float(inlet.gamma)))  # Pt less the start pressure
-        span_d = min(max(span, 2 * f_d / (g.width_m * head)), g.l_dp_m)
-        span_c = min(max(span, 2 * f_c / (g.width_m * head)), g.l_ed_m)
-        dp_d, dp_c = 2 * f_d / (g.width_m * span_d), 2 * f_c / (g.width_m * span_c)
-        return _Pocket((dp_d, 0.0) if upper else (0.0, dp_d), span_d / g.l_dp_m,
-                       (dp_c, 0.0) if upper else (0.0, dp_c), span_c / g.l_ed_m)
-
-    def _thrust(self, pose: NozzlePose, inlet: NozzleInlet, p_cu, p_cl, p_u, p_l):
-        """Flap resultants (eq 21-23) and the thrust (eq 17) by the momentum theorem: (resultants, F_x, F_z)."""
-        g = self.g
-        res = k_resultants(p_cu, p_cl, p_u, p_l, self._s_c, self._s_d, g.width_m, float(inlet.p_amb_pa))  # eq 21-23
-        pe_u, _, pe_l, _, f_u, _, f_l, _ = res
-        (dux, duy), (dlx, dly), (pux, puy), (plx, ply) = pose.d_upper, pose.d_lower, pose.p_upper, pose.p_lower
-        fx, fz = k_wall_thrust(pe_u, pe_l, f_u, f_l, g.h7_m / 2, float(dux), float(duy), float(dlx), float(dly),
-                               float(pux), float(puy), float(plx), float(ply), g.h7_m, g.width_m, float(inlet.pt_pa),
-                               float(inlet.tt_k), float(inlet.gamma), float(inlet.r_j_kg_k), float(inlet.w_kg_s),
-                               float(inlet.p_amb_pa))
-        return res, fx, fz
-
     def _exit_plane(self, pose: NozzlePose, inlet: NozzleInlet, p_u: np.ndarray, p_l: np.ndarray):
         """(axial, normal) thrust [N] from the exit plane alone, flow angle linear between the walls (a check)."""
         (pux, puy), (plx, ply) = pose.p_upper, pose.p_lower
@@ -377,8 +290,7 @@ class NozzleAero:
         float
             C_th [-].
         """
-        _, _, _, p_cu, p_cl, p_u, p_l, _, _ = self._wall(pose, inlet, c_a8e)
-        _, fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)
+        fx, fz = self._flow(pose, inlet, c_a8e)[-2:]
         return math.hypot(fx, fz) / ideal_thrust(inlet)
 
     def loads(self, pose: NozzlePose, inlet: NozzleInlet, with_reference: bool = True,
@@ -403,8 +315,8 @@ class NozzleAero:
         -------
         FlapLoads
         """
-        c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l = self._wall(pose, inlet)
-        (pe_u, xe_u, pe_l, xe_l, f_u, xc_u, f_l, xc_l), fx, fz = self._thrust(pose, inlet, p_cu, p_cl, p_u, p_l)  # eq 17, 21-23
+        (c_a8e, npr, choked, p_cu, p_cl, p_u, p_l, sep_u, sep_l, (pe_u, xe_u, pe_l, xe_l, f_u, xc_u, f_l, xc_l), fx,
+         fz) = self._flow(pose, inlet)  # eq 17, 21-23, 34
         c_th = math.hypot(fx, fz) / ideal_thrust(inlet)  # eq 19-20
         c_th_axis = c_th
         if with_reference and abs(float(pose.vector_geom_rad)) > 1e-12 and reference_pose is not None:

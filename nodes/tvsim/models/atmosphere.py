@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+
+from tvsim.models.record import record
 
 __all__ = ["Ambient", "isa", "G0", "R_AIR_ISA"]
 
@@ -12,7 +13,7 @@ R_AIR_ISA = 287.05287  # J/(kg K), the ISA's gas constant of dry air
 _T0, _P0, _LAPSE, _H_TROP, _H_MAX = 288.15, 101325.0, 0.0065, 11000.0, 20000.0
 
 
-@dataclass(frozen=True)
+@record
 class Ambient:
     """Ambient static state at a flight condition."""
 

@@ -1,4 +1,4 @@
-"""What the nodes exchange: one frozen dataclass per bus message, plain floats and tuples.
+"""What the nodes exchange: one frozen dataclass (``@record``) per bus message, plain floats and tuples.
 
 The in-process runner passes exactly these between the steppers, and the ROS nodes convert
 them to and from the tvsim_msgs messages (:mod:`tvsim.bus.convert`), so the graph and the
@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from tvsim.models.fadec.control_law import FadecOutput
+from tvsim.models.record import record
 
 __all__ = ["BusOutputs", "FlightOut", "EngineOut", "NozzleCmdOut", "StrokesOut", "ActuatorOut", "NozzleStateOut", "LoadsOut",
            "STATIONS"]
@@ -17,7 +18,7 @@ __all__ = ["BusOutputs", "FlightOut", "EngineOut", "NozzleCmdOut", "StrokesOut",
 STATIONS = ("2", "21", "13", "25", "3", "4", "41", "44", "45", "5", "6", "16", "64", "7")
 
 
-@dataclass(frozen=True)
+@record
 class FlightOut:
     """FlightCondition."""
 
@@ -30,7 +31,7 @@ class FlightOut:
     vector_cmd_deg: float
 
 
-@dataclass(frozen=True)
+@record
 class EngineOut:
     """EngineState (stations in :data:`STATIONS` order)."""
 
@@ -66,7 +67,7 @@ class EngineOut:
         return self.tt_k[i], self.pt_pa[i], self.w_kg_s[i], self.far[i]
 
 
-@dataclass(frozen=True)
+@record
 class NozzleCmdOut:
     """NozzleCommand."""
 
@@ -75,14 +76,14 @@ class NozzleCmdOut:
     vector_deg: float
 
 
-@dataclass(frozen=True)
+@record
 class StrokesOut:
     """ActuatorCommand: A8 upper, A8 lower, A9 upper, A9 lower [m]."""
 
     strokes_m: tuple[float, float, float, float]
 
 
-@dataclass(frozen=True)
+@record
 class ActuatorOut:
     """ActuatorState, one tuple entry per channel."""
 
@@ -99,7 +100,7 @@ class ActuatorOut:
     status: tuple[int, ...]
 
 
-@dataclass(frozen=True)
+@record
 class NozzleStateOut:
     """NozzleState."""
 
@@ -119,7 +120,7 @@ class NozzleStateOut:
     limit_flags: int
 
 
-@dataclass(frozen=True)
+@record
 class LoadsOut:
     """ActuatorLoads."""
 

@@ -35,6 +35,7 @@ from tvsim.models.engine.spec import EngineSpec
 from tvsim.models.engine.turbine import expand
 from tvsim.models.gas import GAS, area_ratio, pt_over_ps
 from tvsim.errors import TvsimError
+from tvsim.models.record import record
 
 __all__ = ["Sizing", "OperatingInputs", "CyclePoint", "CycleModel", "RawEvaluation", "DesignError", "k_offdesign"]
 
@@ -69,7 +70,7 @@ class Sizing:
     w2_des_kg_s: float
 
 
-@dataclass(frozen=True)
+@record
 class OperatingInputs:
     """Off-design inputs besides the unknowns. ``a9_m2`` None keeps the design A9/A8."""
 
@@ -86,7 +87,7 @@ class OperatingInputs:
     w_ext_w: float = 0.0
 
 
-@dataclass(frozen=True)
+@record
 class CyclePoint:
     """One evaluated operating point."""
 

@@ -15,20 +15,20 @@ components follow the effective vector angle. The arithmetic is compiled (numba,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from numba import njit
 
 from tvsim.models.engine.flowstation import FlowStation
 from tvsim.models.gas.flow import flow_function, mach_from_area_ratio, pt_over_ps
 from tvsim.models.gas.thermo import k_gamma, k_h, k_isentropic_t, k_r
+from tvsim.models.record import record
 
 __all__ = ["NozzleResult", "REGIMES", "throat_capacity", "k_nozzle_thrust", "nozzle_result", "nozzle_thrust"]
 
 REGIMES = ("unchoked", "supersonic", "shock_in_nozzle")  # the regime codes of k_nozzle_thrust
 
 
-@dataclass(frozen=True)
+@record
 class NozzleResult:
     """Nozzle outputs."""
 

@@ -10,15 +10,15 @@ lockstep must reproduce the in-process runner). The iteration itself is
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numba import njit
+
+from tvsim.models.record import record
 
 __all__ = ["SolveResult", "eliminate", "back_substitute", "max_abs", "pairwise_sum"]
 
 
-@dataclass(frozen=True)
+@record
 class SolveResult:
     """Outcome of a Newton solve (:func:`tvsim.models.engine.cycle_newton.solve`). ``x`` is the last iterate (the best one on failure)."""
 

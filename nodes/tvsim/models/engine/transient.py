@@ -13,7 +13,7 @@ reports iterations and residual; nothing returns NaN.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -22,11 +22,12 @@ from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
 from tvsim.models.engine.shaft import spool_acceleration_rpm_s
 from tvsim.models.engine.cycle_newton import solve, transient_problem
 from tvsim.models.engine.steady import PowerSetting, solve_steady
+from tvsim.models.record import record
 
 __all__ = ["EngineInputs", "EngineState", "Engine"]
 
 
-@dataclass(frozen=True)
+@record
 class EngineInputs:
     """Inputs held over one step: main and afterburner fuel, nozzle, flight condition."""
 
@@ -34,7 +35,7 @@ class EngineInputs:
     op: OperatingInputs
 
 
-@dataclass(frozen=True)
+@record
 class EngineState:
     """Transient state: time, spool speeds and the last solution (warm start)."""
 

@@ -23,11 +23,12 @@ loop opens A8 to hold NL. Vector angle: the flight-side demand, range- and rate-
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Callable
 
 from tvsim.models.fadec.params import ControllerConfig
 from tvsim.models.interp import interp1
+from tvsim.models.record import record
 
 __all__ = ["Sensed", "FadecState", "FadecOutput", "Fadec", "LIMIT_BITS"]
 
@@ -35,7 +36,7 @@ LIMIT_BITS = {"t41_max": 1, "nh_max": 2, "nl_max": 4, "sm_min": 8, "wf_rate": 64
               "a8_rate": 256, "vector_rate": 512, "wf_min": 16, "decel": 32}  # = FadecCommand.LIMIT_*
 
 
-@dataclass(frozen=True)
+@record
 class Sensed:
     """What the FADEC reads each step (engine sensors, flight side, nozzle feedback)."""
 
@@ -51,7 +52,7 @@ class Sensed:
     a9_over_a8: float  # of the nozzle demand last sent (the FADEC's own A9 schedule)
 
 
-@dataclass(frozen=True)
+@record
 class FadecState:
     """Integrators and held values."""
 
@@ -66,7 +67,7 @@ class FadecState:
     c_a8e_ff: float = 1.0  # compensated mode: the fed-forward C_A8e after its lag filter
 
 
-@dataclass(frozen=True)
+@record
 class FadecOutput:
     """Commands of one step."""
 

@@ -18,7 +18,7 @@ Faults (per channel, inputs): supply loss (supply falls to return pressure), stu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 from numba import njit
@@ -32,6 +32,7 @@ from tvsim.models.hydraulics.params import (
 )
 from tvsim.models.hydraulics.sensor import reading, sensor_rate
 from tvsim.models.hydraulics.valve import spool_accel, spool_flows
+from tvsim.models.record import record
 
 __all__ = ["Faults", "BankState", "ActuatorBank", "STATUS", "stiffness", "whole_substeps"]
 
@@ -39,7 +40,7 @@ STATUS = {"ok": 0, "end_stop": 1, "saturated": 2, "stale_input": 3, "fault": 4} 
 NX = 7  # x, v, pa, pb, s, sdot, sensor filter
 
 
-@dataclass(frozen=True)
+@record
 class Faults:
     """Fault inputs per channel (arrays of 4)."""
 
@@ -64,7 +65,7 @@ class Faults:
 NO_FAULTS = Faults()
 
 
-@dataclass(frozen=True)
+@record
 class BankState:
     """State of the four channels (arrays of shape (4,) or (4, NX))."""
 

@@ -54,7 +54,6 @@ over the paper's spectrum the jet angle within 2.0 deg and the A8 load ratios wi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -65,13 +64,14 @@ from tvsim.models.nozzle.aero_kernels import (SEPARATION_SCHMUCKER, SEPARATION_S
                                               k_exit_thrust, k_min_section, k_start_flow, pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
+from tvsim.models.record import record
 
 __all__ = ["NozzleInlet", "FlapLoads", "StartFlow", "NozzleAero", "check_inlet", "ideal_thrust"]
 
 SEPARATION_MODES = {"summerfield": SEPARATION_SUMMERFIELD, "schmucker": SEPARATION_SCHMUCKER}  # aero.separation_criterion
 
 
-@dataclass(frozen=True)
+@record
 class NozzleInlet:
     """Nozzle inlet state (station 7) and ambient pressure."""
 
@@ -122,7 +122,7 @@ def ideal_thrust(inlet: NozzleInlet) -> float:
     return max(inlet.w_kg_s * v, 1e-9)
 
 
-@dataclass(frozen=True)
+@record
 class FlapLoads:
     """Resultants per flap and the flow coefficients of one evaluation."""
 
@@ -148,7 +148,7 @@ class FlapLoads:
     p_div_pa: np.ndarray  # shape (2, n): upper, lower
 
 
-@dataclass(frozen=True)
+@record
 class StartFlow:
     """The uniform flow on the throat line D_l-D_u where the divergent march starts.
 

@@ -7,16 +7,15 @@ the four actuator forces from the mechanics.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from tvsim.models.nozzle.aero import FlapLoads, NozzleAero, NozzleInlet
 from tvsim.models.nozzle.kinematics import Kinematics, NozzlePose
 from tvsim.models.nozzle.mechanics import SideForces, actuator_forces
+from tvsim.models.record import record
 
 __all__ = ["LoadEstimate", "Nozzle", "a9_for_npr", "a9_schedule", "c_a8e_function", "engine_coefficients"]
 
 
-@dataclass(frozen=True)
+@record
 class LoadEstimate:
     """Pose, flap loads and actuator forces at one operating point."""
 

@@ -23,13 +23,13 @@ flaps turn toward the lower side, i.e. the jet is deflected down (normal thrust 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from tvsim.errors import DomainError
 from tvsim.models.nozzle import linkage as lk
 from tvsim.models.nozzle.geometry import NozzleGeometry
+from tvsim.models.record import record
 
 __all__ = ["SideAngles", "NozzlePose", "Kinematics", "KinematicsError"]
 
@@ -38,7 +38,7 @@ class KinematicsError(DomainError):
     """A linkage that cannot close (out of reach) at the requested pose."""
 
 
-@dataclass(frozen=True)
+@record
 class SideAngles:
     """One side's flap angles [rad] (side-local: epsilon inward, upsilon outward positive)."""
 
@@ -46,7 +46,7 @@ class SideAngles:
     ups: float  # divergent flap angle from the axis, pointing outward
 
 
-@dataclass(frozen=True)
+@record
 class NozzlePose:
     """Geometry of the whole nozzle at one set of strokes."""
 

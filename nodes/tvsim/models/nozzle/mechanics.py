@@ -19,17 +19,17 @@ paper's formulas. Forces are positive in tension (the load pulls the actuator ro
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from numba import njit
 
 from tvsim.models.nozzle.kinematics import Kinematics, NozzlePose, SideAngles
 from tvsim.models.nozzle.linkage import side_point_values
+from tvsim.models.record import record
 
 __all__ = ["SideForces", "actuator_forces", "side_forces"]
 
 
-@dataclass(frozen=True)
+@record
 class SideForces:
     """Forces of one side [N]; arms [m]."""
 

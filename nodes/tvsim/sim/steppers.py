@@ -123,10 +123,10 @@ class KinematicsStepper:
 
 def actuator_out(st: BankState, channels: tuple[int, ...], cmd, loads) -> ActuatorOut:
     """The wire view of the actuator bank."""
-    x, v, pa, pb, spool = (tuple(col) for col in st.y[:, :5].T.tolist())  # Python floats
+    x, v, pa, pb, spool = map(tuple, st.y[:, :5].T.tolist())  # Python floats
     tup = lambda a: tuple(np.asarray(a, dtype=float).tolist())  # noqa: E731
-    return ActuatorOut(tuple(channels), x, v, pa, pb, spool, tup(st.sensor_m), tup(loads), tup(cmd), tup(st.current_a),
-                       tuple(int(s) for s in st.status))
+    return ActuatorOut(tuple(channels), x, v, pa, pb, spool, tuple(st.sensor_m.tolist()), tup(loads), tup(cmd),
+                       tuple(st.current_a.tolist()), tuple(st.status.tolist()))
 
 
 class ActuatorStepper:

@@ -669,17 +669,17 @@ class CycleModel:
         -------
         CyclePoint
         """
-        v = dict(zip(_SCALARS, raw.scalars.tolist()))
+        (_, p_fan, p_boost, p_hpc, p_hpt, p_lpt, pr_hpt, pr_lpt, pr_fan, pr_hpc, sm_fan, sm_hpc, fg, fn, fax, fnorm, ram,
+         a8_eff, a9, wf_ab) = raw.scalars.tolist()  # _SCALARS
         sz = self.sizing
-        st = {name: FlowStation(*row) for name, row in zip(OFFDESIGN_STATIONS, raw.stations.tolist())}
         return CyclePoint(
-            stations=st, residuals=tuple(raw.residuals.tolist()), nl_rpm=raw.nl_rel * sz.nl_des_rpm,
-            nh_rpm=raw.nh_rel * sz.nh_des_rpm, wf_kg_s=raw.wf_kg_s, wf_ab_kg_s=v["wf_ab"], p_fan_w=v["p_fan"],
-            p_booster_w=v["p_boost"], p_hpc_w=v["p_hpc"], p_hpt_w=v["p_hpt"], p_lpt_w=v["p_lpt"], hpt_pr=v["pr_hpt"],
-            lpt_pr=v["pr_lpt"], fan_pr=v["pr_fan"], hpc_pr=v["pr_hpc"], sm_fan_pct=v["sm_fan"], sm_hpc_pct=v["sm_hpc"],
-            nozzle=nozzle_result(raw.nozzle) if raw.full else None, thrust_gross_n=v["fg"], thrust_net_n=v["fn"],
-            thrust_axial_n=v["fax"], thrust_normal_n=v["fnorm"], ram_drag_n=v["ram"], a8_eff_m2=v["a8_eff"],
-            a9_m2=v["a9"], p_amb_pa=raw.p_amb_pa, off_map=raw.off_map,
+            stations=dict(zip(OFFDESIGN_STATIONS, map(FlowStation._make, raw.stations.tolist()))),
+            residuals=tuple(raw.residuals.tolist()), nl_rpm=raw.nl_rel * sz.nl_des_rpm, nh_rpm=raw.nh_rel * sz.nh_des_rpm,
+            wf_kg_s=raw.wf_kg_s, wf_ab_kg_s=wf_ab, p_fan_w=p_fan, p_booster_w=p_boost, p_hpc_w=p_hpc, p_hpt_w=p_hpt,
+            p_lpt_w=p_lpt, hpt_pr=pr_hpt, lpt_pr=pr_lpt, fan_pr=pr_fan, hpc_pr=pr_hpc, sm_fan_pct=sm_fan,
+            sm_hpc_pct=sm_hpc, nozzle=nozzle_result(raw.nozzle) if raw.full else None, thrust_gross_n=fg,
+            thrust_net_n=fn, thrust_axial_n=fax, thrust_normal_n=fnorm, ram_drag_n=ram, a8_eff_m2=a8_eff, a9_m2=a9,
+            p_amb_pa=raw.p_amb_pa, off_map=raw.off_map,
         )
 
 

@@ -295,6 +295,6 @@ class Fadec:
             flags |= LIMIT_BITS["a8_rate"]
             a8_geom = state.a8_cmd_m2 + math.copysign(da, a8_geom - state.a8_cmd_m2)
         nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
-        new = replace(state, wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_trim=trim, a8_cmd_m2=a8_geom, vector_deg=vec,
-                      prev_errors=errs, in_control=winner, flags=flags, c_a8e_ff=c_ff)
+        new = FadecState(wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_trim=trim, a8_cmd_m2=a8_geom, vector_deg=vec,
+                         prev_errors=errs, in_control=winner, flags=flags, c_a8e_ff=c_ff)  # every field
         return new, FadecOutput(wf, wf_ab, a8_geom, vec, nh_d, nl_d, winner, flags, lit)

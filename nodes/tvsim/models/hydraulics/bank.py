@@ -342,6 +342,7 @@ class ActuatorBank:
         self.names = tuple(CHANNELS[c] for c in self.channels)
         self.params = pack(cfg)[list(self.channels)]
         self.load_range_n = np.array([cfg.load_range_n(c) for c in self.channels])  # (channels, 2): compression, tension
+        self._load_lo, self._load_hi = self.load_range_n[:, 0].copy(), self.load_range_n[:, 1].copy()
         self.h = cfg.integration.substep_s
         self._rng = np.random.default_rng(cfg.sensor.seed)
         self._noise_std = cfg.sensor.noise_std_m
@@ -510,7 +511,7 @@ class ActuatorBank:
         n = len(self.channels)
         n_sub = whole_substeps(dt_s, self.h)
         if (n_sub is None or cmd.shape != (n,) or load.shape != (n,) or self._noise_std > 0 or not isinstance(faults, Faults)
-                or not _inputs_within(cmd, load, self.load_range_n[:, 0], self.load_range_n[:, 1])):
+                or not _inputs_within(cmd, load, self._load_lo, self._load_hi)):
             rates = None if command_rates_m_s is None else np.asarray(command_rates_m_s, dtype=float)[None]
             return self.run(state, dt_s, cmd[None], load[None], faults, rates)[0]  # run() names what is wrong
         # one period, valid inputs, no noise: the kernel of one row directly (the same bits as run())

@@ -19,7 +19,7 @@ class CommandRate:
 
     def __init__(self, period_s: float, n: int) -> None:
         self.period_s = period_s
-        self._last: np.ndarray | None = None
+        self._last: list[float] | None = None  # the held command
         self._t_change = -math.inf
         self._rate = np.zeros(n)
 
@@ -38,11 +38,12 @@ class CommandRate:
         ndarray
             The rate [m/s] per channel.
         """
+        held = command.tolist()  # a list compare: cheaper than numpy's on a few channels
         if self._last is None:
-            self._last = command.copy()
-        elif np.any(command != self._last):
-            self._rate = (command - self._last) / self.period_s
-            self._last, self._t_change = command.copy(), t
+            self._last = held
+        elif held != self._last:
+            self._rate = (command - np.array(self._last)) / self.period_s
+            self._last, self._t_change = held, t
         elif t - self._t_change > 1.5 * self.period_s - 1e-9:
             self._rate = np.zeros_like(command)
         return self._rate

@@ -333,5 +333,5 @@ class NozzleAero:
             vector_eff_rad=math.atan2(-fz, fx), thrust_n=math.hypot(fx, fz), thrust_axial_n=fx,
             thrust_normal_n=-fz, npr=npr, thrust_exit_n=math.hypot(ex, ez), vector_exit_rad=math.atan2(-ez, ex),
             choked=choked, separated=(bool(sep_u), bool(sep_l)),
-            s_conv_m=self._s_c, p_conv_pa=np.vstack([p_cu, p_cl]), s_div_m=self._s_d, p_div_pa=np.vstack([p_u, p_l]),
+            s_conv_m=self._s_c, p_conv_pa=np.array((p_cu, p_cl)), s_div_m=self._s_d, p_div_pa=np.array((p_u, p_l)),
         )

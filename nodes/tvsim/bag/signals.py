@@ -43,7 +43,7 @@ class BagRun:
 
 def bag_signals(bag: Path) -> BagRun:
     """Rows at the engine rate, time from the first complete row [s]."""
-    from tvsim.sim.runner import BusOutputs, data_topics, record
+    from tvsim.sim.runner import BusOutputs, SignalLog, data_topics
 
     keys = data_topics()  # key -> topic, the bus table's keyed topics
     msgs = read_messages(bag, list(keys.values()))
@@ -54,7 +54,7 @@ def bag_signals(bag: Path) -> BagRun:
             raise ValueError(f"{bag}: no messages on {topic}: not a tvsim run bag, or cut before the run started")
         series[key] = got
     ptr = {k: -1 for k in keys}
-    log: dict[str, list] = {}
+    log = SignalLog()
     t0, skipped = None, 0
     cache: dict[tuple[str, int], object] = {}
     for st, _, _ in series["engine"]:
@@ -70,10 +70,10 @@ def bag_signals(bag: Path) -> BagRun:
                 cache[(k, p)] = from_msg(series[k][p][2])
             objs[k] = cache[(k, p)]
         t0 = st if t0 is None else t0
-        record(log, (st - t0) * 1e-9, BusOutputs(**objs))
+        log.append((st - t0) * 1e-9, BusOutputs(**objs))
     if t0 is None:
         raise ValueError(f"{bag}: no engine state after every other topic had started")
-    signals, left_out, invalid = _finite_rows({k: np.array(v) for k, v in log.items()})
+    signals, left_out, invalid = _finite_rows(log.arrays())
     return BagRun(signals, read_manifest(bag), t0, skipped, left_out, invalid)
 
 

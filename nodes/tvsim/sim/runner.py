@@ -29,14 +29,14 @@ from tvsim.models.hydraulics.params import ActuatorConfig
 from tvsim.models.nozzle.estimator import Nozzle, c_a8e_function
 from tvsim.sim.disturbance import load_induced_deviation
 from tvsim.sim.scenario import Scenario
-from tvsim.sim.signals import SIGNALS, record  # the row of signals a run logs, by name (re-exported)
+from tvsim.sim.signals import SIGNALS, SignalLog  # the row of signals a run logs, by name (re-exported)
 from tvsim.sim.steppers import (
     ActuatorStepper, ControllerStepper, EngineStepper, FlightStepper, KinematicsStepper, LoadStepper,
 )
 from tvsim.sim.trim import Initial, trim
 from tvsim.sim.wire import BusOutputs  # re-exported
 
-__all__ = ["Rates", "Runner", "SimResult", "BusOutputs", "NODES", "SIGNALS", "record", "summarise", "data_topics"]
+__all__ = ["Rates", "Runner", "SimResult", "BusOutputs", "NODES", "SIGNALS", "SignalLog", "summarise", "data_topics"]
 
 NODES = ("flight_conditions", "controller", "nozzle_kinematics", "actuators", "load_estimator", "engine")
 
@@ -145,7 +145,7 @@ class Runner:
         bus = ini.outputs
         n_ticks = int(round(sc.duration_s / r.base_s))
         ev = {n: r.every(n) for n in NODES}
-        log: dict[str, list] = {}
+        log = SignalLog()
         topics = data_topics() if trace is not None else {}
         for k in range(n_ticks):
             t = k * r.base_s
@@ -168,11 +168,11 @@ class Runner:
                     if getattr(nxt, key) is not getattr(bus, key):
                         trace.setdefault(topic, []).append((stamp, getattr(nxt, key)))
             if k % ev["engine"] == 0:
-                record(log, t, nxt)  # what a bag holds at t: every topic's latest message stamped <= t
+                log.append(t, nxt)  # what a bag holds at t: every topic's latest message stamped <= t
             bus = nxt
             if progress is not None and k % 200 == 0:
                 progress(k / n_ticks)
-        signals = {k: np.array(v) for k, v in log.items()}
+        signals = log.arrays()
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
         res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r, logged_is_run=True)
         return res

@@ -1,8 +1,9 @@
 """The signals of a run, by name: what the bus carries at one time, as one row (SI units in the names).
 
 Each signal is a name and how it is read from the latest outputs of every node (a
-:class:`tvsim.sim.runner.BusOutputs`); :data:`SIGNALS` is their order (the time first), :func:`record` appends one row.
-The in-process runner logs its rows with it, and ``bag_signals`` the rows of a bag.
+:class:`tvsim.sim.runner.BusOutputs`); :data:`SIGNALS` is their order (the time first), :func:`signal_row` reads one row.
+The in-process runner logs its rows in a :class:`SignalLog` (one tuple per row, transposed at the end), and
+``bag_signals`` the rows of a bag.
 """
 
 from __future__ import annotations
@@ -11,10 +12,12 @@ import math
 from operator import attrgetter
 from typing import Callable
 
+import numpy as np
+
 from tvsim.models.hydraulics.params import CHANNELS
 from tvsim.sim.wire import STATIONS
 
-__all__ = ["SIGNAL_FIELDS", "SIGNALS", "record"]
+__all__ = ["SIGNAL_FIELDS", "SIGNALS", "SignalLog", "signal_row"]
 
 _SIDES = ("upper", "lower")
 
@@ -67,18 +70,32 @@ for _j, _s in enumerate(_SIDES):  # per side: the convergent and divergent flap 
 
 _PATHS = tuple(dict.fromkeys(path for path, _, _ in SIGNAL_FIELDS.values()))
 _READ_ALL = attrgetter(*_PATHS)  # every field a row needs, in one call
-_PLAN = tuple((name, _PATHS.index(path), index, conv) for name, (path, index, conv) in SIGNAL_FIELDS.items())
+_PLAN = tuple((_PATHS.index(path), index, conv) for path, index, conv in SIGNAL_FIELDS.values())
 
 SIGNALS = ("t_s",) + tuple(SIGNAL_FIELDS)
 """The signal names of a run, in row order."""
 
 
-def record(log: dict, t: float, bus) -> None:
-    """Append one row of signals (what ``bus`` carries at time ``t``) to ``log`` (keys :data:`SIGNALS`)."""
-    if not log:
-        log.update((key, []) for key in SIGNALS)
-    log["t_s"].append(t)
+def signal_row(t: float, bus) -> tuple:
+    """One row of signals (:data:`SIGNALS` order): what ``bus`` carries at time ``t`` [s]."""
     vals = _READ_ALL(bus)
-    for key, k, index, conv in _PLAN:
+    row = [t]
+    for k, index, conv in _PLAN:
         v = vals[k] if index is None else vals[k][index]
-        log[key].append(v if conv is None else conv(v))
+        row.append(v if conv is None else conv(v))
+    return tuple(row)
+
+
+class SignalLog:
+    """The rows of a run (or a bag), appended as they come; :meth:`arrays` gives one array per signal."""
+
+    def __init__(self) -> None:
+        self.rows: list[tuple] = []
+
+    def append(self, t: float, bus) -> None:
+        """Append the row of what ``bus`` carries at time ``t`` [s]."""
+        self.rows.append(signal_row(t, bus))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Signal name -> its values in row order (empty without rows)."""
+        return {name: np.array(col) for name, col in zip(SIGNALS, zip(*self.rows))}

@@ -153,22 +153,23 @@ class LiveRerun:
         from rclpy.serialization import deserialize_message
 
         from tvsim.bus.convert import from_msg, stamp_of
-        from tvsim.sim.runner import BusOutputs, record
+        from tvsim.sim.runner import SIGNALS, BusOutputs
+        from tvsim.sim.signals import signal_row
         from tvsim.viz.rrd import GROUPS, log_nozzle
 
         rr = self.rr
         msgs = {k: deserialize_message(d, self.types[k]) for k, d in self.latest.items()}
         stamp_ns = stamp_of(msgs["engine"])
         self.t0 = stamp_ns if self.t0 is None else self.t0
-        row: dict[str, list] = {}
-        record(row, (stamp_ns - self.t0) * 1e-9, BusOutputs(**{k: from_msg(m) for k, m in msgs.items()}))
-        self.rec.set_time("sim_time", duration=row["t_s"][0])
+        bus = BusOutputs(**{k: from_msg(m) for k, m in msgs.items()})
+        row = dict(zip(SIGNALS, signal_row((stamp_ns - self.t0) * 1e-9, bus)))
+        self.rec.set_time("sim_time", duration=row["t_s"])
         self.rec.set_time("recording_time", timestamp=np.datetime64(stamp_ns, "ns"))
         for _name, (grp, keys) in GROUPS.items():
             for k in keys:
-                self.rec.log(f"/plots/{grp}/{k}", rr.Scalars(float(row[k][0])))
+                self.rec.log(f"/plots/{grp}/{k}", rr.Scalars(float(row[k])))
         if self.rows % 2 == 0:
-            log_nozzle(self.rec, self.nozzle, {k: v[0] for k, v in row.items()})
+            log_nozzle(self.rec, self.nozzle, row)
         self.rows += 1
 
     def close(self) -> None:

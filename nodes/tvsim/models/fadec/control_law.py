@@ -178,9 +178,10 @@ class Fadec:
         errs = self._errors(sensed) if sensed is not None else (0.0,) * 6
         return FadecState(wf_kg_s, wf_ab_kg_s, trim, a8_geom_m2, vector_deg, errs, c_a8e_ff=c_ff)
 
-    def _errors(self, s: Sensed) -> tuple[float, ...]:
+    def _errors(self, s: Sensed, demands: tuple[float, float] | None = None) -> tuple[float, ...]:
+        """The six loop errors at the readings ``s`` (``demands``: the (NH, NL) demands when the caller has them)."""
         lim = self.cfg.limits
-        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
+        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k) if demands is None else demands
         return (nh_d - s.nh_rpm, lim.nh_max_rpm - s.nh_rpm, lim.nl_max_rpm - s.nl_rpm,
                 lim.t41_max_k - s.t41_k, s.sm_hpc_pct - lim.sm_hpc_min_pct, nl_d - s.nl_rpm)
 
@@ -246,7 +247,8 @@ class Fadec:
             (new state, commands).
         """
         cfg, lim, g = self.cfg, self.cfg.limits, self.cfg.gains
-        errs = self._errors(s)
+        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
+        errs = self._errors(s, (nh_d, nl_d))
         prev = state.prev_errors
         names = ("nh", "nh_max", "nl_max", "t41_max", "sm_min")
         gains = (g.nh, g.nh_max, g.nl_max, g.t41_max, g.sm_min)
@@ -294,7 +296,6 @@ class Fadec:
         if abs(a8_geom - state.a8_cmd_m2) > da:
             flags |= LIMIT_BITS["a8_rate"]
             a8_geom = state.a8_cmd_m2 + math.copysign(da, a8_geom - state.a8_cmd_m2)
-        nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
         new = FadecState(wf_kg_s=wf, wf_ab_kg_s=wf_ab, a8_trim=trim, a8_cmd_m2=a8_geom, vector_deg=vec,
                          prev_errors=errs, in_control=winner, flags=flags, c_a8e_ff=c_ff)  # every field
         return new, FadecOutput(wf, wf_ab, a8_geom, vec, nh_d, nl_d, winner, flags, lit)

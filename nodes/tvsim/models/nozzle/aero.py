@@ -92,7 +92,7 @@ def check_inlet(inlet: NozzleInlet) -> None:
         Nozzle inlet state (station 7: W, Tt, Pt, gas) and ambient pressure.
     """
     v = (inlet.pt_pa, inlet.tt_k, inlet.gamma, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa)
-    if not all(math.isfinite(x) for x in v) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
+    if not math.isfinite(sum(v)) or min(inlet.tt_k, inlet.r_j_kg_k, inlet.w_kg_s, inlet.p_amb_pa) <= 0 \
             or inlet.gamma <= 1.0:
         raise DomainError(f"nozzle inlet {inlet}: every value must be finite and positive, gamma > 1")
     if not (200.0 <= inlet.tt_k <= 3500.0 and inlet.pt_pa <= 1e8 and 100.0 <= inlet.p_amb_pa <= 2e5 and inlet.w_kg_s <= 1e4

@@ -202,7 +202,7 @@ class Kinematics:
         """
         strokes, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl = lk.pose_values(self.kt, upper.eps, upper.ups, lower.eps,
                                                                             lower.ups)
-        if not all(math.isfinite(s) for s in strokes):
+        if not math.isfinite(sum(strokes)):  # a NaN or inf among them (one sum: cheaper than a test each)
             self._check_side(upper)
             self._check_side(lower)
         return NozzlePose(strokes, upper, lower, a8, a9, h8, h9, tilt, vec, du, dl, pu, pl)
@@ -219,9 +219,9 @@ class Kinematics:
         -------
         NozzlePose
         """
-        if not all(math.isfinite(s) for s in strokes_m):
+        if not math.isfinite(sum(strokes_m)):  # a NaN or inf among them
             raise KinematicsError(f"strokes {tuple(strokes_m)} m must be finite")
-        s = tuple(float(x) for x in strokes_m)
+        s = tuple(map(float, strokes_m))
         eu, uu, el, ul, status, chain = lk.forward_angles(self.kt, *self._eps_table, *self._eps_bracket, *s)
         if status != lk.OK:
             self._raise_forward(status, chain, s, eu if chain != 1 else el)
@@ -245,7 +245,7 @@ class Kinematics:
             (upper, lower) flap angles.
         """
         g = self.g
-        if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
+        if not math.isfinite(a8_m2 + a9_m2 + vector_deg):  # a NaN or inf among them
             raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         eps0 = self._eps_for_half_height(a8_m2 / g.width_m / 2)
         tilt = math.radians(g.throat_tilt_per_deg * vector_deg)
@@ -273,7 +273,7 @@ class Kinematics:
         tuple
             (A8 [m^2], A9 [m^2], vector [deg], clipped).
         """
-        if not all(math.isfinite(v) for v in (a8_m2, a9_m2, vector_deg)):
+        if not math.isfinite(a8_m2 + a9_m2 + vector_deg):  # a NaN or inf among them
             raise KinematicsError(f"demand A8 {a8_m2!r} m^2, A9 {a9_m2!r} m^2, vector {vector_deg!r} deg must be finite")
         env = self.g.envelope
         a8 = min(max(a8_m2, env.a8_m2[0]), env.a8_m2[1])

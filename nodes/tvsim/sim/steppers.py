@@ -194,9 +194,8 @@ class LoadStepper:
         inlet = NozzleInlet(pt, tt, GAS.gamma(tt, far), GAS.r(far), w, fl.p_amb_pa)
         est = self.nozzle.at_pose(pose, inlet)
         L = est.loads
-        f = est.actuator_forces_n
         return LoadsOut(fl.altitude_m, fl.mach, fl.pla_deg, vec, L.npr, L.conv_force_n, L.conv_centre_m, L.div_force_n,
-                        L.div_centre_m, tuple(float(f[c]) for c in CHANNELS), L.c_thr, L.vector_eff_rad)
+                        L.div_centre_m, tuple(map(float, est.forces_n)), L.c_thr, L.vector_eff_rad)
 
 
 class EngineStepper:

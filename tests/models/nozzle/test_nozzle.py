@@ -83,6 +83,18 @@ def test_moment_arm_matches_paper_eq2(nozzle):
     assert abs(sf.f_ab_n * sf.d_m) == pytest.approx(1000.0 * 0.2, rel=1e-9)  # eq 1
 
 
+def test_the_actuator_forces_come_in_the_channel_order(nozzle):
+    """The load estimator puts ``forces_n`` on the bus as the four channels' loads, in CHANNELS order."""
+    from tvsim.models.hydraulics.params import CHANNELS
+    from tvsim.models.nozzle.aero import NozzleInlet
+
+    est = nozzle.at_demand(0.25, 0.33, 12.0, NozzleInlet(3.0e5, 900.0, 1.33, 287.0, 60.0, 1.0e5))
+    up, lo = est.upper, est.lower
+    assert dict(zip(CHANNELS, est.forces_n)) == {"a8_upper": up.f_a8_n, "a8_lower": lo.f_a8_n, "a9_upper": up.f_a9_n,
+                                                 "a9_lower": lo.f_a9_n}
+    assert len(set(est.forces_n)) == 4  # deflected: four different forces, so an order mix-up shows
+
+
 @pytest.fixture(scope="module")
 def spectrum(engine, nozzle):
     out = {}

@@ -262,12 +262,13 @@ def solve(model: CycleModel, prob: Problem, u0, op: OperatingInputs, tol: float,
     """
     x0 = np.array(u0, dtype=float)
     n = x0.size
-    jac0 = np.zeros((n, n)) if jacobian is None else np.array(jacobian, dtype=float)
+    jac0 = np.zeros((n, n)) if jacobian is None else np.ascontiguousarray(jacobian, dtype=float)  # the kernel copies it
     cond = model.kernel_condition(op)
     (x, r, ok, iters, evals, norm, jac, has_jac, e, st, sc, noz, any_off, counts,
      sm_counts) = _k_newton(x0, jac0, jacobian is not None, float(tol), int(max_iter), float(max_step), model.n_z,
                             tuple(prob), model.kernel_model, cond, full)
-    model.count_clamped(counts, sm_counts)
+    if any(counts.tolist()) or any(sm_counts.tolist()):
+        model.count_clamped(counts, sm_counts)
     msg = "converged" if ok else f"no convergence (max |residual| {norm:.2e})"
     res = SolveResult(x, r, bool(ok), msg, int(iters), int(evals), float(norm), jac if has_jac else None)
     if prob.kind == TRANSIENT:

@@ -25,10 +25,15 @@ class LoadEstimate:
     lower: SideForces
 
     @property
+    def forces_n(self) -> tuple[float, float, float, float]:
+        """A8 upper, A8 lower, A9 upper, A9 lower actuator forces [N] (tension positive): the channel order."""
+        up, lo = self.upper, self.lower
+        return up.f_a8_n, lo.f_a8_n, up.f_a9_n, lo.f_a9_n
+
+    @property
     def actuator_forces_n(self) -> dict[str, float]:
         """A8/A9 upper/lower actuator forces [N] (tension positive)."""
-        return {"a8_upper": self.upper.f_a8_n, "a8_lower": self.lower.f_a8_n,
-                "a9_upper": self.upper.f_a9_n, "a9_lower": self.lower.f_a9_n}
+        return dict(zip(("a8_upper", "a8_lower", "a9_upper", "a9_lower"), self.forces_n))
 
 
 class Nozzle:

@@ -108,6 +108,9 @@ class Fadec:
         self._nl_tab = (arr(s.pla_deg), arr(s.nl_corr_rpm))
         self._a8_tab = (arr(a8.wf_ab_over_p3), arr(a8.a8_m2))
         self._ab_tab = (arr(ab.pla_deg), arr(ab.wf_over_p3))
+        g = cfg.gains  # the fuel loops in their min-select order: (name, kp, ki)
+        self._fuel_loops = tuple((name, float(gk.kp), float(gk.ki)) for name, gk in (
+            ("nh", g.nh), ("nh_max", g.nh_max), ("nl_max", g.nl_max), ("t41_max", g.t41_max), ("sm_min", g.sm_min)))
 
     def demands(self, pla_deg: float, tt2_k: float) -> tuple[float, float]:
         """(NH, NL) physical demands [rpm] from the corrected schedules.
@@ -250,11 +253,9 @@ class Fadec:
         nh_d, nl_d = self.demands(s.pla_deg, s.tt2_k)
         errs = self._errors(s, (nh_d, nl_d))
         prev = state.prev_errors
-        names = ("nh", "nh_max", "nl_max", "t41_max", "sm_min")
-        gains = (g.nh, g.nh_max, g.nl_max, g.t41_max, g.sm_min)
-        rates = [gk.kp * (e - ep) / dt + gk.ki * e for gk, e, ep in zip(gains, errs[:5], prev[:5])]
+        rates = [kp * (e - ep) / dt + ki * e for (_, kp, ki), e, ep in zip(self._fuel_loops, errs, prev)]
         k = min(range(len(rates)), key=rates.__getitem__)  # the first smallest, as argmin
-        wf_dot, winner = rates[k], names[k]
+        wf_dot, winner = rates[k], self._fuel_loops[k][0]
         flags = 0 if winner == "nh" else LIMIT_BITS[winner]
         if wf_dot > lim.wf_rate_up_kg_s2:
             wf_dot, winner, flags = lim.wf_rate_up_kg_s2, ("wf_rate" if winner == "nh" else winner), flags | LIMIT_BITS["wf_rate"]

@@ -432,9 +432,9 @@ class CycleModel:
             Clamped surge-margin lookups (fan, HPC), counted on those maps.
         """
         for m, c in zip(self._maps, maps):  # the booster slot is never clamped without one
-            m.off_map.count += int(c)
-        self.sizing.fan.off_map.count += int(surge_margins[0])
-        self.sizing.hpc.off_map.count += int(surge_margins[1])
+            m.count(c)
+        self.sizing.fan.count(surge_margins[0])
+        self.sizing.hpc.count(surge_margins[1])
 
     def _freestream(self, op: OperatingInputs):
         """(ambient, engine-face state for 1 kg/s, flight speed) at the flight condition; the same
@@ -620,8 +620,8 @@ class CycleModel:
         res, stations, scalars, noz, off, sm_off = k_offdesign(
             *self.kernel_model, float(nl_rel), float(nh_rel), np.asarray(z, dtype=float), float(wf), *cond, full)
         any_off = bool(off.any())
-        if any_off or (full and (sm_off[0] or sm_off[1])):
-            self.count_clamped(off, sm_off if full else (0, 0))
+        if any_off or sm_off[0] or sm_off[1]:  # the margins are not looked up (none clamped) unless full
+            self.count_clamped(off, sm_off)
         if self.sizing.booster is None:
             res = res[:6]
         return RawEvaluation(res, stations, scalars, noz, any_off, float(nl_rel), float(nh_rel), float(wf), cond[1], full)

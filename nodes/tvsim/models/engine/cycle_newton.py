@@ -87,8 +87,7 @@ def steady_problem(model: CycleModel, kind: str, value: float, hold_nl_rpm: floa
     Problem
     """
     sz = model.sizing
-    target = {"wf": lambda: value / sz.wf_des_kg_s, "nh": lambda: value / sz.nh_des_rpm,
-              "nl": lambda: value / sz.nl_des_rpm, "t41": lambda: float(value)}[kind]()
+    target = value if kind == "t41" else value / {"wf": sz.wf_des_kg_s, "nh": sz.nh_des_rpm, "nl": sz.nl_des_rpm}[kind]
     hold = hold_nl_rpm is not None
     return Problem(STEADY_KINDS[kind], 0.0, 0.0, 0.0, float(target), int(hold),
                    hold_nl_rpm / sz.nl_des_rpm if hold else 0.0, sz.wf_des_kg_s, sz.a8_m2)

@@ -224,10 +224,9 @@ class _ScaledMap:
         object.__setattr__(self, "kernel_args", _table_arrays(self.table) + (
             float(self.s_flow), float(self.s_pr), float(self.s_eff), float(self.s_n)))
 
-    def count(self, clamped: bool) -> None:
-        """Count a clamped lookup (done in compiled code) on this map."""
-        if clamped:
-            self.off_map.count += 1
+    def count(self, clamped: int | bool) -> None:
+        """Count clamped lookups (done in compiled code) on this map: one per True, or a number of them."""
+        self.off_map.count += int(clamped)
 
     @property
     def z_design(self) -> float:

@@ -61,7 +61,7 @@ import numpy as np
 from tvsim.errors import DomainError
 from tvsim.models.nozzle.aero_flow import k_c_a8e, k_flow
 from tvsim.models.nozzle.aero_kernels import (SEPARATION_SCHMUCKER, SEPARATION_SUMMERFIELD, area_mach_table,
-                                              k_exit_thrust, k_min_section, k_start_flow, pm_table)
+                                              k_exit_thrust, k_start_flow, pm_table)
 from tvsim.models.nozzle.geometry import NozzleGeometry
 from tvsim.models.nozzle.kinematics import NozzlePose
 from tvsim.models.record import record
@@ -192,21 +192,6 @@ class NozzleAero:
                               a.separation_pressure_ratio], dtype=float)  # aero_flow.GEO_FIELDS
         self._modes = (int(a.characteristics), SEPARATION_MODES[a.separation_criterion])
 
-    def min_section_ratio(self, pose: NozzlePose) -> float:
-        """Minimum channel height / geometric throat height (geometric part of eq 34).
-
-        Parameters
-        ----------
-        pose : NozzlePose
-            The nozzle pose (areas, flap angles, strokes).
-
-        Returns
-        -------
-        float
-            [-].
-        """
-        return min(k_min_section(*_points(pose), self._fd), pose.h8_m) / pose.h8_m
-
     def c_a8e(self, pose: NozzlePose) -> float:
         """Effective throat-area coefficient (eq 34).
 
@@ -220,7 +205,8 @@ class NozzleAero:
         float
             C_A8e [-].
         """
-        return k_c_a8e(*_points(pose), float(pose.h8_m), float(pose.vector_geom_rad), self._geo[5], self._fd)
+        return k_c_a8e(*_points(pose), float(pose.h8_m), float(pose.vector_geom_rad),
+                       self.g.aero.turning_discharge_k, self._fd)
 
     def _flow(self, pose: NozzlePose, inlet: NozzleInlet, c_a8e: float | None = None) -> tuple:
         """:func:`~tvsim.models.nozzle.aero_flow.k_flow` at a pose (``c_a8e`` that of ``pose`` when the caller

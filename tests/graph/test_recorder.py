@@ -65,3 +65,47 @@ def test_recorder_ready_waits_for_its_readers_to_match(tmp_path, ros_env):
                     p.wait(timeout=15)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+_PARTIAL_RECORDER = r"""
+import json, time, rclpy
+from tvsim.bus.ros import message_class, qos_profile
+from tvsim.bus.topics import load_bus
+from tvsim_msgs.msg import NodeHealth
+bus = load_bus()
+rclpy.init(); n = rclpy.create_node("partial_recorder")
+heard = []
+n.create_subscription(NodeHealth, "/tvsim/health", lambda m: heard.append((m.state, m.detail)) if m.node_name == "nozzle_kinematics" else None,
+                      qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
+def subscribe(keyed):
+    for t in bus.topics:
+        if t.publisher == "nozzle_kinematics" and (t.key is not None) == keyed:
+            n.create_subscription(message_class(t.type), t.name, lambda m: None, qos_profile(bus.qos_of(t)))
+def until(pred, timeout_s=120.0):
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        rclpy.spin_once(n, timeout_sec=0.05)
+        if heard and pred(heard[-1]):
+            return heard[-1]
+    return None
+subscribe(keyed=True)  # its data topics only: /tf, /tf_static and the markers not yet
+data = [t.name for t in bus.topics if t.publisher == "nozzle_kinematics" and t.key is not None]
+partial = until(lambda h: h[0] != NodeHealth.STATE_STARTING or not any(d in h[1] for d in data))  # its data matched
+running_before = sum(1 for s, _ in heard if s == NodeHealth.STATE_RUNNING)
+subscribe(keyed=False)
+final = until(lambda h: h[0] == NodeHealth.STATE_RUNNING)
+print(json.dumps({"partial": partial, "running_before": running_before, "final": final}), flush=True)
+"""
+
+
+def test_a_node_runs_only_once_its_side_topics_see_the_recorder_too(ros_env):
+    """A reliable volatile writer gives a reader nothing it wrote before it matched that reader: a node that
+    started stepping before its /tf writer saw the recorder lost /tf's first samples in the bag (CI: /tf 57 of
+    150, the markers 5 of 15). So /tf, /tf_static and the markers count for RUNNING as the data topics do."""
+    from nodeproc import probe_a_node
+
+    others = "flight_conditions,controller,actuators,load_estimator,engine"  # absent: the listener is its only subscriber
+    out, log = probe_a_node(["node", "nozzle_kinematics", "--recording", "--absent", others], _PARTIAL_RECORDER, ros_env())
+    assert out["partial"] == [0, "waiting for subscribers on /tf, /tf_static, /nozzle/markers"], (out, log[-2000:])
+    assert out["running_before"] == 0, out
+    assert out["final"] is not None and out["final"][0] == 1, (out, log[-2000:])

@@ -206,10 +206,13 @@ class BusNode(LifecycleNode):
             if self.clock_mode == "lockstep":
                 qos.depth = max(qos.depth, WRITER_DEPTH)
             self._pubs[key] = self.create_publisher(message_class(self.bus.topic(topic).type), ros_name(topic), qos)
-        side = [t.name for t in self.bus.topics if t.publisher == self.get_name() and t.key is None]  # e.g. /tf: after_step
-        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics", *side):
+        self.side = [t.name for t in self.bus.topics if t.publisher == self.get_name() and t.key is None]  # e.g. /tf: after_step
+        for topic in ("/tvsim/health", "/tvsim/faults", "/tvsim/tick_done", "/diagnostics", *self.side):
             spec = self.bus.topic(topic)
-            self._pubs[topic] = self.create_publisher(message_class(spec.type), ros_name(topic), qos_profile(self.bus.qos_of(spec)))
+            qos = qos_profile(self.bus.qos_of(spec))
+            if self.clock_mode == "lockstep" and topic in self.side:  # /tf and the markers are recorded whole, as the data
+                qos.depth = max(qos.depth, WRITER_DEPTH)
+            self._pubs[topic] = self.create_publisher(message_class(spec.type), ros_name(topic), qos)
         tick = self.bus.topic("/tvsim/tick")
         self.create_subscription(message_class(tick.type), ros_name("/tvsim/tick"), self._on_tick, qos_profile(self.bus.qos_of(tick)))
         self.get_logger().info(f"{self.get_name()}: {self.clock_mode}, every {self.every} ticks ({1 / self.period_s:g} Hz), "
@@ -280,23 +283,27 @@ class BusNode(LifecycleNode):
         self.publish("/tvsim/faults", ev, self._step_stamp if self.clock_mode == "lockstep" else time.time_ns())
 
     def unmatched(self) -> list[str]:
-        """Output topics whose publisher does not yet see every subscriber the table lists."""
-        want = {topic: self.bus.running_subscribers(topic, self.absent, self.recording) for topic in self.outputs.values()}
-        return [topic for key, topic in self.outputs.items() if self._pubs[key].get_subscription_count() < want[topic]]
+        """The topics of this node (its data and its side topics, /tf and the markers) whose publisher does not
+        yet see every subscriber the table lists. A reliable volatile writer sends a reader only what it
+        writes after it has matched that reader (what came before, the reader is told it will never get):
+        so the node is RUNNING, and the run starts, only once every one of them has."""
+        pubs = [(self._pubs[key], topic) for key, topic in self.outputs.items()] + [(self._pubs[t], t) for t in self.side]
+        return [topic for pub, topic in pubs
+                if pub.get_subscription_count() < self.bus.running_subscribers(topic, self.absent, self.recording)]
 
     def health(self, stamp_ns: int) -> None:
         """Publish this node's NodeHealth."""
         from tvsim_msgs.msg import NodeHealth
 
+        missing = [] if self.is_matched else self.unmatched()
         if not self.is_matched:
-            missing = self.unmatched()
             self.is_matched = not missing
         state = NodeHealth.STATE_RUNNING if self.is_matched else NodeHealth.STATE_STARTING
         if self.state_code != 0:
             state = NodeHealth.STATE_DEGRADED
         h = NodeHealth(node_name=self.get_name(), step_count=self.step_count, overruns=self.overruns,
                        rejected_inputs=self.rejected, last_step_s=self.last_step_s, max_step_s=self.max_step_s,
-                       state=state, detail="" if self.is_matched else "waiting for subscribers")
+                       state=state, detail="" if self.is_matched else f"waiting for subscribers on {', '.join(missing)}")
         self.publish("/tvsim/health", h, stamp_ns)
         if stamp_ns >= self._diag_due_ns:
             self._diagnostics(stamp_ns)

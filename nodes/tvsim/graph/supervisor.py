@@ -667,24 +667,32 @@ def lockstep_shortfall(bus, rates, bag: Path, n_ticks: int, launched, replayed: 
         else:
             continue
         if got.get(t.name, 0) < want:
-            short.append(f"{t.name} {got.get(t.name, 0)} of {want} ({_seq_ranges(bag, t.name)})")
+            short.append(f"{t.name} {got.get(t.name, 0)} of {want} ({_held_ranges(bag, t, rates.topic_every(t) * rates.base_s)})")
     return ", ".join(short)
 
 
-def _seq_ranges(bag: Path, topic: str) -> str:
-    """Which sequence numbers of a topic the bag holds, as ranges ('seq 0-21, 40-52'): where a loss was."""
+def _held_ranges(bag: Path, topic, period_s: float) -> str:
+    """What a topic's messages in the bag are, as ranges: its sequence numbers ('seq 0-21, 40-52'), or for
+    a type without a tvsim header (/tf, the markers) its stamps in ms ('stamps 930-1490 ms'): where a loss was."""
     from tvsim.bag.reader import iter_raw
-    from tvsim.bag.timing import header_fields
+    from tvsim.bag.timing import SEQUENCE_OF_STAMPED, header_fields, message_stamp_ns
 
-    seqs = sorted(q for _t, _ty, _l, _p, d in iter_raw(bag, [topic]) if (q := header_fields(d)[1]) is not None)
-    if not seqs:
-        return "none"
-    runs, start = [], seqs[0]
-    for a, b in zip(seqs, seqs[1:] + [None]):
-        if b is None or b != a + 1:
+    if topic.type in SEQUENCE_OF_STAMPED:
+        step_ms = max(1, round(period_s * 1e3))
+        marks = sorted({round(s * 1e-6) for *_x, d in iter_raw(bag, [topic.name]) if (s := message_stamp_ns(topic.type, d)) is not None})
+        return "stamps " + _ranges(marks, step_ms, " ms") if marks else "none"
+    seqs = sorted(q for *_x, d in iter_raw(bag, [topic.name]) if (q := header_fields(d)[1]) is not None)
+    return "seq " + _ranges(seqs, 1) if seqs else "none"
+
+
+def _ranges(values: list[int], step: int, unit: str = "") -> str:
+    """Sorted integers as runs of ``step``: '0-21, 40-52'."""
+    runs, start = [], values[0]
+    for a, b in zip(values, values[1:] + [None]):
+        if b is None or b != a + step:
             runs.append(f"{start}-{a}" if a != start else f"{a}")
             start = b
-    return "seq " + ", ".join(runs)
+    return ", ".join(runs) + unit
 
 
 def _stop_all(procs: dict[str, subprocess.Popen], grace_s: float = 4.0, own_exit_s: float | None = None) -> None:

@@ -58,8 +58,9 @@ def test_restart_policy_brings_each_killed_node_back_in_turn(tmp_path, ros_env, 
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "restart 1/3" in proc.stdout + proc.stderr and "rejoined" in proc.stdout  # said on the command line too
     ev = _faults(run_cli, env, bag)
+    said = "\n".join(f"{s} {k}: {d}" for s, k, d in ev) + "\n--- supervisor:\n" + proc.stderr[-3000:]  # what happened instead
     for n in GRAPH_NODES:
-        assert ("supervisor", "node_exit", f"process {n} exited with code 70 (the injected kill)") in ev, n
+        assert ("supervisor", "node_exit", f"process {n} exited with code 70 (the injected kill)") in ev, f"{n}\n{said}"
         assert any(s == "supervisor" and k == "node_restart" and d.startswith(f"{n}:") for s, k, d in ev), n
         assert ("supervisor", "node_rejoined", f"{n} rejoined the run") in ev, n
         st = [header_stamp_ns(d) for _, _, _, _, d in iter_raw(bag, [OUTPUT[n]])]

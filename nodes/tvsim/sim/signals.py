@@ -87,15 +87,37 @@ def signal_row(t: float, bus) -> tuple:
 
 
 class SignalLog:
-    """The rows of a run (or a bag), appended as they come; :meth:`arrays` gives one array per signal."""
+    """The rows of a run (or a bag), appended as they come; :meth:`arrays` gives one array per signal.
+
+    A row is kept as the bus fields it reads (one C call per row; the bus's values are immutable records
+    and fresh per step), and picked apart into the signals once, at :meth:`arrays` (1.3 against 2.9 us a
+    row read at once)."""
 
     def __init__(self) -> None:
-        self.rows: list[tuple] = []
+        self._times: list[float] = []
+        self._fields: list[tuple] = []
+
+    def __len__(self) -> int:
+        return len(self._times)
 
     def append(self, t: float, bus) -> None:
         """Append the row of what ``bus`` carries at time ``t`` [s]."""
-        self.rows.append(signal_row(t, bus))
+        self._times.append(t)
+        self._fields.append(_READ_ALL(bus))
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """Signal name -> its values in row order (empty without rows)."""
-        return {name: np.array(col) for name, col in zip(SIGNALS, zip(*self.rows))}
+        """Signal name -> its values in row order (empty without rows); the same values :func:`signal_row` gives."""
+        if not self._times:
+            return {}
+        columns = list(zip(*self._fields))  # one tuple per field path
+        split: dict[int, list] = {}  # a field path's elements by index (the channels, the sides)
+        out = {"t_s": np.array(self._times)}
+        for name, (k, index, conv) in zip(SIGNALS[1:], _PLAN):
+            if index is not None:
+                if k not in split:
+                    split[k] = list(zip(*columns[k], strict=True))
+                col = split[k][index]
+            else:
+                col = columns[k]
+            out[name] = np.array(col if conv is None else [conv(v) for v in col])
+        return out

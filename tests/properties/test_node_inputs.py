@@ -13,6 +13,7 @@ import pytest
 from finite import all_finite
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from rclpy.serialization import serialize_message
 
 from tvsim.bus.convert import to_msg
 from tvsim.bus.validity import field_paths, range_problem
@@ -93,7 +94,7 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     set_path(msg, path, value)
     held = node.latest[key]
     before = node.rejected
-    node.receive(key, msg)  # what the subscription's callback does
+    node.receive(key, serialize_message(msg))  # what the subscription's callback does (rclpy serializes, tvsim decodes)
     stalled = (time.time_ns() - stamp) / 1e9 > node.guard.deadline_s[key]  # this process stalled (a loaded machine)
     bad = range_problem(msg, node.bus.topic(topic).valid) is not None or not math.isfinite(get_path(msg, path))
     if bad:

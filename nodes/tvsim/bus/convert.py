@@ -7,6 +7,7 @@ equal to the in-process runner.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from operator import attrgetter
 from typing import Any
 
@@ -15,7 +16,7 @@ from tvsim.sim.wire import (
     STATIONS, ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut,
 )
 
-__all__ = ["to_msg", "from_msg", "stamp_of", "set_header", "MESSAGE_OF"]
+__all__ = ["to_msg", "to_view", "to_bytes", "from_msg", "stamp_of", "set_header", "MESSAGE_OF"]
 
 MESSAGE_OF = {
     FlightOut: "FlightCondition", EngineOut: "EngineState", FadecOutput: "FadecCommand",
@@ -59,62 +60,97 @@ def _fill(msg: Any, values: dict) -> Any:
     return msg
 
 
-def to_msg(obj: Any, stamp_ns: int, seq: int) -> Any:
-    """The message of a wire object (see :data:`MESSAGE_OF`)."""
-    m = _msgs()
+_ENGINE_SCALARS = ("nl_rpm", "nh_rpm", "nl_rel", "nh_rel", "wf_main_kg_s", "wf_ab_kg_s", "airflow_kg_s", "bypass_ratio",
+                   "thrust_gross_n", "thrust_net_n", "thrust_axial_n", "thrust_normal_n", "tsfc_kg_n_s", "sm_fan_pct",
+                   "sm_hpc_pct", "t41_k", "npr", "a8_eff_m2", "solver_residual", "solver_iterations", "solver_converged")
+_NOZZLE_STATE_NAMES = ("a8_m2", "a9_m2", "h8_m", "h9_m", "conv_angle_upper_rad", "conv_angle_lower_rad", "div_angle_upper_rad",
+                       "div_angle_lower_rad", "throat_tilt_rad", "vector_geom_deg", "vector_eff_deg", "c_a8e", "c_thr")
+_NOZZLE_STATE_FIELDS = attrgetter(*_NOZZLE_STATE_NAMES)
+
+
+@lru_cache(maxsize=None)
+def _view(name: str) -> type:
+    """The cdr view class of ``pkg/msg/Name`` (its constants: FadecCommand.MODE_AFTERBURNER, ...)."""
+    from tvsim.bus.cdr import view_class
+
+    return view_class(name)
+
+
+def _fadec_mode(afterburner: bool) -> int:
+    v = _view("tvsim_msgs/msg/FadecCommand")
+    return v.MODE_AFTERBURNER if afterburner else v.MODE_DRY
+
+
+def _fields(obj: Any) -> tuple[str, dict]:
+    """(message name, its fields but the header and seq) of a wire object; channels as one dict per channel."""
     if isinstance(obj, FlightOut):
-        msg = _fill(m.FlightCondition(), {"altitude_m": obj.altitude_m, "mach": obj.mach, "pla_deg": obj.pla_deg,
-                                          "t_amb_k": obj.t_amb_k, "p_amb_pa": obj.p_amb_pa, "dt_isa_k": obj.dt_isa_k,
-                                          "vector_cmd_deg": obj.vector_cmd_deg})
-    elif isinstance(obj, EngineOut):
-        d = {k: getattr(obj, k) for k in ("nl_rpm", "nh_rpm", "nl_rel", "nh_rel", "wf_main_kg_s", "wf_ab_kg_s",
-                                          "airflow_kg_s", "bypass_ratio", "thrust_gross_n", "thrust_net_n",
-                                          "thrust_axial_n", "thrust_normal_n", "tsfc_kg_n_s", "sm_fan_pct",
-                                          "sm_hpc_pct", "t41_k", "npr", "a8_eff_m2", "solver_residual",
-                                          "solver_iterations", "solver_converged")}
-        d.update(station_names=list(STATIONS), tt_k=list(obj.tt_k), pt_pa=list(obj.pt_pa), w_kg_s=list(obj.w_kg_s),
-                 far=list(obj.far))
-        msg = _fill(m.EngineState(), d)
-    elif isinstance(obj, FadecOutput):
-        mode = m.FadecCommand.MODE_AFTERBURNER if obj.ab_lit else m.FadecCommand.MODE_DRY
-        msg = _fill(m.FadecCommand(), {"wf_main_cmd_kg_s": obj.wf_kg_s, "wf_ab_cmd_kg_s": obj.wf_ab_kg_s,
-                                       "a8_cmd_m2": obj.a8_cmd_m2, "vector_cmd_deg": obj.vector_cmd_deg,
-                                       "nh_demand_rpm": obj.nh_demand_rpm, "nl_demand_rpm": obj.nl_demand_rpm,
-                                       "mode": mode, "limiter_flags": int(obj.flags),
-                                       "fuel_loop_in_control": obj.in_control})
-    elif isinstance(obj, NozzleCmdOut):
-        msg = _fill(m.NozzleCommand(), {"a8_m2": obj.a8_m2, "a9_m2": obj.a9_m2, "vector_deg": obj.vector_deg})
-    elif isinstance(obj, StrokesOut):
+        return "FlightCondition", {"altitude_m": obj.altitude_m, "mach": obj.mach, "pla_deg": obj.pla_deg,
+                                   "t_amb_k": obj.t_amb_k, "p_amb_pa": obj.p_amb_pa, "dt_isa_k": obj.dt_isa_k,
+                                   "vector_cmd_deg": obj.vector_cmd_deg}
+    if isinstance(obj, EngineOut):
+        d = {k: getattr(obj, k) for k in _ENGINE_SCALARS}
+        d.update(station_names=STATIONS, tt_k=obj.tt_k, pt_pa=obj.pt_pa, w_kg_s=obj.w_kg_s, far=obj.far)
+        return "EngineState", d
+    if isinstance(obj, FadecOutput):
+        return "FadecCommand", {"wf_main_cmd_kg_s": obj.wf_kg_s, "wf_ab_cmd_kg_s": obj.wf_ab_kg_s, "a8_cmd_m2": obj.a8_cmd_m2,
+                                "vector_cmd_deg": obj.vector_cmd_deg, "nh_demand_rpm": obj.nh_demand_rpm,
+                                "nl_demand_rpm": obj.nl_demand_rpm, "mode": _fadec_mode(bool(obj.ab_lit)),
+                                "limiter_flags": int(obj.flags), "fuel_loop_in_control": obj.in_control}
+    if isinstance(obj, NozzleCmdOut):
+        return "NozzleCommand", {"a8_m2": obj.a8_m2, "a9_m2": obj.a9_m2, "vector_deg": obj.vector_deg}
+    if isinstance(obj, StrokesOut):
         s = obj.strokes_m
-        msg = _fill(m.ActuatorCommand(), {"a8_upper_m": s[0], "a8_lower_m": s[1], "a9_upper_m": s[2], "a9_lower_m": s[3]})
-    elif isinstance(obj, ActuatorOut):
-        msg = m.ActuatorState()
-        chans = []
-        for i, ch in enumerate(obj.channels):
-            chans.append(_fill(m.ActuatorChannel(), {
-                "channel": int(ch), "position_m": obj.position_m[i], "velocity_m_s": obj.velocity_m_s[i],
-                "p_a_pa": obj.p_a_pa[i], "p_b_pa": obj.p_b_pa[i], "spool_m": obj.spool[i], "sensor_m": obj.sensor_m[i],
-                "load_force_n": obj.load_force_n[i], "command_m": obj.command_m[i], "current_a": obj.current_a[i],
-                "status": int(obj.status[i])}))
-        msg.channels = chans
-    elif isinstance(obj, NozzleStateOut):
-        msg = _fill(m.NozzleState(), {k: getattr(obj, k) for k in (
-            "a8_m2", "a9_m2", "h8_m", "h9_m", "conv_angle_upper_rad", "conv_angle_lower_rad", "div_angle_upper_rad",
-            "div_angle_lower_rad", "throat_tilt_rad", "vector_geom_deg", "vector_eff_deg", "c_a8e", "c_thr")})
-        msg.limit_flags = int(obj.limit_flags)
-    elif isinstance(obj, LoadsOut):
+        return "ActuatorCommand", {"a8_upper_m": s[0], "a8_lower_m": s[1], "a9_upper_m": s[2], "a9_lower_m": s[3]}
+    if isinstance(obj, ActuatorOut):
+        return "ActuatorState", {"channels": [{
+            "channel": int(ch), "position_m": obj.position_m[i], "velocity_m_s": obj.velocity_m_s[i],
+            "p_a_pa": obj.p_a_pa[i], "p_b_pa": obj.p_b_pa[i], "spool_m": obj.spool[i], "sensor_m": obj.sensor_m[i],
+            "load_force_n": obj.load_force_n[i], "command_m": obj.command_m[i], "current_a": obj.current_a[i],
+            "status": int(obj.status[i])} for i, ch in enumerate(obj.channels)]}
+    if isinstance(obj, NozzleStateOut):
+        return "NozzleState", {**dict(zip(_NOZZLE_STATE_NAMES, _NOZZLE_STATE_FIELDS(obj))), "limit_flags": int(obj.limit_flags)}
+    if isinstance(obj, LoadsOut):
         f = obj.actuator_force_n
-        msg = _fill(m.ActuatorLoads(), {
+        return "ActuatorLoads", {
             "altitude_m": obj.altitude_m, "mach": obj.mach, "pla_deg": obj.pla_deg, "vector_deg": obj.vector_deg,
             "npr": obj.npr, "conv_force_upper_n": obj.conv_force_n[0], "conv_force_lower_n": obj.conv_force_n[1],
             "conv_centre_upper_m": obj.conv_centre_m[0], "conv_centre_lower_m": obj.conv_centre_m[1],
             "div_force_upper_n": obj.div_force_n[0], "div_force_lower_n": obj.div_force_n[1],
             "div_centre_upper_m": obj.div_centre_m[0], "div_centre_lower_m": obj.div_centre_m[1],
             "f_a8_upper_n": f[0], "f_a8_lower_n": f[1], "f_a9_upper_n": f[2], "f_a9_lower_n": f[3],
-            "c_thr": obj.c_thr, "vector_eff_rad": obj.vector_eff_rad})
-    else:
-        raise TypeError(f"no message for {type(obj).__name__}")
-    return set_header(msg, stamp_ns, seq)
+            "c_thr": obj.c_thr, "vector_eff_rad": obj.vector_eff_rad}
+    raise TypeError(f"no message for {type(obj).__name__}")
+
+
+def to_msg(obj: Any, stamp_ns: int, seq: int) -> Any:
+    """The message of a wire object (see :data:`MESSAGE_OF`)."""
+    m = _msgs()
+    name, fields = _fields(obj)
+    if "channels" in fields:
+        fields["channels"] = [_fill(m.ActuatorChannel(), c) for c in fields["channels"]]
+    for k in ("station_names", "tt_k", "pt_pa", "w_kg_s", "far"):
+        if k in fields:
+            fields[k] = list(fields[k])
+    return set_header(_fill(getattr(m, name)(), fields), stamp_ns, seq)
+
+
+def to_view(obj: Any, stamp_ns: int, seq: int) -> Any:
+    """The message of a wire object as a :mod:`tvsim.bus.cdr` view (what :func:`to_bytes` encodes)."""
+    name, fields = _fields(obj)
+    if "channels" in fields:
+        channel = _view("tvsim_msgs/msg/ActuatorChannel")
+        fields["channels"] = tuple(channel(**c) for c in fields["channels"])
+    stamp = _view("builtin_interfaces/msg/Time")(int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000))
+    return _view(f"tvsim_msgs/msg/{name}")(header=_view("std_msgs/msg/Header")(stamp, ""), seq=int(seq), **fields)
+
+
+def to_bytes(obj: Any, stamp_ns: int, seq: int) -> bytes:
+    """The serialized (CDR) message of a wire object: what rclpy's serialize_message gives of :func:`to_msg`'s,
+    without building it (a node publishes these bytes)."""
+    from tvsim.bus.cdr import codec_for
+
+    view = to_view(obj, stamp_ns, seq)
+    return codec_for(f"tvsim_msgs/msg/{type(view).__name__}").encode(view)
 
 
 def from_msg(msg: Any) -> Any:
@@ -133,7 +169,7 @@ def from_msg(msg: Any) -> Any:
     if name == "FadecCommand":
         return FadecOutput(msg.wf_main_cmd_kg_s, msg.wf_ab_cmd_kg_s, msg.a8_cmd_m2, msg.vector_cmd_deg,
                            msg.nh_demand_rpm, msg.nl_demand_rpm, msg.fuel_loop_in_control, int(msg.limiter_flags),
-                           msg.mode == msg.MODE_AFTERBURNER)
+                           msg.mode == _fadec_mode(True))
     if name == "NozzleCommand":
         return NozzleCmdOut(msg.a8_m2, msg.a9_m2, msg.vector_deg)
     if name == "ActuatorCommand":

@@ -19,12 +19,13 @@ from __future__ import annotations
 import os
 import time
 import zlib
-from typing import Any
+from typing import Any, Callable
 
 import rclpy
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
-from tvsim.bus.convert import set_header, set_time, stamp_of, to_msg
+from tvsim.bus.cdr import codec_for
+from tvsim.bus.convert import set_header, set_time, stamp_of, to_bytes
 from tvsim.bus.ros import init_ros, message_class, qos_profile, ros_name
 from tvsim.bus.topics import load_bus
 from tvsim.errors import DomainError
@@ -67,6 +68,7 @@ class BusNode(LifecycleNode):
         self.last_step_s = self.max_step_s = 0.0
         self.seq: dict[str, int] = {}
         self._pubs: dict[str, Any] = {}
+        self._receivers: dict[str, Callable[[bytes], None]] = {}  # input key -> its subscription's callback
         self.clock = TickClock()
         self.state_code = 0
         self.is_matched = False
@@ -196,7 +198,8 @@ class BusNode(LifecycleNode):
                                          self.safe_after_s)
         for key, topic in self.inputs.items():
             spec = self.bus.topic(topic)
-            self.create_subscription(message_class(spec.type), ros_name(topic), self._receiver(key), qos_profile(self.bus.qos_of(spec)))
+            self.create_subscription(message_class(spec.type), ros_name(topic), self._receiver(key, spec.type),
+                                     qos_profile(self.bus.qos_of(spec)), raw=True)  # decoded by tvsim.bus.cdr
         for key, topic in self.outputs.items():
             qos = qos_profile(self.bus.qos_of(self.bus.topic(topic)))
             # A reliable keep-last writer drops its oldest unacknowledged sample when its history is full: in
@@ -218,12 +221,15 @@ class BusNode(LifecycleNode):
         self.get_logger().info(f"{self.get_name()}: {self.clock_mode}, every {self.every} ticks ({1 / self.period_s:g} Hz), "
                                f"inputs {list(self.inputs.values())}, outputs {list(self.outputs.values())}")
 
-    def receive(self, key: str, msg: Any) -> None:
-        """One message on input ``key``, as its subscription delivers it: held or rejected (counted)."""
-        self.guard.take(key, msg)
+    def receive(self, key: str, data: bytes) -> None:
+        """One serialized message on input ``key``, as its (raw) subscription delivers it: decoded
+        (tvsim.bus.cdr), held or rejected (counted)."""
+        self._receivers[key](data)
 
-    def _receiver(self, key: str):
-        return lambda msg: self.guard.take(key, msg)
+    def _receiver(self, key: str, type_name: str):
+        codec = codec_for(type_name)
+        self._receivers[key] = cb = lambda data: self.guard.take_raw(key, codec, data)
+        return cb
 
     def _on_tick(self, msg: Any) -> None:
         self.clock.on_tick(int(msg.tick), bool(msg.stop), stamp_of(msg))
@@ -269,10 +275,10 @@ class BusNode(LifecycleNode):
         """Publish an output (by wire key, converted) or a message (by topic), with the next sequence number."""
         n = self.seq.get(key_or_topic, 0)
         self.seq[key_or_topic] = n + 1
-        msg = obj_or_msg if hasattr(obj_or_msg, "header") else to_msg(obj_or_msg, stamp_ns, n)
         if hasattr(obj_or_msg, "header"):
-            set_header(msg, stamp_ns, n)
-        self._pubs[key_or_topic].publish(msg)
+            self._pubs[key_or_topic].publish(set_header(obj_or_msg, stamp_ns, n))
+        else:  # a wire object: its CDR bytes straight away (tvsim.bus.cdr), no ROS message built
+            self._pubs[key_or_topic].publish(to_bytes(obj_or_msg, stamp_ns, n))
 
     def fault(self, kind: str, detail: str, severity: int = 1, source: str | None = None) -> None:
         """Send a FaultEvent (from this node unless ``source`` is given)."""

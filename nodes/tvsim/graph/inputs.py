@@ -16,6 +16,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from tvsim.bag.timing import header_stamp_ns
+from tvsim.bus.cdr import CdrError, Codec
 from tvsim.bus.convert import from_msg, stamp_of
 from tvsim.bus.msgdefs import load_message_defs
 from tvsim.bus.topics import BusConfig
@@ -136,6 +138,18 @@ class InputGuard:
             return None
         age_s = (time.time_ns() - stamp_ns) / 1e9
         return age_s if age_s > self.deadline_s[key] else None
+
+    def take_raw(self, key: str, codec: Codec, data: bytes) -> None:
+        """Receive one serialized message on input ``key``: decoded (:mod:`tvsim.bus.cdr`), then :meth:`take`;
+        bytes that are no message of the topic's type are rejected and counted like a bad value."""
+        try:
+            msg = codec.decode(data)
+        except CdrError as exc:
+            self.reject(key, "rejected_input", str(exc))
+            if not self.realtime and len(data) >= 12:  # lockstep: its tick goes on with the held value
+                self.history[key][header_stamp_ns(data)] = HELD
+            return
+        self.take(key, msg)
 
     def take(self, key: str, msg: Any) -> None:
         """Receive one message on input ``key`` (the subscription's callback): hold it or reject it."""

@@ -1,6 +1,6 @@
 """Exception types of tvsim. Each derives from :class:`TvsimError` and a builtin."""
 
-__all__ = ["TvsimError", "ConfigError", "BusError", "DomainError", "BadBag", "DomainInUse"]
+__all__ = ["TvsimError", "ConfigError", "BusError", "CdrError", "DomainError", "BadBag", "DomainInUse"]
 
 
 class TvsimError(Exception):
@@ -22,6 +22,13 @@ class BusError(TvsimError, RuntimeError):
     """A bus-level failure: a message type that cannot be imported, a DDS timeout."""
 
     exit_code = 3
+
+
+class CdrError(TvsimError, ValueError):
+    """Bytes that are not a message of the expected type (truncated, a length past the end, bad UTF-8):
+    a node counts such a sample as rejected (tvsim/bus/cdr.py)."""
+
+    exit_code = 2
 
 
 class DomainError(TvsimError, ValueError):

@@ -75,8 +75,10 @@ from tvsim_msgs.msg import NodeHealth
 bus = load_bus()
 rclpy.init(); n = rclpy.create_node("partial_recorder")
 heard = []
-n.create_subscription(NodeHealth, "/tvsim/health", lambda m: heard.append((m.state, m.detail)) if m.node_name == "nozzle_kinematics" else None,
-                      qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
+def on_health(m):
+    if m.node_name == "nozzle_kinematics":
+        heard.append((m.state, m.detail))
+n.create_subscription(NodeHealth, "/tvsim/health", on_health, qos_profile(bus.qos_of(bus.topic("/tvsim/health"))))
 def subscribe(keyed):
     for t in bus.topics:
         if t.publisher == "nozzle_kinematics" and (t.key is not None) == keyed:

@@ -26,6 +26,7 @@ from functools import lru_cache
 from typing import Any, Callable
 
 from tvsim.bus.msgdefs import find_definition
+from tvsim.errors import CdrError  # re-exported
 
 __all__ = ["CdrError", "Codec", "codec_for", "view_class"]
 
@@ -37,10 +38,6 @@ _PRIMITIVES = {"float64": ("d", 8), "float32": ("f", 4), "int64": ("q", 8), "uin
 _DEFAULTS = {"bool": False, "float64": 0.0, "float32": 0.0, "string": ""}
 _TYPE = re.compile(r"^(?P<base>[^\[]+)(?P<array>\[(?P<bounded><=)?(?P<n>\d*)\])?$")
 _U32 = struct.Struct("<I")
-
-
-class CdrError(ValueError):
-    """Bytes that are not a message of the codec's type (truncated, a length past the end, bad UTF-8)."""
 
 
 def _pad(pos: int, align: int) -> int:

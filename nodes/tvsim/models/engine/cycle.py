@@ -15,6 +15,7 @@ pressure, e6 nozzle throat flow, and with a booster e_b booster/HPC flow compati
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -26,7 +27,7 @@ from tvsim.models.engine.afterburner import afterburner
 from tvsim.models.engine.burner import burn_fuel, fuel_for_exit_temperature
 from tvsim.models.engine.compressor import compress, compress_with_bleed
 from tvsim.models.engine.duct import duct
-from tvsim.models.engine.flowstation import P_STD, T_STD, FlowStation, corrected_flow, mix, split
+from tvsim.models.engine.flowstation import P_STD, T_STD, FlowStation, Stations, corrected_flow, mix, split
 from tvsim.models.engine.inlet import inlet
 from tvsim.models.engine.maps import CompressorMap, MapTable, TurbineMap, k_compressor_lookup, k_surge_margin, k_turbine_lookup
 from tvsim.models.engine.mixer import area_for_mach, mix_out, static_state
@@ -91,7 +92,7 @@ class OperatingInputs:
 class CyclePoint:
     """One evaluated operating point."""
 
-    stations: dict[str, FlowStation]
+    stations: Mapping[str, FlowStation]  # a dict, or Stations (made on demand) for an off-design point
     residuals: tuple[float, ...]
     nl_rpm: float
     nh_rpm: float
@@ -673,7 +674,7 @@ class CycleModel:
          a8_eff, a9, wf_ab) = raw.scalars.tolist()  # _SCALARS
         sz = self.sizing
         return CyclePoint(
-            stations=dict(zip(OFFDESIGN_STATIONS, map(FlowStation._make, raw.stations.tolist()))),
+            stations=Stations(OFFDESIGN_STATIONS, raw.stations.tolist()),
             residuals=tuple(raw.residuals.tolist()), nl_rpm=raw.nl_rel * sz.nl_des_rpm, nh_rpm=raw.nh_rel * sz.nh_des_rpm,
             wf_kg_s=raw.wf_kg_s, wf_ab_kg_s=wf_ab, p_fan_w=p_fan, p_booster_w=p_boost, p_hpc_w=p_hpc, p_hpt_w=p_hpt,
             p_lpt_w=p_lpt, hpt_pr=pr_hpt, lpt_pr=pr_lpt, fan_pr=pr_fan, hpc_pr=pr_hpc, sm_fan_pct=sm_fan,

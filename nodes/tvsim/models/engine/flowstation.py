@@ -9,13 +9,14 @@ cannot call the methods of a tuple class: it uses :func:`split`, :func:`at_pt` a
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from typing import NamedTuple
 
 from numba import njit
 
 from tvsim.models.gas.thermo import k_h, k_t_from_h
 
-__all__ = ["FlowStation", "station", "mix", "corrected_flow", "split", "at_pt", "air_flow", "P_STD", "T_STD"]
+__all__ = ["FlowStation", "Stations", "station", "mix", "corrected_flow", "split", "at_pt", "air_flow", "P_STD", "T_STD"]
 
 P_STD = 101325.0  # Pa, corrected-flow reference
 T_STD = 288.15  # K
@@ -178,3 +179,56 @@ def corrected_flow(fs: FlowStation) -> float:
         Corrected mass flow [kg/s].
     """
     return fs.w * math.sqrt(fs.tt / T_STD) / (fs.pt / P_STD)
+
+
+class Stations(Mapping):
+    """Flow stations by name, kept as rows of numbers and made into :class:`FlowStation` when one is asked
+    for: a transient step reads its stations as columns (:meth:`columns`), only a few by name.
+
+    Parameters
+    ----------
+    names : tuple[str, ...]
+        The station names, in row order.
+    rows : list of list of float
+        One row per station, FlowStation's fields in order.
+    """
+
+    __slots__ = ("_names", "_rows", "_made")
+
+    def __init__(self, names: tuple[str, ...], rows: list) -> None:
+        self._names, self._rows, self._made = names, rows, {}
+
+    def __getitem__(self, name: str) -> FlowStation:
+        fs = self._made.get(name)
+        if fs is None:
+            try:
+                i = self._names.index(name)
+            except ValueError:
+                raise KeyError(name) from None
+            fs = self._made[name] = FlowStation._make(self._rows[i])
+        return fs
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def __repr__(self) -> str:
+        return f"Stations({dict(self)!r})"
+
+    def columns(self, names: tuple[str, ...]) -> tuple[tuple[float, ...], ...]:
+        """The stations ``names`` as columns.
+
+        Parameters
+        ----------
+        names : tuple[str, ...]
+            Station names, in the order wanted.
+
+        Returns
+        -------
+        tuple of tuple of float
+            One tuple per FlowStation field (w, tt, pt, far, h), the stations in ``names`` order.
+        """
+        rows = self._rows if names == self._names else [self._rows[self._names.index(n)] for n in names]
+        return tuple(zip(*rows))

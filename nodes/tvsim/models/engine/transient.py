@@ -149,5 +149,5 @@ class Engine:
                 dnl2, dnh2 = self._derivatives(p2, inputs)
                 nl, nh = state.nl_rpm + 0.5 * dt * (dnl + dnl2), state.nh_rpm + 0.5 * dt * (dnh + dnh2)
                 iters += res2.iterations
-        return EngineState(state.t_s + dt, nl, nh, tuple(float(v) for v in res.x), p, True, iters,
+        return EngineState(state.t_s + dt, nl, nh, tuple(res.x.tolist()), p, True, iters,
                            res.residual_norm, state.failed_steps, res.jacobian, state.z)

@@ -49,7 +49,7 @@ class _Run:
 
     def __init__(self, codes: list[tuple[str, int]]) -> None:
         self.codes = codes
-        self._at: dict[int, tuple[struct.Struct, int]] = {}
+        self._at: dict[int, struct.Struct] = {}
 
     def at(self, phase: int) -> struct.Struct:
         s = self._at.get(phase)
@@ -63,7 +63,7 @@ class _Run:
         return s
 
 
-@lru_cache(maxsize=None)
+@lru_cache(maxsize=256)  # (type code, count): a few per topic
 def _array_struct(code: str, n: int) -> struct.Struct:
     return struct.Struct(f"<{n}{code}")
 
@@ -149,14 +149,12 @@ class Codec:
         if base == "string":
             if single:
                 return _read_string, _write_string
-            return (lambda buf, pos, count: _repeat(_read_string, buf, pos, count),
-                    lambda out, seq: [_write_string(out, s) for s in seq] and None)
+            return _repeated(_read_string), _each(_write_string)
         if f.nested_type:
             c = codec_for(f.nested_type)
             if single:
                 return c.decode_at, c.encode_into
-            return (lambda buf, pos, count: _repeat(c.decode_at, buf, pos, count),
-                    lambda out, seq: [c.encode_into(out, v) for v in seq] and None)
+            return _repeated(c.decode_at), _each(c.encode_into)
         if base not in _PRIMITIVES:
             raise CdrError(f"{type_name}.{f.name}: cannot encode type {f.type_str!r}")
         code, size = _PRIMITIVES[base]
@@ -241,12 +239,23 @@ def _write_string(out: bytearray, s: str) -> None:
     out += b"\x00"
 
 
-def _repeat(one: Callable, buf: bytes, pos: int, count: int) -> tuple[tuple, int]:
-    out = []
-    for _ in range(count):
-        v, pos = one(buf, pos)
-        out.append(v)
-    return tuple(out), pos
+def _repeated(one: Callable[[bytes, int], tuple[Any, int]]) -> Callable[[bytes, int, int], tuple[tuple, int]]:
+    """The decoder of ``count`` consecutive values that ``one`` decodes."""
+    def dec(buf: bytes, pos: int, count: int) -> tuple[tuple, int]:
+        out = []
+        for _ in range(count):
+            v, pos = one(buf, pos)
+            out.append(v)
+        return tuple(out), pos
+    return dec
+
+
+def _each(one: Callable[[bytearray, Any], None]) -> Callable[[bytearray, Any], None]:
+    """The encoder of every value of a sequence, each as ``one`` encodes it."""
+    def enc(out: bytearray, seq) -> None:
+        for v in seq:
+            one(out, v)
+    return enc
 
 
 @lru_cache(maxsize=None)

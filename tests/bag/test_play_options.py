@@ -42,6 +42,13 @@ signal.signal(signal.SIGINT, lambda *a: stop.append(1))
 print("listening", flush=True)
 while not stop:
     rclpy.spin_once(node, timeout_sec=0.05)
+# then what is still queued: the executor serves the first subscription with a sample first, so on a
+# loaded machine the /clock samples wait behind the flights (CI once saw only the paused clock)
+count, quiet = -1, time.monotonic()
+while time.monotonic() - quiet < 0.5:
+    if sum(map(len, seen.values())) != count:
+        count, quiet = sum(map(len, seen.values())), time.monotonic()
+    rclpy.spin_once(node, timeout_sec=0.05)
 print(json.dumps(seen), flush=True)
 """
 

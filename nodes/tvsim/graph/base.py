@@ -301,9 +301,8 @@ class BusNode(LifecycleNode):
         """Publish this node's NodeHealth."""
         from tvsim_msgs.msg import NodeHealth
 
-        missing = [] if self.is_matched else self.unmatched()
-        if not self.is_matched:
-            self.is_matched = not missing
+        missing = [] if self.is_matched else self.unmatched()  # once matched, for good
+        self.is_matched = not missing
         state = NodeHealth.STATE_RUNNING if self.is_matched else NodeHealth.STATE_STARTING
         if self.state_code != 0:
             state = NodeHealth.STATE_DEGRADED

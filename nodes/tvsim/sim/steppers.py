@@ -14,7 +14,6 @@ import numpy as np
 
 from tvsim.models.atmosphere import isa
 from tvsim.models.engine.cycle import CycleModel, CyclePoint, OperatingInputs
-from tvsim.models.engine.flowstation import Stations
 from tvsim.models.engine.transient import Engine, EngineInputs, EngineState
 from tvsim.models.fadec.control_law import Fadec, FadecOutput, FadecState, Sensed
 from tvsim.models.gas import GAS
@@ -37,11 +36,7 @@ __all__ = ["FlightStepper", "ControllerStepper", "KinematicsStepper", "ActuatorS
 def engine_out(state: EngineState, model: CycleModel) -> EngineOut:
     """The wire view of an engine state."""
     p: CyclePoint = state.point
-    st = p.stations
-    if isinstance(st, Stations):
-        w, tt, pt, far, _ = st.columns(STATIONS)  # one tuple per FlowStation field, stations in order
-    else:
-        w, tt, pt, far, _ = zip(*map(st.__getitem__, STATIONS))
+    w, tt, pt, far, _ = p.stations.columns(STATIONS)  # one tuple per FlowStation field, stations in order
     sz = model.sizing
     return EngineOut(
         nl_rpm=p.nl_rpm, nh_rpm=p.nh_rpm, nl_rel=p.nl_rpm / sz.nl_des_rpm, nh_rel=p.nh_rpm / sz.nh_des_rpm,

@@ -15,7 +15,6 @@ pressure, e6 nozzle throat flow, and with a booster e_b booster/HPC flow compati
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -92,7 +91,7 @@ class OperatingInputs:
 class CyclePoint:
     """One evaluated operating point."""
 
-    stations: Mapping[str, FlowStation]  # a dict, or Stations (made on demand) for an off-design point
+    stations: Stations
     residuals: tuple[float, ...]
     nl_rpm: float
     nh_rpm: float
@@ -553,8 +552,9 @@ class CycleModel:
         lpt = TurbineMap.scaled(t[s.lpt.map], wp(fs45), lpt_pr, s.lpt.eff)
         sizing = Sizing(fan, booster, hpc, hpt, lpt, a6, a16, a8, a9, d.nl_rpm, d.nh_rpm, fs2.tt, st["21"].tt,
                         fs25.tt, fs41.tt, fs45.tt, wf, w2)
+        stations = Stations(tuple(st), [list(fs) for fs in st.values()])
         point = CyclePoint(
-            stations=st, residuals=(), nl_rpm=d.nl_rpm, nh_rpm=d.nh_rpm, wf_kg_s=wf, wf_ab_kg_s=wfab,
+            stations=stations, residuals=(), nl_rpm=d.nl_rpm, nh_rpm=d.nh_rpm, wf_kg_s=wf, wf_ab_kg_s=wfab,
             p_fan_w=pw["p_fan"], p_booster_w=pw["p_booster"], p_hpc_w=pw["p_hpc"], p_hpt_w=pw["p_hpt"],
             p_lpt_w=pw["p_lpt"], hpt_pr=hpt_pr, lpt_pr=lpt_pr, fan_pr=s.fan.pr, hpc_pr=s.hpc.pr,
             sm_fan_pct=fan.surge_margin_pct(1.0, corrected_flow(fs2), s.fan.pr),

@@ -107,3 +107,13 @@ def test_any_value_on_any_input_field_is_handled(nodes, case, data):
     for obj in node.last_outputs.values():
         assert all_finite(obj), f"{name} published a non-finite value after {path} = {value!r}"
     node.latest[key] = node.initial[key]  # the next example starts from the trimmed input
+
+
+@pytest.mark.parametrize("name", NODES)
+def test_bytes_that_are_no_message_are_rejected_and_counted(nodes, name):
+    node = nodes[name]
+    for key in node.inputs:
+        data = serialize_message(to_msg(node.initial[key], time.time_ns(), 0))
+        held, before = node.latest[key], node.rejected
+        node.receive(key, data[: len(data) // 2])  # cut: a CdrError inside the callback, never a traceback
+        assert node.rejected == before + 1 and node.latest[key] is held, key

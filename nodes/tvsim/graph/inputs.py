@@ -12,6 +12,7 @@ once per sample.
 
 from __future__ import annotations
 
+import struct
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -113,12 +114,13 @@ class InputGuard:
             self._reported.add((key, kind))
             self.report(kind, f"{self.topics[key]}: {detail}", 1)
 
-    def _reject_sample(self, key: str, msg: Any, kind: str, detail: str) -> None:
+    def _reject_sample(self, key: str, stamp: Callable[[], int], kind: str, detail: str) -> None:
+        """Count a rejected sample; in lockstep hold at its stamp (``stamp()``, if it can be read)."""
         self.reject(key, kind, detail)
         if not self.realtime:  # the tick goes on with the held value, not wait for a valid sample
             try:
-                self.history[key][stamp_of(msg)] = HELD
-            except (AttributeError, TypeError, ValueError):
+                self.history[key][stamp()] = HELD
+            except (AttributeError, TypeError, ValueError, struct.error):
                 pass
 
     def _problem(self, key: str, msg: Any) -> tuple[str, str] | None:
@@ -145,9 +147,7 @@ class InputGuard:
         try:
             msg = codec.decode(data)
         except CdrError as exc:
-            self.reject(key, "rejected_input", str(exc))
-            if not self.realtime and len(data) >= 12:  # lockstep: its tick goes on with the held value
-                self.history[key][header_stamp_ns(data)] = HELD
+            self._reject_sample(key, lambda: header_stamp_ns(data), "rejected_input", str(exc))
             return
         self.take(key, msg)
 
@@ -156,11 +156,11 @@ class InputGuard:
         try:
             obj = from_msg(msg)
         except (ValueError, TypeError) as exc:
-            self._reject_sample(key, msg, "rejected_input", str(exc))
+            self._reject_sample(key, lambda: stamp_of(msg), "rejected_input", str(exc))
             return
         problem = self._problem(key, msg)
         if problem is not None:
-            self._reject_sample(key, msg, *problem)
+            self._reject_sample(key, lambda: stamp_of(msg), *problem)
             return
         st = stamp_of(msg)
         age_s = self._late(key, st)

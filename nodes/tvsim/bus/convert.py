@@ -7,10 +7,10 @@ equal to the in-process runner.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from operator import attrgetter
 from typing import Any
 
+from tvsim.bus.cdr import codec_for, view_class
 from tvsim.models.fadec.control_law import FadecOutput
 from tvsim.sim.wire import (
     STATIONS, ActuatorOut, EngineOut, FlightOut, LoadsOut, NozzleCmdOut, NozzleStateOut, StrokesOut,
@@ -68,16 +68,8 @@ _NOZZLE_STATE_NAMES = ("a8_m2", "a9_m2", "h8_m", "h9_m", "conv_angle_upper_rad",
 _NOZZLE_STATE_FIELDS = attrgetter(*_NOZZLE_STATE_NAMES)
 
 
-@lru_cache(maxsize=None)
-def _view(name: str) -> type:
-    """The cdr view class of ``pkg/msg/Name`` (its constants: FadecCommand.MODE_AFTERBURNER, ...)."""
-    from tvsim.bus.cdr import view_class
-
-    return view_class(name)
-
-
 def _fadec_mode(afterburner: bool) -> int:
-    v = _view("tvsim_msgs/msg/FadecCommand")
+    v = view_class("tvsim_msgs/msg/FadecCommand")  # its constants, from the .msg file
     return v.MODE_AFTERBURNER if afterburner else v.MODE_DRY
 
 
@@ -138,17 +130,15 @@ def to_view(obj: Any, stamp_ns: int, seq: int) -> Any:
     """The message of a wire object as a :mod:`tvsim.bus.cdr` view (what :func:`to_bytes` encodes)."""
     name, fields = _fields(obj)
     if "channels" in fields:
-        channel = _view("tvsim_msgs/msg/ActuatorChannel")
+        channel = view_class("tvsim_msgs/msg/ActuatorChannel")
         fields["channels"] = tuple(channel(**c) for c in fields["channels"])
-    stamp = _view("builtin_interfaces/msg/Time")(int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000))
-    return _view(f"tvsim_msgs/msg/{name}")(header=_view("std_msgs/msg/Header")(stamp, ""), seq=int(seq), **fields)
+    stamp = view_class("builtin_interfaces/msg/Time")(int(stamp_ns // 1_000_000_000), int(stamp_ns % 1_000_000_000))
+    return view_class(f"tvsim_msgs/msg/{name}")(header=view_class("std_msgs/msg/Header")(stamp, ""), seq=int(seq), **fields)
 
 
 def to_bytes(obj: Any, stamp_ns: int, seq: int) -> bytes:
     """The serialized (CDR) message of a wire object: what rclpy's serialize_message gives of :func:`to_msg`'s,
     without building it (a node publishes these bytes)."""
-    from tvsim.bus.cdr import codec_for
-
     view = to_view(obj, stamp_ns, seq)
     return codec_for(f"tvsim_msgs/msg/{type(view).__name__}").encode(view)
 
@@ -169,7 +159,7 @@ def from_msg(msg: Any) -> Any:
     if name == "FadecCommand":
         return FadecOutput(msg.wf_main_cmd_kg_s, msg.wf_ab_cmd_kg_s, msg.a8_cmd_m2, msg.vector_cmd_deg,
                            msg.nh_demand_rpm, msg.nl_demand_rpm, msg.fuel_loop_in_control, int(msg.limiter_flags),
-                           msg.mode == _fadec_mode(True))
+                           msg.mode == msg.MODE_AFTERBURNER)
     if name == "NozzleCommand":
         return NozzleCmdOut(msg.a8_m2, msg.a9_m2, msg.vector_deg)
     if name == "ActuatorCommand":

@@ -58,6 +58,27 @@ def test_replay_reproduces_the_actuators_and_isolates_the_load_effect(cruise):
     assert np.max(np.abs(dev)) < np.max(np.abs(x[:, 0] - x[0, 0]))  # far below the commanded motion
 
 
+def test_an_actuator_test_beyond_a_stop_replays_from_the_trimmed_start():
+    """actuator_step_50kn commands the upper A8 piston to -50 mm, beyond its installed stop (-40.5 mm), from
+    the trimmed start: the summary's replay starts where the run did (the logged positions bit for bit),
+    and without the start (a bag's summary) it starts on the first command held at the stop."""
+    from tvsim.sim.disturbance import replay_positions
+    from tvsim.sim.runner import installed
+
+    r = build_runner("actuator_step_50kn", None)
+    res = r.run()  # summarised without an error
+    assert np.isfinite(res.summary["a8_upper_load_fluctuation_pct"])
+    cfg = installed(r.bank.cfg, r.noz)
+    args = (res.signals, cfg, r.sc, r.rates.periods["actuators"], None, (0, 1, 2, 3))
+    x = replay_positions(*args, start_m=r.initial().bank_state.position_m)
+    for i, c in enumerate(("a8_upper", "a8_lower", "a9_upper", "a9_lower")):
+        assert np.array_equal(x[:, i], res.signals[f"stroke_{c}_m"]), c
+    lo = r.noz.kin.g.stroke_limits_m.a8[0]
+    assert res.signals["stroke_cmd_a8_upper_m"][0] < lo  # the first command lies beyond the stop
+    x_bag = replay_positions(*args)
+    assert np.all(x_bag[:, 0] >= lo - 1e-12)
+
+
 def test_deflection_reaches_20_deg_and_returns(cruise):
     sig = cruise["baseline"].signals
     assert np.max(sig["vector_geom_deg"]) == pytest.approx(20.0, abs=0.5)  # A9 servo overshoot under fast deflection

@@ -174,7 +174,8 @@ class Runner:
                 progress(k / n_ticks)
         signals = log.arrays()
         res = SimResult(signals, {}, time.perf_counter() - t_wall)
-        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r, logged_is_run=True)
+        res.summary = summarise(signals, sc, self.mode, self.noz, res.wall_s, self.bank.cfg, r, logged_is_run=True,
+                                start_m=ini.bank_state.position_m)
         return res
 
 
@@ -195,12 +196,13 @@ def installed(act_cfg: ActuatorConfig, noz: Nozzle) -> ActuatorConfig:
 
 
 def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wall_s: float,
-              act_cfg: ActuatorConfig | None = None, rates: Rates | None = None, logged_is_run: bool = False) -> dict:
+              act_cfg: ActuatorConfig | None = None, rates: Rates | None = None, logged_is_run: bool = False,
+              start_m: np.ndarray | None = None) -> dict:
     """The run's figures (variations relative to the value at t = 0).
 
     With ``act_cfg`` and ``rates``, also the load-induced displacement of the upper A8 actuator
     (:mod:`tvsim.sim.disturbance`: the commands replayed with the loads held; ``logged_is_run``
-    when ``s`` is the in-process run's own signals).
+    when ``s`` is the in-process run's own signals, ``start_m`` its actuators' start positions).
     """
     def var_pct(key: str) -> float:
         x = s[key]
@@ -213,7 +215,7 @@ def summarise(s: dict[str, np.ndarray], sc: Scenario, mode: str, noz: Nozzle, wa
     load_dev = float("nan")
     if act_cfg is not None and rates is not None:
         dev_l = load_induced_deviation(s, installed(act_cfg, noz), sc, rates.periods["actuators"], rates.command_rate_period(mode),
-                                       logged_is_run=logged_is_run)["a8_upper"]
+                                       logged_is_run=logged_is_run, start_m=start_m)["a8_upper"]
         load_dev = float(np.max(np.abs(dev_l[settle])) / span8 * 100.0) if np.any(settle) else 0.0
     return {
         "scenario": sc.name, "controller": mode, "duration_s": sc.duration_s, "wall_s": wall_s,

@@ -244,17 +244,25 @@ def test_feedforward_current_gives_the_velocity_under_load(cfg, v, load_n):
     assert st.velocity_m_s[0] == pytest.approx(v, rel=0.01)
 
 
-def test_friction_smooth_sign_is_tanh() -> None:
-    """The Coulomb friction's smoothing is tanh evaluated by one exp: within 2.3e-16 of libm's, odd, +-1 far out."""
+def test_friction_smooth_sign_is_a_regularised_sign() -> None:
+    """The Coulomb friction's smoothing: odd, never falling, slope 1 at rest (as tanh), within 2.4 % of
+    tanh, +-1 from |x| = 3 on and continuous there in value and slope, NaN kept NaN."""
     import math
 
     from tvsim.models.hydraulics.cylinder import smooth_sign
 
-    xs = np.concatenate([np.linspace(-25.0, 25.0, 20001), np.geomspace(1e-300, 1e-3, 200)])
-    err = max(abs(smooth_sign(float(x)) - math.tanh(float(x))) for x in xs)
-    assert err < 2.3e-16
-    assert all(smooth_sign(-float(x)) == -smooth_sign(float(x)) for x in xs)
-    assert smooth_sign(20.5) == 1.0 and smooth_sign(-1e9) == -1.0 and smooth_sign(0.0) == 0.0
+    xs = np.concatenate([np.linspace(-25.0, 25.0, 20001), np.geomspace(1e-300, 1e-3, 200), np.geomspace(1e-3, 1e300, 200)])
+    ys = np.array([smooth_sign(float(x)) for x in xs])
+    assert all(smooth_sign(-float(x)) == -y for x, y in zip(xs, ys))
+    assert np.all(np.abs(ys) <= 1.0)
+    order = np.argsort(xs)
+    assert np.all(np.diff(ys[order]) >= 0.0)  # never falls
+    assert np.max(np.abs(ys - np.tanh(xs))) < 0.024
+    assert smooth_sign(1e-9) == pytest.approx(1e-9, rel=1e-15)  # slope 1 at rest
+    h = 1e-6  # at the joint: value 1, slope 0 (a one-sided difference of order h)
+    assert 1.0 - smooth_sign(3.0 - h) < 1e-10 and smooth_sign(3.0) == 1.0
+    assert smooth_sign(1e300) == 1.0 and smooth_sign(-1e300) == -1.0 and smooth_sign(0.0) == 0.0
+    assert math.isnan(smooth_sign(math.nan))
 
 
 @pytest.mark.parametrize("sign", [1.0, -1.0])

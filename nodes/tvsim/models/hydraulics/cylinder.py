@@ -2,7 +2,8 @@
 
 dPa/dt = beta / Va(x) (Qa - Aa v - Q_li),  dPb/dt = beta / Vb(x) (Qb + Ab v + Q_li),
 Va = V0 + Aa (x - x_min), Vb = V0 + Ab (x_max - x), Q_li = C_li (Pa - Pb) (internal leakage);
-m dv/dt = Pa Aa - Pb Ab + F_load - b v - F_c tanh(v / v_s). The load is positive in tension
+m dv/dt = Pa Aa - Pb Ab + F_load - b v - F_c sg(v / v_s), sg a regularised sign (:func:`smooth_sign`,
+tanh to 2.4 %). The load is positive in tension
 (it pulls the rod out). Pressures never fall below the vapour pressure (cavitation floor).
 End stops: the piston is put back on the stop with its velocity into the stop removed
 (a perfectly plastic impact: kinetic energy is lost, never gained); while it rests on a stop, a
@@ -12,8 +13,6 @@ Q_r = K_r max(0, p - p_crack), so a load beyond the stall force cannot press a c
 """
 
 from __future__ import annotations
-
-import math
 
 from numba import njit
 
@@ -68,8 +67,13 @@ def chamber_rates(x, v, pa, pb, qa, qb, aa, ab, xmin, xmax, v0, leak, beta):
 
 @njit(cache=True, error_model="numpy")
 def smooth_sign(x: float) -> float:
-    """tanh(x) as (1 - e^-2|x|) / (1 + e^-2|x|) with the sign of x: the same function to 2.2e-16
-    absolute, and 2.5x cheaper than libm's tanh (which was over half the actuator kernel's time).
+    """The Coulomb friction's regularised sign: x (27 + x^2) / (27 + 9 x^2) inside |x| < 3, +-1 outside.
+
+    Odd and rising (its slope is 9 (x^2 - 9)^2 / (27 + 9 x^2)^2 >= 0), slope 1 at 0 as tanh, and at
+    |x| = 3 it meets +-1 with slope 0, so the force is continuous in value and slope; within 2.4 %
+    of tanh everywhere (tanh(3) is 0.995). Two products and a division: the actuator kernel with
+    it took 14 against 21 us per 5 ms step with tanh by an exponential (2026-12-24, issue 27,
+    docs/ACTUATORS.md). Either curve is a regularisation of sign(v), not a measured law.
 
     Parameters
     ----------
@@ -79,14 +83,14 @@ def smooth_sign(x: float) -> float:
     Returns
     -------
     float
-        tanh(x) [-].
+        The regularised sign [-].
     """
-    a = abs(x)
-    if a > 20.0:  # e^-40 is below half an ulp of 1: the formula gives exactly 1
-        return 1.0 if x > 0.0 else -1.0
-    e = math.exp(-2.0 * a)
-    r = (1.0 - e) / (1.0 + e)
-    return r if x >= 0.0 else -r
+    if x >= 3.0:
+        return 1.0
+    if x <= -3.0:
+        return -1.0
+    x2 = x * x
+    return x * (27.0 + x2) / (27.0 + 9.0 * x2)
 
 
 @njit(cache=True, error_model="numpy")
@@ -119,7 +123,7 @@ def piston_accel(v, pa, pb, f_load, aa, ab, mass, visc, coul) -> float:
     float
         dv/dt [m/s^2].
     """
-    return (pa * aa - pb * ab + f_load - visc * v - coul * smooth_sign(v / V_STICTION)) / mass
+    return (pa * aa - pb * ab + f_load - visc * v - coul * smooth_sign(v * (1.0 / V_STICTION))) * (1.0 / mass)
 
 
 @njit(cache=True, error_model="numpy")

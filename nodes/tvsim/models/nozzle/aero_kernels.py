@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from tvsim.models.gas.flow import k_mach_from_ff, pt_over_ps, tt_over_ts
+from tvsim.models.interp import k_interp1
 
 __all__ = ["area_mach_table", "pm_table", "k_min_section", "k_channel", "k_moc_walls", "k_subsonic_pressures",
            "k_pressures", "k_resultants", "SEPARATION_SUMMERFIELD", "SEPARATION_SCHMUCKER",
@@ -103,7 +104,7 @@ def _m_from_area(ar: float, g: float, supersonic: bool, tab_ar, tab_m) -> float:
     """A/A* -> Mach on one branch: table interpolation, then one Newton step."""
     if ar <= 1.0 + 1e-12:
         return 1.0
-    m = np.interp(ar, tab_ar, tab_m)
+    m = k_interp1(ar, tab_ar, tab_m)  # np.interp's bits without its arrays
     k = (g + 1) / (2 * (g - 1))
     t = 1 + 0.5 * (g - 1) * m * m
     base = ((2 / (g + 1)) * t) ** k

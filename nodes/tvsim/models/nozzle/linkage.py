@@ -17,6 +17,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from tvsim.models.interp import k_interp1
+
 __all__ = ["Linkage", "circle_intersections", "side_of", "g_point", "d_point", "h_point", "k_point_from_h",
            "actuator_length", "eps_from_a8_stroke", "b_point", "x_a", "ups_from_a9_stroke", "side_point_values", "pose_values",
            "forward_angles", "throat_angles", "inverse_angles", "OK", "OUT_OF_REACH", "NO_CLOSURE", "NO_SOLUTION"]
@@ -242,7 +244,7 @@ def eps_from_a8_stroke(k: Linkage, s_tab: np.ndarray, e_tab: np.ndarray, lo: flo
         (convergent angle [rad], status).
     """
     if s_tab.size > 0 and s_tab[0] <= stroke <= s_tab[-1]:
-        eps = np.interp(stroke, s_tab, e_tab)
+        eps = k_interp1(stroke, s_tab, e_tab)
         for _ in range(8):
             f = actuator_length(k, eps) - stroke
             if not math.isfinite(f):

@@ -55,3 +55,30 @@ def test_report_without_graph_figures_marks_them_unmeasured(tmp_path):
     res.update(headline(res))
     _, md = write_results(res, tmp_path)
     assert "| lockstep_rtf | None | >= 6x | - |" in md.read_text()
+
+
+def test_cpu_work_inflation_is_reported_beside_the_graph_cpu(tmp_path):
+    res = _fake()
+    res["graph"]["realtime"]["cpu_work_inflation"] = 2.0
+    res.update(headline(res))
+    _, md = write_results(res, tmp_path)
+    assert "| cpu_work_inflation | 2 | (reference) | |" in md.read_text()
+
+
+def test_the_work_probe_times_its_work_alone_and_beside():
+    """A real probe process: samples before a given moment are its time alone, those after (past the
+    settling time) beside; each a positive CPU time, and their ratio is the inflation."""
+    import time
+
+    from tvsim.bench_graph import _work_probe, _work_probe_result
+
+    p = _work_probe()
+    time.sleep(0.5)
+    split = time.time_ns()
+    time.sleep(0.5)
+    r = _work_probe_result(p, split, settle_s=0.0)
+    assert p.returncode is not None
+    alone, beside = r["work_probe_samples"]
+    assert alone >= 2 and beside >= 2
+    assert r["work_probe_alone_ms"] > 0.0 and r["work_probe_beside_ms"] > 0.0
+    assert r["cpu_work_inflation"] == r["work_probe_beside_ms"] / r["work_probe_alone_ms"]

@@ -79,6 +79,7 @@ def headline(out: dict) -> dict:
         "parallel_graphs_raw": g.get("parallel", {}).get("graphs_raw"),  # every graph's misses < 0.1 %
         "rclpy_floor_latency_p99_ms": g.get("floor_rclpy", {}).get("p99_ms"), "cpu_cores_total": rt.get("cpu_cores_total"),
         "sweep_scaling_2_workers": _scaling(out),
+        "cpu_work_inflation": rt.get("cpu_work_inflation"),
     }
 
 
@@ -231,11 +232,14 @@ def write_results(res: dict, folder: Path) -> tuple[Path, Path]:
         except TypeError:  # its reference (a floor) was not measured
             met = "-"
         lines.append(f"| {k} | {v if v is None else f'{v:.3g}'} | {target} | {met} |")
-    for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms"):
+    for k in ("floor_jitter_p99_ms", "rclpy_floor_latency_p99_ms", "cpu_work_inflation"):
         lines.append(f"| {k} | {res.get(k) if res.get(k) is None else f'{res[k]:.3g}'} | (reference) | |")
     lines += ["", "deadline_miss_pct is the nodes' own count (their health) over the whole run; "
               "deadline_miss_pct_beyond_floor is from the bag's stamps and sequence numbers after the first second, "
-              "less the steps whose deadline the bare loop beside the graph missed too."]
+              "less the steps whose deadline the bare loop beside the graph missed too. "
+              "cpu_work_inflation: the CPU time a fixed piece of Python work (its own process, ten bursts a second) "
+              "took beside the realtime graph over what it took alone just before (medians): how much more CPU "
+              "the same work cost in the seconds cpu_cores_total was measured (1: none)."]
     rt = res.get("graph", {}).get("realtime", {})
     if rt.get("topics"):
         lines += ["", f"## Realtime graph, {rt['duration_s']:g} s", "",

@@ -170,6 +170,8 @@ def _cpu_sampler(stop: threading.Event, out: dict) -> None:
                 continue
             try:
                 cmd = c.cmdline()
+                if _WORK_PROBE_TAG in cmd:  # the bench's own probe, not the graph
+                    continue
                 if c.name() in forked:  # forked by the fork server: its process name is the node's
                     name = forked[c.name()]
                 else:
@@ -214,6 +216,56 @@ def _sentinel_result(p: subprocess.Popen) -> np.ndarray:
     out, _ = p.communicate(timeout=60)
     vals = out.split()
     return np.array([(int(vals[i]), float(vals[i + 1])) for i in range(0, len(vals) - 1, 2)], dtype=float).reshape(-1, 2)
+
+
+WORK_PROBE_HZ, WORK_PROBE_ITERATIONS = 10.0, 10000  # a tenth of the reference loop, ten times a second
+WORK_PROBE_QUIET_S = 3.0  # the probe alone before the graph starts: its own reference
+_WORK_PROBE_TAG = "tvsim-work-probe"  # in its command line: the CPU sampler leaves it out of the graph's
+_WORK_PROBE = r"""
+import signal, sys, time
+period, n = 1.0 / float(sys.argv[1]), int(sys.argv[2])
+stop = []
+signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+print("ready", flush=True)
+out = []
+while not stop:
+    time.sleep(period)
+    c0 = time.thread_time_ns()
+    acc = 0.0
+    for i in range(n):  # the reference loop's body (tvsim.bench._reference_loop)
+        acc += i * 0.5
+    out.append(f"{time.time_ns()} {time.thread_time_ns() - c0}")
+print(" ".join(out), flush=True)
+"""
+
+
+def _work_probe() -> subprocess.Popen:
+    """A fixed piece of CPU work (a tenth of the reference loop) ten times a second in its own process,
+    timed by its thread's CPU clock. Started :data:`WORK_PROBE_QUIET_S` before the graph, it times the
+    same work alone and then beside the graph, as a node works: short bursts between sleeps. What
+    slows a vCPU from the host's side (other guests, shared caches, the clock) and is not reported as
+    steal time counts as the processes' own CPU time; the probe shows it in the same seconds as the
+    graph's CPU figure."""
+    p = subprocess.Popen([sys.executable, "-c", _WORK_PROBE, str(WORK_PROBE_HZ), str(WORK_PROBE_ITERATIONS),
+                          _WORK_PROBE_TAG], stdout=subprocess.PIPE, text=True)
+    p.stdout.readline()  # "ready"
+    return p
+
+
+def _work_probe_result(p: subprocess.Popen, graph_from_ns: int, settle_s: float = SETTLE_S) -> dict:
+    """Stop the work probe: the median CPU time of its piece of work [ms] alone (before ``graph_from_ns``)
+    and beside the graph (from ``settle_s`` after it), and their ratio."""
+    p.terminate()
+    out, _ = p.communicate(timeout=60)
+    vals = out.split()
+    rows = np.array([(int(vals[i]), int(vals[i + 1])) for i in range(0, len(vals) - 1, 2)], dtype=float).reshape(-1, 2)
+    alone = rows[rows[:, 0] < graph_from_ns, 1]
+    beside = rows[rows[:, 0] >= graph_from_ns + settle_s * 1e9, 1]
+    if alone.size == 0 or beside.size == 0:
+        return {}
+    a, b = float(np.median(alone)) / 1e6, float(np.median(beside)) / 1e6
+    return {"work_probe_alone_ms": a, "work_probe_beside_ms": b, "cpu_work_inflation": b / a,
+            "work_probe_samples": [int(alone.size), int(beside.size)]}
 
 
 def stall_attribution(bag: Path, sentinel: np.ndarray, settle_s: float = SETTLE_S) -> dict:
@@ -291,9 +343,12 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         stop, cpu = threading.Event(), {}
         th = threading.Thread(target=_cpu_sampler, args=(stop, cpu), daemon=True)
         th.start()
-        sentinel = _sentinel()
+        probe = _work_probe()
+        time.sleep(WORK_PROBE_QUIET_S)
+        sentinel, graph_from_ns = _sentinel(), time.time_ns()
         res = run("cruise_vector_20", "realtime", bag, sim_s, None, True, None)
         floor_during = _sentinel_result(sentinel)
+        work = _work_probe_result(probe, graph_from_ns)
         stop.set()
         th.join()
         if res.code != 0:
@@ -316,6 +371,7 @@ def realtime_graph(sim_s: float = 20.0) -> dict:
         **stalls,
         "cpu_pct_per_process": cpu,
         "cpu_cores_total": sum(cpu.values()) / 100.0,
+        **work,
         "metrics": {k: rep["metrics"].get(k) for k in ("nl_variation_pct", "sm_hpc_variation_pct", "a8_upper_fluctuation_pct")},
     }
 

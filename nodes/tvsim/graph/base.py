@@ -17,6 +17,7 @@ and drives them through ``/NODE/change_state`` (graph/lifecycle.py).
 from __future__ import annotations
 
 import os
+import signal
 import time
 import zlib
 from typing import Any, Callable
@@ -384,14 +385,27 @@ class BusNode(LifecycleNode):
 
 
 def run_node(cls, args=None) -> int:
-    """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code."""
+    """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code.
+
+    SIGINT ends a node through rclpy's own handler, which shuts the context down: the loops end
+    (``rclpy.ok()``, ExternalShutdownException) and a call caught on the closed context is a clean
+    stop too. Python's handler, which rclpy chains to, only notes it: the default one would raise
+    KeyboardInterrupt at the next bytecode, which can be inside a callback that C++ called (the
+    events executor, the lifecycle state machine), and unwinding through it aborted a forked node
+    once under load (SIGABRT, exit -6, tests/graph/test_forkserver.py).
+    """
     from rclpy.executors import ExternalShutdownException
 
+    interrupted: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: interrupted.append(signum))
     try:
         init_ros(args=args)
     except Exception as exc:  # noqa: BLE001 - bad --ros-args: one line, not a traceback
         print(f"node error: {type(exc).__name__}: {exc}", flush=True)
         return 2
+    if interrupted:  # before rclpy's handler was there
+        rclpy.try_shutdown()
+        return 0
     node = None
     code = 0
     try:
@@ -422,8 +436,10 @@ def run_node(cls, args=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:  # noqa: BLE001 - report one line, exit non-zero for the supervisor
-        print(f"node error: {type(exc).__name__}: {exc}", flush=True)
-        code = 1
+        if rclpy.ok():
+            print(f"node error: {type(exc).__name__}: {exc}", flush=True)
+            code = 1
+        # else: the context was shut down under the call (SIGINT): a clean stop
     finally:
         if node is not None:
             node.spinner.executor.shutdown()  # lets go of the context, which then can be destroyed at once

@@ -9,6 +9,9 @@ import os
 import time
 from typing import Any, Callable
 
+import rclpy
+from rclpy.executors import ExternalShutdownException
+
 from tvsim.sim.faults import KILL_EXIT_CODE, NODE_KINDS, FaultSpec, TopicFaults
 
 __all__ = ["FaultInjector"]
@@ -64,8 +67,9 @@ class FaultInjector:
                 before_exit()
                 if f.kind == "kill":
                     os._exit(KILL_EXIT_CODE)
-                while True:  # hang: no steps, no heartbeats, no spinning
-                    time.sleep(3600)
+                while rclpy.ok():  # hang: no steps, no heartbeats, no spinning, until a signal shuts the context
+                    time.sleep(0.1)
+                raise ExternalShutdownException()
 
     def send(self, key: str, obj: Any, stamp_ns: int, t_s: float) -> bool:
         """Publish one output through the topic faults. Returns False if the fault dropped it (the caller

@@ -385,15 +385,9 @@ class BusNode(LifecycleNode):
 
 
 def run_node(cls, args=None) -> int:
-    """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code.
-
-    SIGINT ends a node through rclpy's own handler, which shuts the context down: the loops end
-    (``rclpy.ok()``, ExternalShutdownException) and a call caught on the closed context is a clean
-    stop too. Python's handler, which rclpy chains to, only notes it: the default one would raise
-    KeyboardInterrupt at the next bytecode, which can be inside a callback that C++ called (the
-    events executor, the lifecycle state machine), and unwinding through it aborted a forked node
-    once under load (SIGABRT, exit -6, tests/graph/test_forkserver.py).
-    """
+    """Jazzy entry shape: init, build, spin by clock mode, clean shutdown; exit code. SIGINT ends it
+    through rclpy's context shutdown alone; the Python handler only notes it (docs/GRAPH.md, stops:
+    a KeyboardInterrupt inside a callback C++ called aborted a forked node once, exit -6)."""
     from rclpy.executors import ExternalShutdownException
 
     interrupted: list[int] = []

@@ -202,20 +202,30 @@ print(" ".join(out), flush=True)
 """
 
 
-def _sentinel(rate_hz: float = SENTINEL_HZ) -> subprocess.Popen:
-    """A bare loop in its own process beside the graph (until SIGTERM): the machine's own wake-up
-    lateness in the same seconds."""
-    p = subprocess.Popen([sys.executable, "-c", _SENTINEL, str(rate_hz)], stdout=subprocess.PIPE, text=True)
+def _start_beside(script: str, *args: object) -> subprocess.Popen:
+    """Start one of the bench's own loops (``_SENTINEL``, ``_WORK_PROBE``) in its own process, once it is ready."""
+    p = subprocess.Popen([sys.executable, "-c", script, *map(str, args)], stdout=subprocess.PIPE, text=True)
     p.stdout.readline()  # "ready"
     return p
 
 
-def _sentinel_result(p: subprocess.Popen) -> np.ndarray:
-    """Stop the sentinel; its (wake wall time [ns], lateness [ms]) rows."""
+def _stop_rows(p: subprocess.Popen) -> np.ndarray:
+    """Stop a loop of :func:`_start_beside` (SIGTERM); the (wall time [ns], value) rows it printed."""
     p.terminate()
     out, _ = p.communicate(timeout=60)
     vals = out.split()
     return np.array([(int(vals[i]), float(vals[i + 1])) for i in range(0, len(vals) - 1, 2)], dtype=float).reshape(-1, 2)
+
+
+def _sentinel(rate_hz: float = SENTINEL_HZ) -> subprocess.Popen:
+    """A bare loop in its own process beside the graph (until SIGTERM): the machine's own wake-up
+    lateness in the same seconds."""
+    return _start_beside(_SENTINEL, rate_hz)
+
+
+def _sentinel_result(p: subprocess.Popen) -> np.ndarray:
+    """Stop the sentinel; its (wake wall time [ns], lateness [ms]) rows."""
+    return _stop_rows(p)
 
 
 WORK_PROBE_HZ, WORK_PROBE_ITERATIONS = 10.0, 10000  # a tenth of the reference loop, ten times a second
@@ -246,19 +256,13 @@ def _work_probe() -> subprocess.Popen:
     slows a vCPU from the host's side (other guests, shared caches, the clock) and is not reported as
     steal time counts as the processes' own CPU time; the probe shows it in the same seconds as the
     graph's CPU figure."""
-    p = subprocess.Popen([sys.executable, "-c", _WORK_PROBE, str(WORK_PROBE_HZ), str(WORK_PROBE_ITERATIONS),
-                          _WORK_PROBE_TAG], stdout=subprocess.PIPE, text=True)
-    p.stdout.readline()  # "ready"
-    return p
+    return _start_beside(_WORK_PROBE, WORK_PROBE_HZ, WORK_PROBE_ITERATIONS, _WORK_PROBE_TAG)
 
 
 def _work_probe_result(p: subprocess.Popen, graph_from_ns: int, settle_s: float = SETTLE_S) -> dict:
     """Stop the work probe: the median CPU time of its piece of work [ms] alone (before ``graph_from_ns``)
     and beside the graph (from ``settle_s`` after it), and their ratio."""
-    p.terminate()
-    out, _ = p.communicate(timeout=60)
-    vals = out.split()
-    rows = np.array([(int(vals[i]), int(vals[i + 1])) for i in range(0, len(vals) - 1, 2)], dtype=float).reshape(-1, 2)
+    rows = _stop_rows(p)
     alone = rows[rows[:, 0] < graph_from_ns, 1]
     beside = rows[rows[:, 0] >= graph_from_ns + settle_s * 1e9, 1]
     if alone.size == 0 or beside.size == 0:
